@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(falconry VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FALCONRY_BUILD_TESTS "Build the unit and integration tests" ON)
+option(FALCONRY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FALCONRY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(FALCONRY_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+
+include(cmake/falconry.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+pkg_check_modules(LIBFTDI REQUIRED IMPORTED_TARGET libftdi1)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(devices)
+add_subdirectory(engine)
+add_subdirectory(scenes)
+add_subdirectory(app)
+
+if(FALCONRY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FALCONRY_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,34 @@
+// Falconry's configuration: a TOML file (assets/config/falconry.toml is the
+// documented example), overridden by the command line. Every key is checked:
+// an unknown key, a wrong type or a value out of range is an error that names
+// the file, the key and what is allowed.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "devices/status.hpp"
+#include "engine/safety.hpp"
+#include "scenes/virtual_wall.hpp"
+
+namespace falconry::app {
+
+struct Config {
+  // [falcon]
+  std::filesystem::path firmware;  // Novint's image; relative paths are from the config file
+  std::string serial;              // empty: the first Falcon found
+  // [loop]
+  double rate_hz = 1000.0;
+  // [run]
+  double duration_s = 10.0;
+  std::filesystem::path out = "falconry-out";
+  // [wall]
+  scenes::VirtualWallParams wall{};
+  // [safety]
+  engine::ForceLimits limits{};
+};
+
+// Reads `path` over the defaults in `config`.
+Status load_config(const std::filesystem::path& path, Config& config);
+
+}  // namespace falconry::app

@@ -1,0 +1,68 @@
+// falconry: the command line.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "app/config.hpp"
+#include "app/kin_command.hpp"
+#include "app/run_command.hpp"
+#include "devices/falcon_model.hpp"
+
+int main(int argc, char** argv) {
+  using namespace falconry;
+  CLI::App cli{"Falconry: haptics for Novint Falcons and the multi-DOF devices built from them"};
+  cli.require_subcommand(0, 1);
+
+  std::string config_path;
+  std::string firmware, serial, out_dir;
+  double duration_s = -1, rate_hz = -1;
+  app::RunOptions run;
+  cli.add_option("--config", config_path, "configuration file (TOML; see assets/config/falconry.toml)");
+  cli.add_option("--device", run.device, "auto, emulated or falcon")
+      ->check(CLI::IsMember({"auto", "emulated", "falcon"}))
+      ->capture_default_str();
+  cli.add_option("--firmware", firmware, "Novint's firmware image (needed for a real Falcon)");
+  cli.add_option("--serial", serial, "which Falcon, by USB serial number (default: the first)");
+  cli.add_option("--duration", duration_s, "seconds to run")->check(CLI::Range(0.001, 86400.0));
+  cli.add_option("--rate", rate_hz, "haptic rate in Hz")->check(CLI::Range(500.0, 4000.0));
+  cli.add_option("--out", out_dir, "folder for the run's CSV");
+  cli.add_option("--clock", run.clock, "real, or simulated (emulated device only: runs as fast as it can)")
+      ->check(CLI::IsMember({"real", "simulated"}))
+      ->capture_default_str();
+  bool headless = false;
+  cli.add_flag("--headless", headless, "no window (this build always runs headless)");
+
+  auto* run_cmd = cli.add_subcommand("run", "load firmware, home and render a virtual wall (the default)");
+  run_cmd->fallthrough();
+  auto* devices_cmd = cli.add_subcommand("devices", "list connected Falcons and their firmware state");
+  auto* kin_cmd = cli.add_subcommand("kin", "Falcon kinematics: JSON lines on stdin, JSON lines on stdout");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli.exit(e);
+    std::cerr << "falconry: " << e.what() << "\nrun 'falconry --help' for the options\n";
+    return 2;
+  }
+
+  if (kin_cmd->parsed()) {
+    const devices::FalconModel model;
+    app::run_kin(model, std::cin, std::cout);
+    return 0;
+  }
+  if (devices_cmd->parsed()) return app::run_devices(std::cout, std::cerr);
+
+  if (!config_path.empty()) {
+    if (Status s = app::load_config(config_path, run.config); !s) {
+      std::cerr << "falconry: " << s.message() << '\n';
+      return 2;
+    }
+  }
+  if (!firmware.empty()) run.config.firmware = firmware;
+  if (!serial.empty()) run.config.serial = serial;
+  if (duration_s > 0) run.config.duration_s = duration_s;
+  if (rate_hz > 0) run.config.rate_hz = rate_hz;
+  if (!out_dir.empty()) run.config.out = out_dir;
+  (void)run_cmd;
+  return app::run_falcon(run, std::cout, std::cerr);
+}

@@ -1,0 +1,30 @@
+# Shared compile settings and the one helper that registers a test.
+
+add_library(falconry_warnings INTERFACE)
+target_compile_options(falconry_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-qual -Wformat=2
+  -Wimplicit-fallthrough -Wmissing-declarations -Werror)
+target_include_directories(falconry_warnings INTERFACE ${PROJECT_SOURCE_DIR})
+
+if(FALCONRY_SANITIZE)
+  string(REPLACE "," ";" _falconry_sanitizers "${FALCONRY_SANITIZE}")
+  foreach(_s IN LISTS _falconry_sanitizers)
+    add_compile_options(-fsanitize=${_s})
+    add_link_options(-fsanitize=${_s})
+  endforeach()
+  add_compile_options(-fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fno-sanitize-recover=all)
+endif()
+
+# falconry_add_test(NAME <name> SOURCES <files...> LIBS <targets...>)
+# Builds one GoogleTest program and registers its tests with ctest.
+function(falconry_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} falconry_warnings GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE
+    FALCONRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FALCONRY_BINARY="$<TARGET_FILE:falconry>")
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "FALCONRY_TEST=1")
+endfunction()

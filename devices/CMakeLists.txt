@@ -1,0 +1,15 @@
+# Pure math and codecs first: they touch neither USB nor clocks.
+add_library(falconry_devices STATIC
+  falcon_model.cpp
+  falcon_kinematics.cpp
+  falcon_protocol.cpp
+  falcon_firmware.cpp
+  falcon_driver.cpp
+  falcon_mechanism.cpp
+  falcon_emulator.cpp
+  scripted_hand.cpp
+  ftdi_transport.cpp
+)
+target_link_libraries(falconry_devices
+  PUBLIC Eigen3::Eigen falconry_warnings
+  PRIVATE PkgConfig::LIBFTDI PkgConfig::LIBUSB)

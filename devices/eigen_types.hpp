@@ -1,0 +1,11 @@
+// Fixed-size Eigen types used across the real-time path.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace falconry {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+}  // namespace falconry

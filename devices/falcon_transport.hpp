@@ -1,0 +1,50 @@
+// The byte pipe to one Falcon: the FTDI serial controls the firmware handshake
+// needs, and data in and out. Implemented by the USB transport (ftdi_transport)
+// and by the emulator (falcon_emulator), so every driver path runs against both.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "devices/status.hpp"
+
+namespace falconry::devices {
+
+enum class IoStatus : std::uint8_t {
+  ok,
+  disconnected,  // the device is gone (unplugged, or the handle died)
+  error,         // a transfer failed; the device may still be there
+};
+
+struct IoResult {
+  IoStatus status = IoStatus::ok;
+  std::size_t bytes = 0;
+};
+
+class FalconTransport {
+ public:
+  virtual ~FalconTransport() = default;
+
+  // human-readable name for messages, e.g. "Falcon FTF3Y7AB"
+  virtual std::string describe() const = 0;
+
+  // --- setup, not real-time ---
+  virtual Status purge() = 0;  // drop everything buffered in both directions
+  virtual Status set_latency_timer_ms(int ms) = 0;
+  virtual Status set_baud_rate(int baud) = 0;
+  virtual Status set_line_8n1_no_flow_control() = 0;
+  virtual Status set_dtr(bool high) = 0;
+  virtual Status set_rts(bool high) = 0;
+
+  // --- data; real-time safe (no allocation, bounded time) ---
+  // Queues bytes for the device.
+  virtual IoResult write(std::span<const std::uint8_t> bytes) = 0;
+  // Returns the data bytes that arrive within `timeout` (the FTDI modem-status
+  // bytes are already stripped); zero timeout returns what is buffered now.
+  virtual IoResult read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) = 0;
+};
+
+}  // namespace falconry::devices

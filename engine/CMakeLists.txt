@@ -1,0 +1,7 @@
+add_library(falconry_engine STATIC
+  clock.cpp
+  loop_statistics.cpp
+  haptic_loop.cpp
+  safety.cpp
+)
+target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads)

@@ -1,0 +1,36 @@
+// The two clocks behind devices/clock.hpp.
+#pragma once
+
+#include <atomic>
+
+#include "devices/clock.hpp"
+
+namespace falconry::engine {
+
+// CLOCK_MONOTONIC with absolute-deadline sleeps (clock_nanosleep TIMER_ABSTIME).
+// With a spin margin it sleeps until `spin` before the deadline and busy-waits
+// the rest, trading a little CPU for a tighter period.
+class RealTimeClock final : public Clock {
+ public:
+  explicit RealTimeClock(Nanos spin = Nanos{0}) : spin_(spin) {}
+  Nanos now() const override;
+  void sleep_until(Nanos t) override;
+
+ private:
+  Nanos spin_;
+};
+
+// Time moves only when someone sleeps: sleep_until(t) jumps to t at once. Ten
+// simulated seconds cost what the work in them costs, and every run is the same.
+class SimulatedClock final : public Clock {
+ public:
+  explicit SimulatedClock(Nanos start = Nanos{0}) : now_(start.count()) {}
+  Nanos now() const override { return Nanos{now_.load(std::memory_order_acquire)}; }
+  void sleep_until(Nanos t) override;
+  void advance(Nanos d) { sleep_until(now() + d); }
+
+ private:
+  std::atomic<std::int64_t> now_;
+};
+
+}  // namespace falconry::engine

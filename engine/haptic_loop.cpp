@@ -1,0 +1,78 @@
+#include "engine/haptic_loop.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace falconry::engine {
+
+std::string RealtimeStatus::to_string() const {
+  std::string s = fifo ? "SCHED_FIFO granted" : "SCHED_FIFO refused (" + fifo_error + ")";
+  s += locked ? ", memory locked" : ", mlockall refused (" + lock_error + ")";
+  if (!fifo || !locked) {
+    s += "; timing may suffer. Run as root, or give your user an rtprio and memlock limit "
+         "(see docs/hardware.md)";
+  }
+  return s;
+}
+
+RealtimeStatus request_realtime(int priority) {
+  RealtimeStatus status;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) == 0) {
+    status.fifo = true;
+  } else {
+    status.fifo_error = std::strerror(errno);
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    status.locked = true;
+  } else {
+    status.lock_error = std::strerror(errno);
+  }
+  return status;
+}
+
+HapticLoop::HapticLoop(Clock& clock, LoopOptions options)
+    : clock_(clock),
+      period_(Nanos{static_cast<std::int64_t>(std::llround(1e9 / options.rate_hz))}),
+      stats_(period_) {
+  if (!(options.rate_hz >= kMinRateHz && options.rate_hz <= kMaxRateHz)) {
+    throw std::invalid_argument("haptic rate must be within 500-4000 Hz");
+  }
+}
+
+std::uint64_t HapticLoop::run(Nanos duration, const Tick& tick) {
+  stop_.store(false, std::memory_order_release);
+  const Nanos t0 = clock_.now();
+  const Nanos end = t0 + duration;
+  TickInfo info;
+  info.dt_s = to_seconds(period_);
+  Nanos deadline = t0;
+  std::uint64_t ticks = 0;
+  while (deadline < end && !stop_.load(std::memory_order_acquire)) {
+    clock_.sleep_until(deadline);
+    info.now = clock_.now();
+    info.deadline = deadline;
+    info.index = ticks;
+    const bool go_on = tick(info);
+    const Nanos done = clock_.now();
+    stats_.record(deadline, info.now, done - info.now);
+    ++ticks;
+    if (!go_on) break;
+    deadline += period_;
+    // more than a period late: skip to the next deadline still ahead
+    if (done > deadline + period_) {
+      const std::int64_t behind = (done - deadline).count() / period_.count();
+      deadline += behind * period_;
+      missed_ += static_cast<std::uint64_t>(behind);
+    }
+  }
+  return ticks;
+}
+
+}  // namespace falconry::engine

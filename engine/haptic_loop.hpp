@@ -1,0 +1,67 @@
+// A loop that calls a tick at a fixed rate on absolute deadlines
+// (t0 + k * period), never drifting, and keeps statistics of how well it did.
+// Late ticks are not made up in a burst: missed deadlines are skipped and counted.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "devices/clock.hpp"
+#include "engine/loop_statistics.hpp"
+
+namespace falconry::engine {
+
+struct LoopOptions {
+  double rate_hz = 1000.0;
+};
+
+inline constexpr double kMinRateHz = 500.0;
+inline constexpr double kMaxRateHz = 4000.0;
+
+// What the OS granted when the loop asked for real-time treatment.
+struct RealtimeStatus {
+  bool fifo = false;    // SCHED_FIFO granted
+  bool locked = false;  // mlockall granted
+  std::string fifo_error;
+  std::string lock_error;
+  std::string to_string() const;
+};
+
+// Asks for SCHED_FIFO at `priority` for the calling thread and for locked
+// memory; reports what was refused instead of hiding it.
+RealtimeStatus request_realtime(int priority = 80);
+
+class HapticLoop {
+ public:
+  struct TickInfo {
+    Nanos now{0};       // when the tick started
+    Nanos deadline{0};  // when it was due
+    std::uint64_t index = 0;
+    double dt_s = 0.0;  // nominal period
+  };
+  // return false to stop the loop after this tick
+  using Tick = std::function<bool(const TickInfo&)>;
+
+  HapticLoop(Clock& clock, LoopOptions options);
+
+  // Runs ticks until `duration` of deadlines has passed, the tick returns
+  // false, or stop() is called. Returns the number of ticks run.
+  std::uint64_t run(Nanos duration, const Tick& tick);
+  // safe from any thread and from a signal handler
+  void stop() { stop_.store(true, std::memory_order_release); }
+
+  Nanos period() const { return period_; }
+  const LoopStatistics& statistics() const { return stats_; }
+  std::uint64_t missed_deadlines() const { return missed_; }
+
+ private:
+  Clock& clock_;
+  Nanos period_;
+  LoopStatistics stats_;
+  std::atomic<bool> stop_{false};
+  std::uint64_t missed_ = 0;
+};
+
+}  // namespace falconry::engine
