@@ -71,28 +71,31 @@ Status load_config(const std::filesystem::path& path, Config& config) {
     return Status::error("configuration '" + path.string() + "', line " + std::to_string(where.line) +
                          ", column " + std::to_string(where.column) + ": " + std::string(e.description()));
   }
+  // read into a copy: a file that fails half-way changes nothing
+  Config next = config;
   Reader r{root, path.string(), {}};
   std::string firmware, out;
-  double ramp_s = to_seconds(config.limits.ramp);
+  double ramp_s = to_seconds(next.limits.ramp);
   const bool ok =
       r.only_known({"falcon.firmware", "falcon.serial", "loop.rate_hz", "run.duration_s", "run.out",
                     "wall.offset_m", "wall.stiffness_N_m", "wall.damping_N_s_m", "safety.max_force_N",
                     "safety.ramp_s"}) &&
-      r.string("falcon", "firmware", firmware) && r.string("falcon", "serial", config.serial) &&
-      r.number("loop", "rate_hz", config.rate_hz, 500.0, 4000.0) &&
-      r.number("run", "duration_s", config.duration_s, 0.001, 86400.0) && r.string("run", "out", out) &&
-      r.number("wall", "offset_m", config.wall.offset_m, -0.1, 0.1) &&
-      r.number("wall", "stiffness_N_m", config.wall.stiffness_N_m, 0.0, 10000.0) &&
-      r.number("wall", "damping_N_s_m", config.wall.damping_N_s_m, 0.0, 100.0) &&
-      r.number("safety", "max_force_N", config.limits.max_force_N, 0.0, 20.0) &&
+      r.string("falcon", "firmware", firmware) && r.string("falcon", "serial", next.serial) &&
+      r.number("loop", "rate_hz", next.rate_hz, 500.0, 4000.0) &&
+      r.number("run", "duration_s", next.duration_s, 0.001, 86400.0) && r.string("run", "out", out) &&
+      r.number("wall", "offset_m", next.wall.offset_m, -0.1, 0.1) &&
+      r.number("wall", "stiffness_N_m", next.wall.stiffness_N_m, 0.0, 10000.0) &&
+      r.number("wall", "damping_N_s_m", next.wall.damping_N_s_m, 0.0, 100.0) &&
+      r.number("safety", "max_force_N", next.limits.max_force_N, 0.0, 20.0) &&
       r.number("safety", "ramp_s", ramp_s, 0.0, 10.0);
   if (!ok) return Status::error(r.error);
   if (!firmware.empty()) {
     std::filesystem::path fw(firmware);
-    config.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
+    next.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
   }
-  if (!out.empty()) config.out = out;
-  config.limits.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
+  if (!out.empty()) next.out = out;
+  next.limits.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
+  config = next;
   return Status::ok();
 }
 

@@ -70,6 +70,13 @@ json falcon_from_position(const FalconModel& model, const json& request) {
     out["reason"] = status == IkStatus::ok ? "singular" : to_string(status);
     return out;
   }
+  if (!model.within_travel(ik.theta_rad)) {
+    const FalconGeometry& g = model.geometry();
+    out["reachable"] = false;
+    out["reason"] = "outside the arm travel (" + std::to_string(int(g.arm_travel_min_deg)) + " to " +
+                    std::to_string(int(g.arm_travel_max_deg)) + " degrees)";
+    return out;
+  }
   out["angles_rad"] = to_json(ik.theta_rad);
   Vec3 encoders;
   for (int i = 0; i < 3; ++i) encoders[i] = angle_to_encoder(model, ik.theta_rad[i]);

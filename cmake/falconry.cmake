@@ -21,7 +21,7 @@ endif()
 function(falconry_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} falconry_warnings GTest::gtest GTest::gtest_main)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} falconry_warnings GTest::gmock GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE
     FALCONRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FALCONRY_BINARY="$<TARGET_FILE:falconry>")

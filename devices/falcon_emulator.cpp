@@ -64,7 +64,7 @@ Status FalconEmulator::set_baud_rate(int baud) {
   if (Status s = control("set baud rate"); !s) return s;
   baud_ = baud;
   // after the image, switching to the runtime rate lets the firmware boot
-  if (mode_ == Mode::loading && at_baud(baud, kRuntimeBaud) && image_bytes_ > 0) {
+  if (mode_ == Mode::loading && at_baud(baud, kRuntimeBaud) && image_bytes_ > 0 && !faults_.image_does_not_boot) {
     mode_ = Mode::runtime;
     parser_.reset();
     last_command_time_ = clock_.now();

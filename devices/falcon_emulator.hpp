@@ -25,6 +25,7 @@ struct EmulatorFaults {
   bool silent_bootloader = false;    // the wake request is never answered
   bool wrong_sync_echo = false;      // step 5 answers something other than 41
   long corrupt_echo_at = -1;         // image byte whose echo is flipped (-1: none)
+  bool image_does_not_boot = false;  // takes the image, then never runs it
   double garbage_probability = 0.0;  // per reply: chance of random bytes before it
   std::size_t short_read_max = 0;    // > 0: a read returns at most this many bytes
 };

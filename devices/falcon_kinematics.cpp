@@ -120,27 +120,19 @@ bool forward_jacobian(const FalconIk& ik, Mat3& dx_dtheta) {
   return true;
 }
 
-FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, FalconFkState& state,
-                            const FkOptions& options) {
+namespace {
+
+// Newton's method from x0: x <- x - J (theta(x) - theta_target), halving a step
+// that leaves the workspace.
+FkResult newton(const FalconModel& model, const Vec3& theta_rad, Vec3 x, const FkOptions& options) {
   FkResult result;
-  bool from_centre = !state.warm;
-  Vec3 x = from_centre ? model.workspace_centre_m() : state.position_m;
   Vec3 step = Vec3::Zero();
   FalconIk ik;
   bool evaluated = false;  // some iterate was a valid configuration
-  state.warm = false;
-
   for (int it = 1; it <= options.max_iterations; ++it) {
     result.iterations = it;
     if (inverse_kinematics(model, x, ik) != IkStatus::ok || !forward_jacobian(ik, result.dx_dtheta)) {
-      if (it == 1 && !from_centre) {
-        // the warm start is outside the workspace: start again from the centre
-        from_centre = true;
-        x = model.workspace_centre_m();
-        continue;
-      }
       if (step.norm() < options.tolerance_m) break;
-      // Newton overshot out of the workspace: take half the last step instead
       step *= 0.5;
       x -= step;
       continue;
@@ -148,7 +140,7 @@ FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, Fal
     evaluated = true;
     step = -result.dx_dtheta * (ik.theta_rad - theta_rad);
     // keep far-off guesses from leaping out of the workspace
-    constexpr double kMaxStep_m = 0.05;
+    constexpr double kMaxStep_m = 0.02;
     const double length = step.norm();
     if (!std::isfinite(length)) break;
     if (length > kMaxStep_m) step *= kMaxStep_m / length;
@@ -157,12 +149,47 @@ FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, Fal
     if (result.last_step_m <= options.tolerance_m) {
       result.status = FkStatus::converged;
       result.position_m = x;
-      state.position_m = x;
-      state.warm = true;
       return result;
     }
   }
   result.status = evaluated ? FkStatus::not_converged : FkStatus::no_solution;
+  return result;
+}
+
+}  // namespace
+
+FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, FalconFkState& state,
+                            const FkOptions& options) {
+  const bool warm = state.warm;
+  state.warm = false;
+  FkResult result;
+  if (warm) result = newton(model, theta_rad, state.position_m, options);
+  if (result.status != FkStatus::converged) {
+    // cold start from the workspace centre
+    result = newton(model, theta_rad, model.workspace_centre_m(), options);
+  }
+  if (result.status != FkStatus::converged) {
+    // far from the centre Newton can wander out of the workspace: walk there
+    // instead, along the straight line in joint space from the centre's angles
+    FalconIk centre;
+    if (inverse_kinematics(model, model.workspace_centre_m(), centre) == IkStatus::ok) {
+      constexpr int kLegs = 16;
+      Vec3 x = model.workspace_centre_m();
+      int iterations = result.iterations;
+      for (int k = 1; k <= kLegs; ++k) {
+        const double s = double(k) / kLegs;
+        result = newton(model, centre.theta_rad + s * (theta_rad - centre.theta_rad), x, options);
+        iterations += result.iterations;
+        if (result.status != FkStatus::converged) break;
+        x = result.position_m;
+      }
+      result.iterations = iterations;
+    }
+  }
+  if (result.status == FkStatus::converged) {
+    state.position_m = result.position_m;
+    state.warm = true;
+  }
   return result;
 }
 

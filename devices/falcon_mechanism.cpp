@@ -46,8 +46,8 @@ void FalconMechanism::advance(Nanos t, Nanos dt, const Vec3& motor_torque_Nm, Gr
     Vec3 tau = motor_torque_Nm + J_.transpose() * grip_force - params_.viscous_Nm_s * omega_;
     for (int i = 0; i < 3; ++i) {
       tau[i] -= params_.coulomb_Nm * std::tanh(omega_[i] / params_.coulomb_smoothing_rad_s);
-      const double below = params_.stop_min_deg * deg - theta_[i];
-      const double above = theta_[i] - params_.stop_max_deg * deg;
+      const double below = model_.geometry().arm_travel_min_deg * deg - theta_[i];
+      const double above = theta_[i] - model_.geometry().arm_travel_max_deg * deg;
       if (below > 0) tau[i] += params_.stop_stiffness_Nm_rad * below - params_.stop_damping_Nm_s * omega_[i];
       if (above > 0) tau[i] -= params_.stop_stiffness_Nm_rad * above + params_.stop_damping_Nm_s * omega_[i];
     }

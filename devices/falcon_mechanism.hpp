@@ -30,9 +30,7 @@ struct MechanismParams {
   double coulomb_Nm = 2.0e-3;            // per joint
   double coulomb_smoothing_rad_s = 0.05; // tanh width of the dry friction
   double gravity_m_s2 = 9.81;            // along -y of the mechanism frame (y is up)
-  // end stops, a stiff spring and damper beyond these arm angles
-  double stop_min_deg = -25.0;
-  double stop_max_deg = 80.0;
+  // end stops at the arm travel of the model: a stiff spring and damper beyond it
   double stop_stiffness_Nm_rad = 20.0;
   double stop_damping_Nm_s = 0.05;
   Nanos substep{std::chrono::microseconds(250)};

@@ -37,6 +37,8 @@ FalconModel::FalconModel(const FalconGeometry& geometry) : geometry_(geometry) {
   rad_per_count_ = 2.0 * std::numbers::pi / geometry_.counts_per_motor_rev *
                    (geometry_.capstan_diameter_m / geometry_.drum_diameter_m);
   angle_at_index_rad_ = geometry_.arm_angle_at_index_deg * deg;
+  travel_min_rad_ = geometry_.arm_travel_min_deg * deg;
+  travel_max_rad_ = geometry_.arm_travel_max_deg * deg;
 
   // find one reachable point on the symmetry axis, then both reach limits
   const double depth = 4.0 * (geometry_.a + geometry_.b);

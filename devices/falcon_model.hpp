@@ -36,6 +36,13 @@ struct FalconGeometry {
   double capstan_diameter_m = 0.01425;
   double drum_diameter_m = 0.110;
   double arm_angle_at_index_deg = 35.0;
+
+  // Travel of each motor arm. Chosen, not measured: the kinematics alone allow
+  // about -60 deg (inner reach limit on the axis) to 90 deg (arm in line with
+  // the parallelogram); past vertical the arm would strike the body, and near
+  // either end the mechanism is close to singular.
+  double arm_travel_min_deg = -30.0;
+  double arm_travel_max_deg = 85.0;
 };
 
 // An immutable Falcon description: the geometry plus what follows from it.
@@ -49,6 +56,9 @@ class FalconModel {
 
   // arm angle change per encoder count
   double rad_per_count() const { return rad_per_count_; }
+  bool within_travel(const Vec3& theta_rad) const {
+    return (theta_rad.array() >= travel_min_rad_).all() && (theta_rad.array() <= travel_max_rad_).all();
+  }
   double arm_angle_at_index_rad() const { return angle_at_index_rad_; }
 
   // The workspace centre in the mechanism frame: the midpoint of the segment of
@@ -65,6 +75,8 @@ class FalconModel {
   std::array<double, 3> sin_arm_{};
   double rad_per_count_ = 0.0;
   double angle_at_index_rad_ = 0.0;
+  double travel_min_rad_ = 0.0;
+  double travel_max_rad_ = 0.0;
   Vec3 centre_ = Vec3::Zero();
   double axis_min_ = 0.0;
   double axis_max_ = 0.0;

@@ -67,7 +67,7 @@ std::uint64_t HapticLoop::run(Nanos duration, const Tick& tick) {
     deadline += period_;
     // more than a period late: skip to the next deadline still ahead
     if (done > deadline + period_) {
-      const std::int64_t behind = (done - deadline).count() / period_.count();
+      const std::int64_t behind = ((done - deadline).count() + period_.count() - 1) / period_.count();
       deadline += behind * period_;
       missed_ += static_cast<std::uint64_t>(behind);
     }

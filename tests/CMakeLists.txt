@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+falconry_add_test(NAME falcon_kinematics_test SOURCES devices/falcon_kinematics_test.cpp LIBS falconry_devices)
+falconry_add_test(NAME falcon_protocol_test SOURCES devices/falcon_protocol_test.cpp LIBS falconry_devices)
+falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon_firmware_test.cpp LIBS falconry_engine)
+falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon_driver_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME engine_test
+  SOURCES engine/clock_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp
+  LIBS falconry_engine)
+falconry_add_test(NAME virtual_wall_test SOURCES scenes/virtual_wall_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME app_test
+  SOURCES app/kin_command_test.cpp app/config_test.cpp app/cli_test.cpp
+  LIBS falconry_app nlohmann_json::nlohmann_json)
+
+if(FALCONRY_FUZZ)
+  add_executable(falcon_parser_fuzz fuzz/falcon_parser_fuzz.cpp)
+  target_compile_options(falcon_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(falcon_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(falcon_parser_fuzz PRIVATE falconry_devices)
+endif()

@@ -1,0 +1,104 @@
+// The falconry executable, run as a user runs it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args, const std::string& stdin_text = "") {
+  std::string command = std::string(FALCONRY_BINARY) + " " + args + " 2>&1";
+  std::filesystem::path input;
+  if (!stdin_text.empty()) {
+    input = std::filesystem::temp_directory_path() / (std::string("falconry_cli_stdin_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::ofstream(input) << stdin_text;
+    command += " < " + input.string();
+  }
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / (std::string("falconry_cli_test_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  void SetUp() override { std::filesystem::create_directories(dir); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+};
+
+TEST_F(Cli, UnknownFlagIsExitTwoWithHelpPointer) {
+  const Result r = run("--frobnicate");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--frobnicate"));
+  EXPECT_THAT(r.output, HasSubstr("falconry --help"));
+}
+
+TEST_F(Cli, OutOfRangeRateIsExitTwo) {
+  const Result r = run("--rate 100");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--rate"));
+}
+
+TEST_F(Cli, MissingFirmwareForARealFalconIsExitTwoAndSaysWhereToGetIt) {
+  const Result r = run("--device falcon --firmware " + (dir / "nvent_firmware.bin").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("does not exist"));
+  EXPECT_THAT(r.output, HasSubstr("libnifalcon"));
+}
+
+TEST_F(Cli, BrokenConfigurationIsExitTwo) {
+  std::ofstream(dir / "bad.toml") << "[loop]\nrate_hz = = 3\n";
+  const Result r = run("--config " + (dir / "bad.toml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.toml"));
+  EXPECT_THAT(r.output, HasSubstr("line 2"));
+}
+
+TEST_F(Cli, EmulatedRunOnTheSimulatedClockWritesEveryTick) {
+  const Result r = run("run --device emulated --clock simulated --duration 2 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("3 of 3 axes homed"));
+  EXPECT_THAT(r.output, HasSubstr("2000 ticks"));
+  EXPECT_THAT(r.output, HasSubstr("1000.0 Hz achieved"));
+  std::ifstream csv(dir / "falcon_run.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("t_s,x_m,y_m,z_m"));
+  int rows = 0, with_force = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    // fx_N is the 8th column
+    std::size_t at = 0;
+    for (int c = 0; c < 7; ++c) at = line.find(',', at) + 1;
+    if (std::stod(line.substr(at)) > 1.0) ++with_force;
+  }
+  EXPECT_EQ(rows, 2000);
+  EXPECT_GT(with_force, 100) << "the scripted hand reaches the wall";
+}
+
+TEST_F(Cli, KinAnswersLineByLine) {
+  const Result r = run("kin", "{\"device\":\"falcon\",\"encoders\":[0,0,0]}\nbad\n");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("\"converged\":true"));
+  EXPECT_THAT(r.output, HasSubstr("{\"error\":"));
+}
+
+}  // namespace
