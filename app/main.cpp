@@ -8,7 +8,9 @@
 #include "app/run_command.hpp"
 #include "devices/falcon_model.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int falconry_main(int argc, char** argv) {
   using namespace falconry;
   CLI::App cli{"Falconry: haptics for Novint Falcons and the multi-DOF devices built from them"};
   cli.require_subcommand(0, 1);
@@ -64,5 +66,18 @@ int main(int argc, char** argv) {
   if (rate_hz > 0) run.config.rate_hz = rate_hz;
   if (!out_dir.empty()) run.config.out = out_dir;
   (void)run_cmd;
+  (void)headless;
   return app::run_falcon(run, std::cout, std::cerr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return falconry_main(argc, argv);
+  } catch (const std::exception& e) {
+    // every expected failure is reported where it happens; this is a bug
+    std::cerr << "falconry: internal error: " << e.what() << "\nplease report it with the command you ran\n";
+    return 1;
+  }
 }

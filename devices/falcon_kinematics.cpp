@@ -43,6 +43,9 @@ constexpr double kSingularSine = 1e-6;
 // Differentiating the closure implicitly gives the row d(t1)/d(q):
 //   [cos t2 sin t3, cos t3, sin t2 sin t3] / (a sin t3 sin(t2 - t1)).
 // (libnifalcon's row has sin t2 sin t2 in the w column, which is wrong.)
+// kPassive: also compute theta2 and theta3 (two more transcendentals, which
+// the forward-kinematics iteration does not need).
+template <bool kPassive>
 IkStatus solve_leg(const FalconGeometry& g, double pu, double pv, double pw, ArmAngles& angles,
                    Eigen::RowVector3d& dt1_dq) {
   const double qu = pu + g.c;
@@ -75,17 +78,19 @@ IkStatus solve_leg(const FalconGeometry& g, double pu, double pv, double pw, Arm
   if (std::abs(sin_diff) < kSingularSine || sin_t3 < kSingularSine) return IkStatus::singular;
 
   angles.theta1 = 2.0 * std::atan(t);
-  angles.theta2 = std::atan2(sin_t2, cos_t2);
-  angles.theta3 = std::acos(cos_t3);
+  if constexpr (kPassive) {
+    angles.theta2 = std::atan2(sin_t2, cos_t2);
+    angles.theta3 = std::acos(cos_t3);
+  }
 
   const double den = g.a * sin_t3 * sin_diff;
   dt1_dq << cos_t2 * sin_t3 / den, cos_t3 / den, sin_t2 * sin_t3 / den;
   return IkStatus::ok;
 }
 
-}  // namespace
 
-IkStatus inverse_kinematics(const FalconModel& model, const Vec3& position_m, FalconIk& out) {
+template <bool kPassive>
+IkStatus solve_arms(const FalconModel& model, const Vec3& position_m, FalconIk& out) {
   const FalconGeometry& g = model.geometry();
   for (int i = 0; i < 3; ++i) {
     const double c = model.cos_arm(i);
@@ -95,7 +100,7 @@ IkStatus inverse_kinematics(const FalconModel& model, const Vec3& position_m, Fa
     const double pv = -s * position_m.x() + c * position_m.y() - g.s;
     const double pw = position_m.z();
     Eigen::RowVector3d dt1_dq;
-    const IkStatus status = solve_leg(g, pu, pv, pw, out.arms[i], dt1_dq);
+    const IkStatus status = solve_leg<kPassive>(g, pu, pv, pw, out.arms[i], dt1_dq);
     if (status != IkStatus::ok) return status;
     out.theta_rad[i] = out.arms[i].theta1;
     // chain rule through the rotation: d(q)/d(x) = [[c, s, 0], [-s, c, 0], [0, 0, 1]]
@@ -104,6 +109,12 @@ IkStatus inverse_kinematics(const FalconModel& model, const Vec3& position_m, Fa
     out.dtheta_dx(i, 2) = dt1_dq[2];
   }
   return IkStatus::ok;
+}
+
+}  // namespace
+
+IkStatus inverse_kinematics(const FalconModel& model, const Vec3& position_m, FalconIk& out) {
+  return solve_arms<true>(model, position_m, out);
 }
 
 bool forward_jacobian(const FalconIk& ik, Mat3& dx_dtheta) {
@@ -131,7 +142,7 @@ FkResult newton(const FalconModel& model, const Vec3& theta_rad, Vec3 x, const F
   bool evaluated = false;  // some iterate was a valid configuration
   for (int it = 1; it <= options.max_iterations; ++it) {
     result.iterations = it;
-    if (inverse_kinematics(model, x, ik) != IkStatus::ok || !forward_jacobian(ik, result.dx_dtheta)) {
+    if (solve_arms<false>(model, x, ik) != IkStatus::ok || !forward_jacobian(ik, result.dx_dtheta)) {
       if (step.norm() < options.tolerance_m) break;
       step *= 0.5;
       x -= step;

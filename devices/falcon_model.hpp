@@ -64,7 +64,7 @@ class FalconModel {
   // The workspace centre in the mechanism frame: the midpoint of the segment of
   // the symmetry axis (x = y = 0) on which the inverse kinematics has a
   // solution. Computed once by bisection on the two reach limits; for the
-  // Novint geometry it is z = 0.1197 m, between the limits 0.0548 m and 0.1847 m.
+  // Novint geometry it is z = 0.1215 m, between the limits 0.0597 m and 0.1832 m.
   const Vec3& workspace_centre_m() const { return centre_; }
   double axis_reach_min_m() const { return axis_min_; }
   double axis_reach_max_m() const { return axis_max_; }

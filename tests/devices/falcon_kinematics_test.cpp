@@ -48,6 +48,10 @@ TEST(FalconModel, WorkspaceCentreLiesOnTheAxisBetweenTheReachLimits) {
   EXPECT_GT(c.z(), 0.11);
   EXPECT_LT(c.z(), 0.125);
   EXPECT_NEAR(c.z(), 0.5 * (model().axis_reach_min_m() + model().axis_reach_max_m()), 1e-12);
+  // the figures quoted in falcon_model.hpp and the README
+  EXPECT_NEAR(c.z(), 0.1215, 5e-5);
+  EXPECT_NEAR(model().axis_reach_min_m(), 0.0597, 5e-5);
+  EXPECT_NEAR(model().axis_reach_max_m(), 0.1832, 5e-5);
   FalconIk ik;
   EXPECT_EQ(inverse_kinematics(model(), Vec3(0, 0, model().axis_reach_min_m() + 1e-6), ik), IkStatus::ok);
   EXPECT_NE(inverse_kinematics(model(), Vec3(0, 0, model().axis_reach_min_m() - 1e-6), ik), IkStatus::ok);
