@@ -43,13 +43,17 @@ std::array<std::int16_t, 3> FalconEmulator::encoder_counts() const {
   return counts;
 }
 
-Status FalconEmulator::control(const char* what) {
+Status FalconEmulator::control(ControlRequest request, const char* what) {
   if (faults_.unplugged) return Status::error(std::string(what) + ": device unplugged (LIBUSB_ERROR_NO_DEVICE)");
+  const int n = ++control_calls_[static_cast<std::size_t>(request)];
+  if (request == faults_.failing_request && n == faults_.occurrence) {
+    return Status::error(std::string(what) + ": LIBUSB_ERROR_PIPE (injected)");
+  }
   return Status::ok();
 }
 
 Status FalconEmulator::purge() {
-  if (Status s = control("purge"); !s) return s;
+  if (Status s = control(ControlRequest::purge, "purge"); !s) return s;
   size_ = 0;
   parser_.reset();
   return Status::ok();
@@ -57,11 +61,11 @@ Status FalconEmulator::purge() {
 
 Status FalconEmulator::set_latency_timer_ms(int ms) {
   if (ms < 1 || ms > 255) return Status::error("latency timer must be 1-255 ms");
-  return control("set latency timer");
+  return control(ControlRequest::latency_timer, "set latency timer");
 }
 
 Status FalconEmulator::set_baud_rate(int baud) {
-  if (Status s = control("set baud rate"); !s) return s;
+  if (Status s = control(ControlRequest::baud_rate, "set baud rate"); !s) return s;
   baud_ = baud;
   // after the image, switching to the runtime rate lets the firmware boot
   if (mode_ == Mode::loading && at_baud(baud, kRuntimeBaud) && image_bytes_ > 0 && !faults_.image_does_not_boot) {
@@ -72,10 +76,10 @@ Status FalconEmulator::set_baud_rate(int baud) {
   return Status::ok();
 }
 
-Status FalconEmulator::set_line_8n1_no_flow_control() { return control("set line properties"); }
+Status FalconEmulator::set_line_8n1_no_flow_control() { return control(ControlRequest::line, "set line properties"); }
 
 Status FalconEmulator::set_dtr(bool high) {
-  if (Status s = control("set DTR"); !s) return s;
+  if (Status s = control(ControlRequest::dtr, "set DTR"); !s) return s;
   if (high && !dtr_) {
     // the rising edge resets the microcontroller into its bootloader
     mode_ = Mode::bootloader;
@@ -91,7 +95,7 @@ Status FalconEmulator::set_dtr(bool high) {
   return Status::ok();
 }
 
-Status FalconEmulator::set_rts(bool) { return control("set RTS"); }
+Status FalconEmulator::set_rts(bool) { return control(ControlRequest::rts, "set RTS"); }
 
 void FalconEmulator::queue(std::uint8_t byte, Nanos ready) {
   if (size_ == kQueueCapacity) return;  // the FTDI buffer overflows: bytes are lost

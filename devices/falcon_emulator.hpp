@@ -19,7 +19,13 @@
 
 namespace falconry::devices {
 
+// The FTDI control requests, to make one of them fail.
+enum class ControlRequest : std::uint8_t { none, purge, latency_timer, baud_rate, line, dtr, rts };
+
 struct EmulatorFaults {
+  // the `occurrence`-th call (1-based) of `failing_request` fails
+  ControlRequest failing_request = ControlRequest::none;
+  int occurrence = 1;
   bool unplugged = false;            // every call fails as if the cable were pulled
   bool stalled = false;              // takes bytes, never answers
   bool silent_bootloader = false;    // the wake request is never answered
@@ -80,7 +86,7 @@ class FalconEmulator final : public FalconTransport {
   void on_command(const FalconCommand& command, Nanos now);
   void queue(std::uint8_t byte, Nanos ready);
   std::size_t ready_bytes(Nanos now) const;
-  Status control(const char* what);
+  Status control(ControlRequest request, const char* what);
 
   const FalconModel& model_;
   Clock& clock_;
@@ -106,6 +112,7 @@ class FalconEmulator final : public FalconTransport {
   Vec3 applied_torque_ = Vec3::Zero();
   bool torque_on_ = false;
   std::uint64_t commands_ = 0;
+  std::array<int, 7> control_calls_{};
   std::uint8_t buttons_ = 0;
   std::array<bool, 3> homed_{};
   Vec3 encoder_reference_rad_ = Vec3::Zero();  // arm angle that reads count 0

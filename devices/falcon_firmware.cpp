@@ -58,6 +58,14 @@ Status check_setup(HandshakeStep step, const Status& s) {
                                   "Check the cable and that no other program has the Falcon open"));
 }
 
+// Runs the control requests of one step in order, stopping at the first failure.
+template <class... Requests>
+Status run_step(HandshakeStep step, Requests&&... requests) {
+  Status s;
+  ((s = requests()).is_ok() && ...);
+  return check_setup(step, s);
+}
+
 bool wake_reply_ok(std::span<const std::uint8_t> reply) {
   // 0A 44 2C 0D, sometimes preceded by 00
   if (reply.size() == kWakeReply.size()) return std::equal(reply.begin(), reply.end(), kWakeReply.begin());
@@ -133,11 +141,17 @@ Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image
   std::size_t reply_size = 0;
   bool woke = false;
   for (int attempt = 0; attempt < options.wake_attempts && !woke; ++attempt) {
-    if (Status s = check_setup(HandshakeStep::purge, t.purge()); !s) return s;
-    if (Status s = check_setup(HandshakeStep::purge, t.set_latency_timer_ms(kHandshakeLatencyMs)); !s) return s;
-    for (Status s : {t.set_baud_rate(kBootloaderBaud), t.set_line_8n1_no_flow_control(), t.set_rts(false),
-                     t.set_dtr(false), t.set_dtr(true)}) {
-      if (!s) return check_setup(HandshakeStep::bootloader_serial, s);
+    if (Status s = run_step(HandshakeStep::purge, [&] { return t.purge(); },
+                            [&] { return t.set_latency_timer_ms(kHandshakeLatencyMs); });
+        !s) {
+      return s;
+    }
+    if (Status s = run_step(
+            HandshakeStep::bootloader_serial, [&] { return t.set_baud_rate(kBootloaderBaud); },
+            [&] { return t.set_line_8n1_no_flow_control(); }, [&] { return t.set_rts(false); },
+            [&] { return t.set_dtr(false); }, [&] { return t.set_dtr(true); });
+        !s) {
+      return s;
     }
     const IoResult w = t.write(kWake);
     if (w.status == IoStatus::disconnected) {
@@ -160,8 +174,10 @@ Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image
   }
 
   // step 4
-  for (Status s : {t.set_dtr(false), t.set_baud_rate(kImageBaud)}) {
-    if (!s) return check_setup(HandshakeStep::image_baud, s);
+  if (Status s = run_step(HandshakeStep::image_baud, [&] { return t.set_dtr(false); },
+                          [&] { return t.set_baud_rate(kImageBaud); });
+      !s) {
+    return s;
   }
 
   // step 5
@@ -201,8 +217,10 @@ Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image
   }
 
   // step 7
-  for (Status s : {t.set_latency_timer_ms(kRuntimeLatencyMs), t.set_baud_rate(kRuntimeBaud), t.purge()}) {
-    if (!s) return check_setup(HandshakeStep::runtime_settings, s);
+  if (Status s = run_step(HandshakeStep::runtime_settings, [&] { return t.set_latency_timer_ms(kRuntimeLatencyMs); },
+                          [&] { return t.set_baud_rate(kRuntimeBaud); }, [&] { return t.purge(); });
+      !s) {
+    return s;
   }
 
   if (!firmware_running(t, options.reply_timeout * 4)) {

@@ -122,16 +122,19 @@ FtdiTransport::FtdiTransport(ftdi_context* ftdi, std::string serial) : ftdi_(ftd
 }
 
 FtdiTransport::~FtdiTransport() {
-  // cancel what is queued and let the callbacks run before freeing anything
-  for (auto* pool : {&in_, &out_}) {
-    for (auto& t : *pool) {
-      if (t->in_flight) libusb_cancel_transfer(t->usb);
+  // stop resubmitting, cancel what is queued, and let every callback run
+  // before a transfer is freed
+  closing_ = true;
+  auto any_in_flight = [this] {
+    return std::any_of(in_.begin(), in_.end(), [](auto& t) { return t->in_flight; }) ||
+           std::any_of(out_.begin(), out_.end(), [](auto& t) { return t->in_flight; });
+  };
+  while (any_in_flight()) {
+    for (auto* pool : {&in_, &out_}) {
+      for (auto& t : *pool) {
+        if (t->in_flight && libusb_cancel_transfer(t->usb) == LIBUSB_ERROR_NOT_FOUND) t->in_flight = false;
+      }
     }
-  }
-  for (int i = 0; i < 100; ++i) {
-    const bool busy = std::any_of(in_.begin(), in_.end(), [](auto& t) { return t->in_flight; }) ||
-                      std::any_of(out_.begin(), out_.end(), [](auto& t) { return t->in_flight; });
-    if (!busy || gone_) break;
     handle_events(std::chrono::milliseconds(10));
   }
   in_.clear();
@@ -175,7 +178,7 @@ void FtdiTransport::on_in(libusb_transfer* transfer) {
     self.gone_ = true;
     return;
   }
-  if (transfer->status == LIBUSB_TRANSFER_CANCELLED) return;
+  if (transfer->status == LIBUSB_TRANSFER_CANCELLED || self.closing_) return;
   if (transfer->status == LIBUSB_TRANSFER_COMPLETED) {
     // strip the two status bytes at the start of every max-size packet
     const int packet = static_cast<int>(self.ftdi_->max_packet_size ? self.ftdi_->max_packet_size : 64);

@@ -71,6 +71,7 @@ class FtdiTransport final : public FalconTransport {
   ftdi_context* ftdi_;
   std::string serial_;
   bool gone_ = false;
+  bool closing_ = false;
   std::vector<std::unique_ptr<Transfer>> in_;
   std::vector<std::unique_ptr<Transfer>> out_;
 

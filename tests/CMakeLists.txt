@@ -13,8 +13,10 @@ falconry_add_test(NAME app_test
   LIBS falconry_app nlohmann_json::nlohmann_json)
 
 if(FALCONRY_FUZZ)
-  add_executable(falcon_parser_fuzz fuzz/falcon_parser_fuzz.cpp)
+  # the code under test is compiled into the target so it carries the coverage instrumentation
+  add_executable(falcon_parser_fuzz fuzz/falcon_parser_fuzz.cpp ${PROJECT_SOURCE_DIR}/devices/falcon_protocol.cpp)
   target_compile_options(falcon_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(falcon_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(falcon_parser_fuzz PRIVATE falconry_devices)
+  target_link_libraries(falcon_parser_fuzz PRIVATE falconry_warnings)
+  add_test(NAME falcon_parser_fuzz COMMAND falcon_parser_fuzz -max_total_time=20 -seed=1)
 endif()

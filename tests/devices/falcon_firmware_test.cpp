@@ -94,6 +94,36 @@ TEST_F(FirmwareTest, UnpluggedDeviceFailsAtTheFirstStep) {
   EXPECT_THAT(s.message(), HasSubstr("unplugged"));
 }
 
+// A failing USB control request names the step it belongs to.
+TEST_F(FirmwareTest, FailedControlRequestsNameTheirStep) {
+  struct Case {
+    ControlRequest request;
+    int occurrence;
+    const char* step;
+  };
+  const Case cases[] = {
+      {ControlRequest::purge, 1, "firmware step 1"},          {ControlRequest::latency_timer, 1, "firmware step 1"},
+      {ControlRequest::baud_rate, 1, "firmware step 2"},      {ControlRequest::rts, 1, "firmware step 2"},
+      {ControlRequest::dtr, 2, "firmware step 2"},            {ControlRequest::dtr, 3, "firmware step 4"},
+      {ControlRequest::baud_rate, 2, "firmware step 4"},      {ControlRequest::latency_timer, 2, "firmware step 7"},
+      {ControlRequest::baud_rate, 3, "firmware step 7"},      {ControlRequest::purge, 2, "firmware step 7"},
+  };
+  for (const Case& c : cases) {
+    engine::SimulatedClock local_clock;
+    FalconEmulator device(model, local_clock);
+    device.faults().failing_request = c.request;
+    device.faults().occurrence = c.occurrence;
+    const Status s = download_firmware(device, test_image(), options);
+    ASSERT_FALSE(s) << c.step;
+    EXPECT_THAT(s.message(), HasSubstr(c.step)) << s.message();
+    EXPECT_THAT(s.message(), HasSubstr("LIBUSB_ERROR_PIPE"));
+    // before step 7 the image never reached the device
+    if (std::string(c.step) != "firmware step 7") {
+      EXPECT_FALSE(device.firmware_running());
+    }
+  }
+}
+
 TEST_F(FirmwareTest, ShortReadsDoNotBreakTheHandshake) {
   emulator.faults().short_read_max = 3;
   const Status s = download_firmware(emulator, test_image(), options);
