@@ -1,6 +1,7 @@
 #include "app/run_command.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "devices/scripted_hand.hpp"
 #include "engine/clock.hpp"
 #include "engine/haptic_loop.hpp"
+#include "engine/plot.hpp"
 #include "engine/safety.hpp"
 #include "scenes/virtual_wall.hpp"
 
@@ -71,6 +73,43 @@ Status write_csv(const std::filesystem::path& path, const std::vector<Sample>& r
   f.flush();
   if (!f) return Status::error("writing '" + path.string() + "' failed (disk full?)");
   return Status::ok();
+}
+
+// Position, force and the wall's force law of the run, one panel each.
+Status write_plot(const std::filesystem::path& path, const std::vector<Sample>& rows) {
+  using engine::kPalette;
+  using engine::PlotPanel;
+  using engine::PlotSeries;
+  PlotPanel position{"grip position (device frame)", "time [s]", "[mm]", {}};
+  PlotPanel force{"force on the grip", "time [s]", "[N]", {}};
+  PlotPanel wall{"virtual wall: force against penetration", "penetration [mm]", "[N]", {}};
+  const char* axis[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    position.series.push_back(PlotSeries{axis[k], {}, {}, kPalette[k]});
+    force.series.push_back(PlotSeries{std::string("f") + axis[k] + " rendered", {}, {}, kPalette[k]});
+  }
+  force.series.push_back(PlotSeries{"hand fx", {}, {}, kPalette[3]});
+  wall.series.push_back(PlotSeries{"fx", {}, {}, kPalette[0]});
+  for (const Sample& s : rows) {
+    if (!s.valid) continue;
+    for (int k = 0; k < 3; ++k) {
+      position.series[k].x.push_back(s.t_s);
+      position.series[k].y.push_back(1e3 * s.position_m[k]);
+      force.series[k].x.push_back(s.t_s);
+      force.series[k].y.push_back(s.force_N[k]);
+    }
+    force.series[3].x.push_back(s.t_s);
+    force.series[3].y.push_back(s.hand_force_N.x());
+    if (s.penetration_m > 0) {
+      wall.series[0].x.push_back(1e3 * s.penetration_m);
+      wall.series[0].y.push_back(s.force_N.x());
+    } else if (!wall.series[0].y.empty() && std::isfinite(wall.series[0].y.back())) {
+      // a break between contacts, so they are not joined by a line
+      wall.series[0].x.push_back(NAN);
+      wall.series[0].y.push_back(NAN);
+    }
+  }
+  return engine::write_png(path, engine::render_plot({position, force, wall}, 1200, 1200));
 }
 
 // how many rows are kept in memory for the CSV (ten minutes at 1 kHz)
@@ -160,7 +199,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     return 2;
   }
 
-  if (options.clock == "real") out << "real-time: " << engine::request_realtime().to_string() << '\n';
+  if (options.clock == "real") out << "real-time: " << engine::request_realtime().to_string() << std::endl;
 
   const std::size_t expected = static_cast<std::size_t>(cfg.duration_s * cfg.rate_hz) + 2;
   std::vector<Sample> rows;
@@ -208,6 +247,12 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     return 2;
   }
   out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
+  const auto png = cfg.out / "falcon_run.png";
+  if (Status s = write_plot(png, rows); !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
+  }
+  out << "wrote " << png.string() << '\n';
   if (dropped_rows) out << "note: " << dropped_rows << " rows past the first " << kMaxRows << " were not kept\n";
   if (!st.connected()) {
     err << "falconry: " << transport->describe()

@@ -3,5 +3,6 @@ add_library(falconry_engine STATIC
   loop_statistics.cpp
   haptic_loop.cpp
   safety.cpp
+  plot.cpp
 )
-target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads)
+target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB)

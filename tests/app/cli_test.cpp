@@ -2,13 +2,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+extern char** environ;
 
 namespace {
 
@@ -92,6 +98,42 @@ TEST_F(Cli, EmulatedRunOnTheSimulatedClockWritesEveryTick) {
   }
   EXPECT_EQ(rows, 2000);
   EXPECT_GT(with_force, 100) << "the scripted hand reaches the wall";
+  EXPECT_GT(std::filesystem::file_size(dir / "falcon_run.png"), 10000u);
+}
+
+// Ctrl-C in the middle of a real-time run stops the loop, zeroes the force and
+// still writes everything recorded so far.
+TEST_F(Cli, InterruptedRunKeepsItsData) {
+  const std::string out = (dir / "out").string();
+  const std::string log = (dir / "log.txt").string();
+  char* argv[] = {const_cast<char*>(FALCONRY_BINARY), const_cast<char*>("--device"), const_cast<char*>("emulated"),
+                  const_cast<char*>("--duration"),   const_cast<char*>("60"),       const_cast<char*>("--out"),
+                  const_cast<char*>(out.c_str()),   nullptr};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, FALCONRY_BINARY, &actions, nullptr, argv, environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // wait until the loop runs (homing done), then a second more
+  for (int i = 0; i < 100; ++i) {
+    std::ifstream l(log);
+    std::string text((std::istreambuf_iterator<char>(l)), {});
+    if (text.find("real-time:") != std::string::npos) break;
+    usleep(50'000);
+  }
+  usleep(1'000'000);
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream csv(dir / "out" / "falcon_run.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_GT(rows, 500) << "about a second of 1 kHz ticks";
+  EXPECT_LT(rows, 20000) << "stopped long before the 60 s";
 }
 
 TEST_F(Cli, KinAnswersLineByLine) {

@@ -1,0 +1,174 @@
+#include "engine/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <stb_easy_font.h>
+#include <stb_image_write.h>
+
+namespace falconry::engine {
+
+namespace {
+
+constexpr Rgb kWhite{255, 255, 255};
+constexpr Rgb kInk{40, 40, 40};
+constexpr Rgb kGrid{225, 225, 225};
+constexpr int kTextScale = 2;  // stb_easy_font draws ~7 px glyphs; doubled to read at a glance
+
+class Canvas {
+ public:
+  Canvas(int w, int h) : image_{w, h, std::vector<std::uint8_t>(3 * std::size_t(w) * h, 255)} {}
+
+  void blend(int x, int y, Rgb c, double alpha = 1.0) {
+    if (x < 0 || y < 0 || x >= image_.width || y >= image_.height) return;
+    std::uint8_t* p = &image_.rgb[3 * (std::size_t(y) * image_.width + x)];
+    for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(std::lround(p[k] + alpha * (c[k] - p[k])));
+  }
+
+  void fill_rect(int x0, int y0, int x1, int y1, Rgb c) {
+    for (int y = std::max(0, y0); y < std::min(image_.height, y1); ++y) {
+      for (int x = std::max(0, x0); x < std::min(image_.width, x1); ++x) blend(x, y, c);
+    }
+  }
+
+  // a line of the given width: the distance from each pixel to the segment, antialiased
+  void line(double x0, double y0, double x1, double y1, Rgb c, double width = 2.0) {
+    const double r = 0.5 * width;
+    const int xa = int(std::floor(std::min(x0, x1) - r - 1)), xb = int(std::ceil(std::max(x0, x1) + r + 1));
+    const int ya = int(std::floor(std::min(y0, y1) - r - 1)), yb = int(std::ceil(std::max(y0, y1) + r + 1));
+    const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
+    for (int y = ya; y <= yb; ++y) {
+      for (int x = xa; x <= xb; ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        const double t = len2 > 0 ? std::clamp(((px - x0) * dx + (py - y0) * dy) / len2, 0.0, 1.0) : 0.0;
+        const double d = std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
+        const double cover = std::clamp(r + 0.5 - d, 0.0, 1.0);
+        if (cover > 0) blend(x, y, c, cover);
+      }
+    }
+  }
+
+  void text(int x, int y, const std::string& s, Rgb c) {
+    std::vector<char> buf(s.begin(), s.end());
+    buf.push_back('\0');
+    static thread_local std::vector<char> quads(64 * 1024);
+    const int n = stb_easy_font_print(0, 0, buf.data(), nullptr, quads.data(), static_cast<int>(quads.size()));
+    const float* v = reinterpret_cast<const float*>(quads.data());
+    for (int q = 0; q < n; ++q) {
+      // each vertex is x, y, z (floats) and a 4-byte colour: 4 floats
+      const float* quad = v + 16 * q;
+      const float qx0 = quad[0], qy0 = quad[1], qx1 = quad[8], qy1 = quad[9];
+      fill_rect(x + int(qx0 * kTextScale), y + int(qy0 * kTextScale), x + int(qx1 * kTextScale),
+                y + int(qy1 * kTextScale), c);
+    }
+  }
+
+  static int text_width(const std::string& s) {
+    std::vector<char> buf(s.begin(), s.end());
+    buf.push_back('\0');
+    return stb_easy_font_width(buf.data()) * kTextScale;
+  }
+
+  Image take() { return std::move(image_); }
+
+ private:
+  Image image_;
+};
+
+// Round tick spacing (1, 2 or 5 times a power of ten) for about `target` ticks.
+double tick_step(double span, int target) {
+  const double raw = span / std::max(1, target);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10.0 * p;
+}
+
+std::string tick_label(double v, double step) {
+  char buf[32];
+  const int decimals = std::max(0, -int(std::floor(std::log10(step) + 1e-9)));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < 0.5 * step ? 0.0 : v);
+  return buf;
+}
+
+void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right, int bottom) {
+  double x_min = INFINITY, x_max = -INFINITY, y_min = INFINITY, y_max = -INFINITY;
+  for (const PlotSeries& s : panel.series) {
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      x_min = std::min(x_min, s.x[i]);
+      x_max = std::max(x_max, s.x[i]);
+      y_min = std::min(y_min, s.y[i]);
+      y_max = std::max(y_max, s.y[i]);
+    }
+  }
+  if (!(x_min < x_max)) x_min = 0, x_max = 1;
+  if (!(y_min < y_max)) {
+    const double m = std::isfinite(y_min) ? y_min : 0.0;
+    y_min = m - 1, y_max = m + 1;
+  }
+  const double pad = 0.05 * (y_max - y_min);
+  y_min -= pad, y_max += pad;
+
+  // plot area inside the axes
+  const int ax0 = left + 80, ax1 = right - 10, ay0 = top + 30, ay1 = bottom - 48;
+  auto X = [&](double x) { return ax0 + (x - x_min) / (x_max - x_min) * (ax1 - ax0); };
+  auto Y = [&](double y) { return ay1 - (y - y_min) / (y_max - y_min) * (ay1 - ay0); };
+
+  const double xs = tick_step(x_max - x_min, 8), ys = tick_step(y_max - y_min, 5);
+  for (double t = std::ceil(x_min / xs) * xs; t <= x_max + 1e-12; t += xs) {
+    c.line(X(t), ay0, X(t), ay1, kGrid, 1.0);
+    const std::string l = tick_label(t, xs);
+    c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
+  }
+  for (double t = std::ceil(y_min / ys) * ys; t <= y_max + 1e-12; t += ys) {
+    c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
+    const std::string l = tick_label(t, ys);
+    c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
+  }
+  c.line(ax0, ay0, ax0, ay1, kInk, 1.5);
+  c.line(ax0, ay1, ax1, ay1, kInk, 1.5);
+
+  c.text(ax0, top + 6, panel.title, kInk);
+  c.text((ax0 + ax1 - Canvas::text_width(panel.x_label)) / 2, ay1 + 26, panel.x_label, kInk);
+  c.text(ax0 - 8 - Canvas::text_width(panel.y_label), ay0 - 22, panel.y_label, kInk);
+
+  // legend, top right
+  int lx = ax1;
+  for (auto it = panel.series.rbegin(); it != panel.series.rend(); ++it) {
+    lx -= Canvas::text_width(it->label) + 34;
+    c.line(lx, top + 13, lx + 20, top + 13, it->color, 3.0);
+    c.text(lx + 24, top + 6, it->label, kInk);
+  }
+
+  for (const PlotSeries& s : panel.series) {
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    for (std::size_t i = 1; i < n; ++i) {
+      if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
+      c.line(X(s.x[i - 1]), Y(s.y[i - 1]), X(s.x[i]), Y(s.y[i]), s.color, 2.0);
+    }
+  }
+}
+
+}  // namespace
+
+Image render_plot(const std::vector<PlotPanel>& panels, int width, int height) {
+  Canvas canvas(width, height);
+  canvas.fill_rect(0, 0, width, height, kWhite);
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  for (int i = 0; i < static_cast<int>(panels.size()); ++i) {
+    draw_panel(canvas, panels[i], 0, i * height / n, width, (i + 1) * height / n);
+  }
+  return canvas.take();
+}
+
+Status write_png(const std::filesystem::path& path, const Image& image) {
+  if (!stbi_write_png(path.string().c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3)) {
+    return Status::error("cannot write '" + path.string() + "'");
+  }
+  return Status::ok();
+}
+
+}  // namespace falconry::engine

@@ -1,0 +1,50 @@
+// Line plots to PNG, drawn on the CPU (no GL, no display): how a headless run
+// shows what happened. Panels are stacked top to bottom and may share an x axis.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "devices/status.hpp"
+
+namespace falconry::engine {
+
+using Rgb = std::array<std::uint8_t, 3>;
+
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+  Rgb color{0, 0, 0};
+};
+
+struct PlotPanel {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<PlotSeries> series;
+};
+
+// A fixed palette that reads on white and for common colour blindness (Okabe-Ito).
+inline constexpr std::array<Rgb, 6> kPalette = {{
+    {0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233},
+}};
+
+// An RGB image, row-major from the top left.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+  Rgb at(int x, int y) const {
+    const std::size_t i = 3 * (static_cast<std::size_t>(y) * width + x);
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+};
+
+Image render_plot(const std::vector<PlotPanel>& panels, int width, int height);
+Status write_png(const std::filesystem::path& path, const Image& image);
+
+}  // namespace falconry::engine

@@ -1,0 +1,57 @@
+#include "engine/plot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace falconry::engine {
+namespace {
+
+int count_colour(const Image& img, Rgb c, int x0, int x1, int y0, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) n += img.at(x, y) == c;
+  }
+  return n;
+}
+
+TEST(Plot, ASeriesIsDrawnWhereItsValuesAre) {
+  // a step: low on the left half, high on the right half
+  PlotSeries s{"step", {}, {}, kPalette[1]};
+  for (int i = 0; i <= 100; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(i < 50 ? 0.0 : 10.0);
+  }
+  const Image img = render_plot({PlotPanel{"t", "x", "y", {s}}}, 400, 300);
+  ASSERT_EQ(img.rgb.size(), 400u * 300u * 3u);
+  // the plot area spans y from 30 to 252 (top to bottom): the high half of the
+  // step lies in the upper part on the right, the low half in the lower part on the left
+  const int upper_right = count_colour(img, kPalette[1], 250, 380, 30, 120);
+  const int lower_left = count_colour(img, kPalette[1], 90, 220, 160, 252);
+  const int upper_left = count_colour(img, kPalette[1], 90, 220, 30, 120);
+  EXPECT_GT(upper_right, 100);
+  EXPECT_GT(lower_left, 100);
+  EXPECT_EQ(upper_left, 0);
+}
+
+TEST(Plot, NonFiniteValuesBreakTheLine) {
+  PlotSeries s{"gap", {0, 1, NAN, 2, 3}, {0, 0, NAN, 10, 10}, kPalette[0]};
+  const Image img = render_plot({PlotPanel{"", "", "", {s}}}, 400, 300);
+  // nothing joins (1, 0) to (2, 10): the middle third of the area is empty of the series
+  EXPECT_EQ(count_colour(img, kPalette[0], 200, 260, 60, 220), 0);
+}
+
+TEST(Plot, WritesAPng) {
+  const auto path = std::filesystem::temp_directory_path() / "falconry_plot_test.png";
+  ASSERT_TRUE(write_png(path, render_plot({PlotPanel{"p", "x", "y", {}}}, 64, 48)));
+  std::ifstream f(path, std::ios::binary);
+  char sig[8] = {};
+  f.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  std::filesystem::remove(path);
+  EXPECT_FALSE(write_png("/nonexistent-folder/x.png", render_plot({}, 8, 8)));
+}
+
+}  // namespace
+}  // namespace falconry::engine
