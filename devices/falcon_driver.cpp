@@ -45,6 +45,8 @@ Status FalconDriver::home(Clock& clock, const HomingOptions& options,
   }
   homing_ = true;
   last_heard_.reset();
+  // only bits from reports that arrive from now on count (a reload resets homing)
+  state_.homed = {};
   const Nanos start = clock.now();
   Nanos next = start;
   Nanos next_progress = start;

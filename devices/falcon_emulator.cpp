@@ -84,6 +84,7 @@ Status FalconEmulator::set_dtr(bool high) {
     // the rising edge resets the microcontroller into its bootloader
     mode_ = Mode::bootloader;
     awake_ = false;
+    reset_time_ = clock_.now();
     wake_window_ = {};
     image_bytes_ = 0;
     homed_ = {};
@@ -166,7 +167,7 @@ void FalconEmulator::on_byte(std::uint8_t byte, Nanos now) {
   switch (mode_) {
     case Mode::bootloader:
       if (!awake_) {
-        if (!dtr_ || !at_baud(baud_, kBootloaderBaud)) return;
+        if (!dtr_ || !at_baud(baud_, kBootloaderBaud) || now < reset_time_ + options_.bootloader_delay) return;
         wake_window_ = {wake_window_[1], wake_window_[2], byte};
         if (wake_window_ == kWake && !faults_.silent_bootloader) {
           awake_ = true;
@@ -183,8 +184,12 @@ void FalconEmulator::on_byte(std::uint8_t byte, Nanos now) {
       return;
     case Mode::loading:
       if (!at_baud(baud_, kImageBaud)) return;
-      queue(static_cast<long>(image_bytes_) == faults_.corrupt_echo_at ? static_cast<std::uint8_t>(byte ^ 0x5A) : byte,
-            now);
+      if (static_cast<long>(image_bytes_) == faults_.corrupt_echo_at) {
+        queue(static_cast<std::uint8_t>(byte ^ 0x5A), now);
+        if (faults_.corrupt_echo_once) faults_.corrupt_echo_at = -1;
+      } else {
+        queue(byte, now);
+      }
       ++image_bytes_;
       return;
     case Mode::runtime:

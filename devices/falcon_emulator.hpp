@@ -31,6 +31,7 @@ struct EmulatorFaults {
   bool silent_bootloader = false;    // the wake request is never answered
   bool wrong_sync_echo = false;      // step 5 answers something other than 41
   long corrupt_echo_at = -1;         // image byte whose echo is flipped (-1: none)
+  bool corrupt_echo_once = false;    // only in the first download
   bool image_does_not_boot = false;  // takes the image, then never runs it
   double garbage_probability = 0.0;  // per reply: chance of random bytes before it
   std::size_t short_read_max = 0;    // > 0: a read returns at most this many bytes
@@ -42,6 +43,7 @@ struct EmulatorOptions {
   Nanos torque_watchdog{std::chrono::milliseconds(3)};  // no command for longer: torque off
   bool firmware_preloaded = false;   // as if it kept power since an earlier run
   bool wake_reply_leading_zero = false;
+  Nanos bootloader_delay{0};  // after the reset edge the bootloader ignores bytes this long
   std::uint32_t seed = 1;
   // start position, device frame (the workspace centre by default)
   Vec3 start_device_m = Vec3::Zero();
@@ -101,6 +103,7 @@ class FalconEmulator final : public FalconTransport {
   bool dtr_ = false;
   Mode mode_ = Mode::bootloader;
   bool awake_ = false;
+  Nanos reset_time_{0};
   std::array<std::uint8_t, 3> wake_window_{};
   std::size_t image_bytes_ = 0;
 

@@ -66,13 +66,9 @@ Status run_step(HandshakeStep step, Requests&&... requests) {
   return check_setup(step, s);
 }
 
-bool wake_reply_ok(std::span<const std::uint8_t> reply) {
-  // 0A 44 2C 0D, sometimes preceded by 00
-  if (reply.size() == kWakeReply.size()) return std::equal(reply.begin(), reply.end(), kWakeReply.begin());
-  if (reply.size() == kWakeReply.size() + 1 && reply[0] == 0x00) {
-    return std::equal(reply.begin() + 1, reply.end(), kWakeReply.begin());
-  }
-  return false;
+// 0A 44 2C 0D, sometimes preceded by 00 or line noise from the reset
+bool contains_wake_reply(std::span<const std::uint8_t> reply) {
+  return std::search(reply.begin(), reply.end(), kWakeReply.begin(), kWakeReply.end()) != reply.end();
 }
 
 }  // namespace
@@ -132,38 +128,43 @@ Status read_firmware_file(const std::filesystem::path& path, FirmwareImage& out)
   return Status::ok();
 }
 
-Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image,
-                         const HandshakeOptions& options) {
-  if (image.empty()) return Status::error(std::string("the firmware image is empty. ") + kFirmwareAdvice);
+namespace {
 
-  // steps 1-3, repeated: each attempt resets the bootloader with the DTR edge
-  std::array<std::uint8_t, 8> reply{};
+// Steps 1-8 once. `retry` says whether a fresh attempt could help (the
+// flaky parts: sync, echo, boot) or not (USB control failures, unplug).
+Status download_once(FalconTransport& t, std::span<const std::uint8_t> image, const HandshakeOptions& options,
+                     bool& retry) {
+  retry = false;
+  // steps 1-3: reset into the bootloader, then send the wake request until it
+  // answers; reset again every few sends in case the reset itself was missed
+  constexpr int kSendsPerReset = 5;
+  std::array<std::uint8_t, 16> reply{};
   std::size_t reply_size = 0;
   bool woke = false;
-  for (int attempt = 0; attempt < options.wake_attempts && !woke; ++attempt) {
-    if (Status s = run_step(HandshakeStep::purge, [&] { return t.purge(); },
-                            [&] { return t.set_latency_timer_ms(kHandshakeLatencyMs); });
-        !s) {
-      return s;
+  for (int send = 0; send < options.wake_attempts && !woke; ++send) {
+    if (send % kSendsPerReset == 0) {
+      if (Status s = run_step(HandshakeStep::purge, [&] { return t.purge(); },
+                              [&] { return t.set_latency_timer_ms(kHandshakeLatencyMs); });
+          !s) {
+        return s;
+      }
+      if (Status s = run_step(
+              HandshakeStep::bootloader_serial, [&] { return t.set_baud_rate(kBootloaderBaud); },
+              [&] { return t.set_line_8n1_no_flow_control(); }, [&] { return t.set_rts(false); },
+              [&] { return t.set_dtr(false); }, [&] { return t.set_dtr(true); });
+          !s) {
+        return s;
+      }
     }
-    if (Status s = run_step(
-            HandshakeStep::bootloader_serial, [&] { return t.set_baud_rate(kBootloaderBaud); },
-            [&] { return t.set_line_8n1_no_flow_control(); }, [&] { return t.set_rts(false); },
-            [&] { return t.set_dtr(false); }, [&] { return t.set_dtr(true); });
-        !s) {
-      return s;
-    }
-    const IoResult w = t.write(kWake);
-    if (w.status == IoStatus::disconnected) {
+    if (t.write(kWake).status == IoStatus::disconnected) {
       return Status::error(step_error(HandshakeStep::wake, "the Falcon disconnected", kReplugAdvice));
     }
     IoStatus st;
-    reply_size = read_exactly(t, std::span(reply).first(5), options.reply_timeout, st);
+    reply_size = read_exactly(t, reply, options.reply_timeout, st);
     if (st == IoStatus::disconnected) {
       return Status::error(step_error(HandshakeStep::wake, "the Falcon disconnected", kReplugAdvice));
     }
-    // a short reply may still be the 4-byte answer without the leading 00
-    woke = wake_reply_ok(std::span(reply).first(reply_size));
+    woke = contains_wake_reply(std::span(reply).first(reply_size));
   }
   if (!woke) {
     return Status::error(step_error(
@@ -188,7 +189,11 @@ Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image
     }
     IoStatus st;
     const std::size_t n = read_exactly(t, std::span(reply).first(1), options.reply_timeout, st);
+    if (st == IoStatus::disconnected) {
+      return Status::error(step_error(HandshakeStep::sync, "the Falcon disconnected", kReplugAdvice));
+    }
     if (n != 1 || reply[0] != kSync) {
+      retry = true;
       return Status::error(step_error(HandshakeStep::sync,
                                       "expected 41, got " + hex_bytes(std::span(reply).first(n)), kReplugAdvice));
     }
@@ -204,16 +209,28 @@ Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image
     }
     IoStatus st;
     const std::size_t n = read_exactly(t, std::span(echo).first(chunk.size()), options.echo_timeout, st);
+    if (st == IoStatus::disconnected) {
+      return Status::error(step_error(HandshakeStep::image,
+                                      "the Falcon disconnected at byte " + std::to_string(offset), kReplugAdvice));
+    }
     const auto bad = std::mismatch(chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(n), echo.begin());
-    if (n != chunk.size() || bad.first != chunk.begin() + static_cast<std::ptrdiff_t>(n)) {
-      const std::size_t at = offset + static_cast<std::size_t>(bad.first - chunk.begin());
+    retry = true;
+    if (bad.first == chunk.begin() + static_cast<std::ptrdiff_t>(n) && n < chunk.size()) {
+      return Status::error(step_error(HandshakeStep::image,
+                                      "only " + std::to_string(offset + n) + " of " + std::to_string(image.size()) +
+                                          " bytes were echoed before the Falcon went quiet",
+                                      kReplugAdvice));
+    }
+    if (bad.first != chunk.begin() + static_cast<std::ptrdiff_t>(n)) {
+      const auto i = static_cast<std::size_t>(bad.first - chunk.begin());
       return Status::error(step_error(
           HandshakeStep::image,
-          "the echo differs from the image at byte " + std::to_string(at) + " of " +
-              std::to_string(image.size()) + ": sent " + hex_bytes(chunk, 8) + ", got back " +
-              hex_bytes(std::span(echo).first(n), 8),
+          "the echo differs from the image at byte " + std::to_string(offset + i) + " of " +
+              std::to_string(image.size()) + ": sent " + hex_bytes(chunk.subspan(i), 8) + ", got back " +
+              hex_bytes(std::span(echo).first(n).subspan(i), 8),
           kReplugAdvice));
     }
+    retry = false;
   }
 
   // step 7
@@ -224,11 +241,26 @@ Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image
   }
 
   if (!firmware_running(t, options.reply_timeout * 4)) {
+    retry = true;
     return Status::error(step_error(HandshakeStep::first_packet,
                                     "the image was accepted but the Falcon does not answer runtime packets",
                                     std::string("Is the file really a Falcon firmware image? ") + kFirmwareAdvice));
   }
   return Status::ok();
+}
+
+}  // namespace
+
+Status download_firmware(FalconTransport& t, std::span<const std::uint8_t> image,
+                         const HandshakeOptions& options) {
+  if (image.empty()) return Status::error(std::string("the firmware image is empty. ") + kFirmwareAdvice);
+  Status last;
+  for (int attempt = 1; attempt <= options.load_attempts; ++attempt) {
+    bool retry = false;
+    last = download_once(t, image, options, retry);
+    if (last || !retry) return last;
+  }
+  return Status::error(last.message() + " (" + std::to_string(options.load_attempts) + " attempts)");
 }
 
 bool firmware_running(FalconTransport& t, std::chrono::microseconds timeout) {

@@ -38,7 +38,8 @@ inline constexpr int kRuntimeLatencyMs = 1;
 inline constexpr std::size_t kImageChunkBytes = 62;
 
 struct HandshakeOptions {
-  int wake_attempts = 100;                                // step 3 retries, as libnifalcon
+  int wake_attempts = 100;  // step 3 sends, as libnifalcon; the bootloader is reset every fifth
+  int load_attempts = 3;    // the whole sequence again after a failed sync, echo or boot
   std::chrono::microseconds reply_timeout{std::chrono::milliseconds(50)};
   std::chrono::microseconds echo_timeout{std::chrono::milliseconds(200)};  // per 62-byte chunk
 };

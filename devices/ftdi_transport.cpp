@@ -122,20 +122,26 @@ FtdiTransport::FtdiTransport(ftdi_context* ftdi, std::string serial) : ftdi_(ftd
 }
 
 FtdiTransport::~FtdiTransport() {
-  // stop resubmitting, cancel what is queued, and let every callback run
-  // before a transfer is freed
+  // stop resubmitting, cancel each queued transfer once, and let its callback
+  // run before anything is freed; only a callback clears in_flight
   closing_ = true;
+  for (auto* pool : {&in_, &out_}) {
+    for (auto& t : *pool) {
+      if (t->in_flight && libusb_cancel_transfer(t->usb) == LIBUSB_ERROR_NO_DEVICE) gone_ = true;
+    }
+  }
   auto any_in_flight = [this] {
     return std::any_of(in_.begin(), in_.end(), [](auto& t) { return t->in_flight; }) ||
            std::any_of(out_.begin(), out_.end(), [](auto& t) { return t->in_flight; });
   };
-  while (any_in_flight()) {
+  for (int i = 0; i < 100 && any_in_flight(); ++i) handle_events(std::chrono::milliseconds(10));
+  if (any_in_flight()) {
+    // libusb still owns them: leaking is safe, freeing is not
     for (auto* pool : {&in_, &out_}) {
       for (auto& t : *pool) {
-        if (t->in_flight && libusb_cancel_transfer(t->usb) == LIBUSB_ERROR_NOT_FOUND) t->in_flight = false;
+        if (t->in_flight) t.release();
       }
     }
-    handle_events(std::chrono::milliseconds(10));
   }
   in_.clear();
   out_.clear();
@@ -145,7 +151,12 @@ FtdiTransport::~FtdiTransport() {
 
 Status FtdiTransport::check(int rc, const char* what) {
   if (rc >= 0) return Status::ok();
-  if (rc == LIBUSB_ERROR_NO_DEVICE || rc == -666) gone_ = true;
+  // libftdi's own codes do not say whether the device is gone: ask libusb
+  int config = 0;
+  if (rc == -666 || libusb_get_configuration(ftdi_->usb_dev, &config) == LIBUSB_ERROR_NO_DEVICE) {
+    gone_ = true;
+    return Status::error(std::string(what) + " failed: the Falcon was unplugged");
+  }
   return Status::error(std::string(what) + " failed: " + ftdi_get_error_string(ftdi_));
 }
 
@@ -179,7 +190,14 @@ void FtdiTransport::on_in(libusb_transfer* transfer) {
     return;
   }
   if (transfer->status == LIBUSB_TRANSFER_CANCELLED || self.closing_) return;
+  // a run of failed transfers (stall, babble, timeouts) means the device is not usable
+  constexpr int kMaxFailedInRow = 10;
+  if (transfer->status != LIBUSB_TRANSFER_COMPLETED && ++self.in_failures_in_row_ >= kMaxFailedInRow) {
+    self.gone_ = true;
+    return;
+  }
   if (transfer->status == LIBUSB_TRANSFER_COMPLETED) {
+    self.in_failures_in_row_ = 0;
     // strip the two status bytes at the start of every max-size packet
     const int packet = static_cast<int>(self.ftdi_->max_packet_size ? self.ftdi_->max_packet_size : 64);
     for (int start = 0; start < transfer->actual_length; start += packet) {
@@ -202,6 +220,9 @@ void FtdiTransport::on_out(libusb_transfer* transfer) {
   auto* t = static_cast<Transfer*>(transfer->user_data);
   t->in_flight = false;
   if (transfer->status == LIBUSB_TRANSFER_NO_DEVICE) t->owner->gone_ = true;
+  else if (transfer->status != LIBUSB_TRANSFER_COMPLETED && transfer->status != LIBUSB_TRANSFER_CANCELLED) {
+    ++t->owner->out_failures_;  // reported by the next write()
+  }
 }
 
 void FtdiTransport::handle_events(std::chrono::microseconds timeout) {
@@ -221,6 +242,9 @@ std::size_t FtdiTransport::take(std::span<std::uint8_t> buffer) {
 
 Status FtdiTransport::purge() {
   if (gone_) return Status::error("purge: the Falcon is unplugged");
+  // take in what already reached the host, flush the chip, then drop it all:
+  // bytes that complete after the flush were sent after it
+  handle_events(std::chrono::microseconds(0));
   Status s = check(ftdi_tcioflush(ftdi_), "purge");
   handle_events(std::chrono::microseconds(0));
   ring_size_ = 0;
@@ -243,6 +267,14 @@ Status FtdiTransport::set_dtr(bool high) { return check(ftdi_setdtr(ftdi_, high 
 Status FtdiTransport::set_rts(bool high) { return check(ftdi_setrts(ftdi_, high ? 1 : 0), "set RTS"); }
 
 IoResult FtdiTransport::write(std::span<const std::uint8_t> bytes) {
+  if (out_failures_ != out_failures_reported_) {
+    // an earlier write failed on the bus after it was queued: say so once
+    out_failures_reported_ = out_failures_;
+    if (!gone_) {
+      const IoResult queued = write(bytes);
+      return {queued.status == IoStatus::ok ? IoStatus::error : queued.status, queued.bytes};
+    }
+  }
   std::size_t sent = 0;
   while (sent < bytes.size()) {
     if (gone_) return {IoStatus::disconnected, sent};

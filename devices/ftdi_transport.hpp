@@ -72,6 +72,9 @@ class FtdiTransport final : public FalconTransport {
   std::string serial_;
   bool gone_ = false;
   bool closing_ = false;
+  int in_failures_in_row_ = 0;
+  std::uint64_t out_failures_ = 0;
+  std::uint64_t out_failures_reported_ = 0;
   std::vector<std::unique_ptr<Transfer>> in_;
   std::vector<std::unique_ptr<Transfer>> out_;
 

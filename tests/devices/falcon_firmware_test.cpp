@@ -49,6 +49,22 @@ TEST_F(FirmwareTest, AcceptsTheWakeReplyWithALeadingZero) {
   EXPECT_TRUE(s) << s.message();
 }
 
+TEST_F(FirmwareTest, ASlowBootloaderIsWokenByResendingNotByResetting) {
+  EmulatorOptions o;
+  o.bootloader_delay = std::chrono::milliseconds(70);  // longer than one reply timeout
+  FalconEmulator slow(model, clock, o);
+  const Status s = download_firmware(slow, test_image(), options);
+  EXPECT_TRUE(s) << s.message();
+}
+
+TEST_F(FirmwareTest, AFlakyEchoIsRetriedWithAFreshDownload) {
+  emulator.faults().corrupt_echo_at = 100;
+  emulator.faults().corrupt_echo_once = true;
+  const Status s = download_firmware(emulator, test_image(), options);
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ(emulator.image_bytes_received(), 8500u) << "the second download went through whole";
+}
+
 TEST_F(FirmwareTest, SilentBootloaderFailsStepThreeAfterTheRetries) {
   emulator.faults().silent_bootloader = true;
   const Nanos start = clock.now();
@@ -76,6 +92,7 @@ TEST_F(FirmwareTest, CorruptEchoFailsStepSixAtTheRightByte) {
   ASSERT_FALSE(s);
   EXPECT_THAT(s.message(), HasSubstr("firmware step 6"));
   EXPECT_THAT(s.message(), HasSubstr("at byte 4321 of 8500"));
+  EXPECT_THAT(s.message(), HasSubstr("(3 attempts)"));
 }
 
 TEST_F(FirmwareTest, AnImageThatDoesNotRunFailsTheFirstPacket) {
