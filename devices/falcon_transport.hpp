@@ -1,6 +1,7 @@
-// The byte pipe to one Falcon: the FTDI serial controls the firmware handshake
-// needs, and data in and out. Implemented by the USB transport (ftdi_transport)
-// and by the emulator (falcon_emulator), so every driver path runs against both.
+// Byte pipes to devices. The Falcon's is implemented by the USB transport
+// (ftdi_transport) and by the emulator (falcon_emulator), so every driver path
+// runs against both; the wrist controller's likewise (wrist_usb_transport,
+// wrist_emulator).
 #pragma once
 
 #include <chrono>
@@ -24,13 +25,26 @@ struct IoResult {
   std::size_t bytes = 0;
 };
 
-class FalconTransport {
+// A byte pipe to a device: what every transport, real or emulated, offers.
+class ByteStream {
  public:
-  virtual ~FalconTransport() = default;
+  virtual ~ByteStream() = default;
 
   // human-readable name for messages, e.g. "Falcon FTF3Y7AB"
   virtual std::string describe() const = 0;
 
+  // --- data; real-time safe (no allocation, bounded time) ---
+  // Queues bytes for the device.
+  virtual IoResult write(std::span<const std::uint8_t> bytes) = 0;
+  // Returns the data bytes that arrive within `timeout`; zero timeout returns
+  // what is buffered now.
+  virtual IoResult read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) = 0;
+};
+
+// The Falcon's pipe adds the FTDI serial controls of the firmware handshake.
+// read() never returns the FTDI modem-status bytes.
+class FalconTransport : public ByteStream {
+ public:
   // --- setup, not real-time ---
   virtual Status purge() = 0;  // drop everything buffered in both directions
   virtual Status set_latency_timer_ms(int ms) = 0;
@@ -38,13 +52,6 @@ class FalconTransport {
   virtual Status set_line_8n1_no_flow_control() = 0;
   virtual Status set_dtr(bool high) = 0;
   virtual Status set_rts(bool high) = 0;
-
-  // --- data; real-time safe (no allocation, bounded time) ---
-  // Queues bytes for the device.
-  virtual IoResult write(std::span<const std::uint8_t> bytes) = 0;
-  // Returns the data bytes that arrive within `timeout` (the FTDI modem-status
-  // bytes are already stripped); zero timeout returns what is buffered now.
-  virtual IoResult read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) = 0;
 };
 
 }  // namespace falconry::devices

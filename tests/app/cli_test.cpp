@@ -136,6 +136,13 @@ TEST_F(Cli, InterruptedRunKeepsItsData) {
   EXPECT_LT(rows, 20000) << "stopped long before the 60 s";
 }
 
+// This machine (and CI) has no Falcon: the listing says so and how to check.
+TEST_F(Cli, DevicesWithoutAFalconSaysWhatToCheck) {
+  const Result r = run("devices");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no Falcon connected (looked for USB 0403:cb48)"));
+}
+
 TEST_F(Cli, KinAnswersLineByLine) {
   const Result r = run("kin", "{\"device\":\"falcon\",\"encoders\":[0,0,0]}\nbad\n");
   EXPECT_EQ(r.exit_code, 0);
