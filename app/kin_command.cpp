@@ -31,9 +31,20 @@ Vec3 vec3_field(const json& request, const char* key) {
   return out;
 }
 
+std::array<Vec3, 2> vec3_pair(const json& request, const char* key) {
+  const json& v = request.at(key);
+  if (!v.is_array() || v.size() != 2) throw BadRequest(std::string("'") + key + "' must be two arrays of 3 numbers");
+  std::array<Vec3, 2> out;
+  for (int i = 0; i < 2; ++i) {
+    const json one = {{key, v[i]}};
+    out[i] = vec3_field(one, key);
+  }
+  return out;
+}
+
 json to_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-json to_json(const Mat3& m) {
+json to_json_rows(const Mat3& m) {
   json rows = json::array();
   for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
   return rows;
@@ -81,7 +92,7 @@ json falcon_from_position(const FalconModel& model, const json& request) {
   Vec3 encoders;
   for (int i = 0; i < 3; ++i) encoders[i] = angle_to_encoder(model, ik.theta_rad[i]);
   out["encoders"] = to_json(encoders);
-  out["jacobian"] = to_json(J);
+  out["jacobian"] = to_json_rows(J);
   out["reachable"] = true;
   if (with_force) {
     const Vec3 tau = joint_torques_Nm(J, force);
@@ -93,14 +104,110 @@ json falcon_from_position(const FalconModel& model, const json& request) {
   return out;
 }
 
-json answer(const FalconModel& model, const json& request) {
+// A Falcon's mechanism-frame position from encoders or given directly, with its Jacobian.
+struct FalconSample {
+  Vec3 position_mech_m;
+  Mat3 dx_dtheta;
+};
+
+FalconSample falcon_sample(const FalconModel& model, const Vec3* encoders, const Vec3* position, int which) {
+  const std::string name = "Falcon " + std::to_string(which + 1);
+  Vec3 p;
+  if (encoders) {
+    Vec3 theta;
+    for (int i = 0; i < 3; ++i) theta[i] = encoder_to_angle_rad(model, (*encoders)[i]);
+    FalconFkState cold;
+    const FkResult fk = forward_kinematics(model, theta, cold);
+    if (fk.status != FkStatus::converged) throw BadRequest(name + ": encoders are not those of a reachable position");
+    p = fk.position_m;
+  } else {
+    p = *position;
+  }
+  FalconIk ik;
+  Mat3 J;
+  if (inverse_kinematics(model, p, ik) != IkStatus::ok || !forward_jacobian(ik, J)) {
+    throw BadRequest(name + ": position is out of reach");
+  }
+  return {p, J};
+}
+
+json to_json(const MotorCommands& c) { return json::array({c.counts[0], c.counts[1], c.counts[2]}); }
+
+json quaternion_json(const Eigen::Quaterniond& q) { return json::array({q.w(), q.x(), q.y(), q.z()}); }
+
+json dual_falcon(const KinModels& m, const json& request) {
+  const bool has_enc = request.contains("encoders");
+  if (has_enc == request.contains("positions_m")) {
+    throw BadRequest("give exactly one of \"positions_m\" or \"encoders\" (two arrays of 3)");
+  }
+  const std::array<Vec3, 2> given = vec3_pair(request, has_enc ? "encoders" : "positions_m");
+  std::array<FalconSample, 2> falcon;
+  std::array<Vec3, 2> p_dev;
+  for (int i = 0; i < 2; ++i) {
+    falcon[i] = falcon_sample(m.falcon, has_enc ? &given[i] : nullptr, has_enc ? nullptr : &given[i], i);
+    p_dev[i] = mechanism_to_device(m.falcon, falcon[i].position_mech_m);
+  }
+  const StylusPose pose = stylus_pose(m.dual, p_dev[0], p_dev[1]);
+  json out;
+  out["handle_m"] = to_json(pose.handle_m);
+  out["axis"] = to_json(pose.axis);
+  out["quaternion_wxyz"] = quaternion_json(pose.orientation);
+  out["joint_a_m"] = to_json(pose.joint_a_m);
+  out["joint_b_m"] = to_json(pose.joint_b_m);
+  out["link_length_m"] = pose.link_length_m;
+  out["length_drift_m"] = pose.length_drift_m;
+  const bool f = request.contains("force_N"), t = request.contains("torque_Nm");
+  if (f || t) {
+    const Vec3 force = f ? vec3_field(request, "force_N") : Vec3::Zero();
+    const Vec3 torque = t ? vec3_field(request, "torque_Nm") : Vec3::Zero();
+    const StylusWrench w = distribute_wrench(m.dual, pose, force, torque);
+    const DualMotorCommands c = dual_motor_commands({falcon[0].dx_dtheta, falcon[1].dx_dtheta}, w.falcon_forces_N);
+    out["joint_forces_N"] = json::array({to_json(w.joint_forces_N[0]), to_json(w.joint_forces_N[1])});
+    out["falcon_forces_N"] = json::array({to_json(device_vector_to_mechanism(w.falcon_forces_N[0])),
+                                          to_json(device_vector_to_mechanism(w.falcon_forces_N[1]))});
+    out["motor_commands"] = json::array({to_json(c.falcons[0]), to_json(c.falcons[1])});
+    out["unrendered_roll_Nm"] = w.unrendered_roll_Nm;
+    out["saturation_scale"] = c.scale;
+  }
+  return out;
+}
+
+
+json falcon_wrist(const KinModels& m, const json& request) {
+  const Vec3 p = vec3_field(request, "position_m");
+  const Vec3 q = vec3_field(request, "wrist_angles_rad");
+  const FalconSample falcon = falcon_sample(m.falcon, nullptr, &p, 0);
+  const Mat3 Jw = wrist_jacobian(q);
+  json out;
+  out["tool_position_m"] = to_json(wrist_tool_position_m(m.wrist, p));
+  out["rotation"] = to_json_rows(wrist_rotation(q));
+  out["jacobian_w"] = to_json_rows(Jw);
+  const bool f = request.contains("force_N"), t = request.contains("torque_Nm");
+  if (f || t) {
+    const Vec3 force = f ? vec3_field(request, "force_N") : Vec3::Zero();
+    const Vec3 torque = t ? vec3_field(request, "torque_Nm") : Vec3::Zero();
+    // eq. (11): the two blocks map separately
+    const Vec3 tau_falcon = joint_torques_Nm(falcon.dx_dtheta, force);
+    const WristCurrents wrist = wrist_currents(m.wrist, Jw.transpose() * torque);
+    out["falcon_torques_Nm"] = to_json(tau_falcon);
+    out["wrist_torques_Nm"] = to_json(wrist.torque_Nm);
+    out["motor_commands"] = to_json(motor_commands(tau_falcon));
+    out["wrist_currents_A"] = to_json(wrist.current_A);
+  }
+  return out;
+}
+
+json answer(const KinModels& m, const json& request) {
   if (!request.is_object()) throw BadRequest("each line must be a JSON object");
   if (!request.contains("device") || !request["device"].is_string()) {
-    throw BadRequest("missing \"device\": one of \"falcon\"");
+    throw BadRequest("missing \"device\": one of \"falcon\", \"dual-falcon\", \"falcon-wrist\"");
   }
   const std::string device = request["device"].get<std::string>();
+  const FalconModel& model = m.falcon;
+  if (device == "dual-falcon") return dual_falcon(m, request);
+  if (device == "falcon-wrist") return falcon_wrist(m, request);
   if (device != "falcon") {
-    throw BadRequest("unknown device \"" + device + "\"; this build knows \"falcon\"");
+    throw BadRequest("unknown device \"" + device + "\"; one of \"falcon\", \"dual-falcon\", \"falcon-wrist\"");
   }
   const bool has_enc = request.contains("encoders");
   const bool has_pos = request.contains("position_m");
@@ -114,10 +221,10 @@ json answer(const FalconModel& model, const json& request) {
 
 }  // namespace
 
-std::string kin_answer(const FalconModel& model, const std::string& line) {
+std::string kin_answer(const KinModels& models, const std::string& line) {
   json out;
   try {
-    out = answer(model, json::parse(line));
+    out = answer(models, json::parse(line));
   } catch (const json::parse_error& e) {
     out = json{{"error", std::string("not valid JSON: ") + e.what()}};
   } catch (const std::exception& e) {
@@ -126,13 +233,13 @@ std::string kin_answer(const FalconModel& model, const std::string& line) {
   return out.dump();
 }
 
-int run_kin(const FalconModel& model, std::istream& in, std::ostream& out) {
+int run_kin(const KinModels& models, std::istream& in, std::ostream& out) {
   int errors = 0;
   std::string line;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    const std::string reply = kin_answer(model, line);
+    const std::string reply = kin_answer(models, line);
     if (reply.rfind("{\"error\"", 0) == 0) ++errors;
     out << reply << '\n' << std::flush;
   }

@@ -6,14 +6,23 @@
 #include <iosfwd>
 #include <string>
 
+#include "devices/dual_falcon.hpp"
 #include "devices/falcon_model.hpp"
+#include "devices/falcon_wrist.hpp"
 
 namespace falconry::app {
 
+// What `kin` computes with: the Falcon, the 5-DOF stylus geometry and the wrist.
+struct KinModels {
+  devices::FalconModel falcon;
+  devices::DualFalconGeometry dual = devices::seed_dual_falcon_geometry();
+  devices::WristParams wrist;
+};
+
 // Answers one request line (without its newline).
-std::string kin_answer(const devices::FalconModel& model, const std::string& line);
+std::string kin_answer(const KinModels& models, const std::string& line);
 
 // Reads lines until end of input; returns the number of lines that got an error.
-int run_kin(const devices::FalconModel& model, std::istream& in, std::ostream& out);
+int run_kin(const KinModels& models, std::istream& in, std::ostream& out);
 
 }  // namespace falconry::app

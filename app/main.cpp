@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/config.hpp"
+#include "app/device_config.hpp"
 #include "app/kin_command.hpp"
 #include "app/run_command.hpp"
 #include "devices/falcon_model.hpp"
@@ -37,7 +38,11 @@ int falconry_main(int argc, char** argv) {
   auto* run_cmd = cli.add_subcommand("run", "load firmware, home and render a virtual wall (the default)");
   run_cmd->fallthrough();
   auto* devices_cmd = cli.add_subcommand("devices", "list connected Falcons and their firmware state");
-  auto* kin_cmd = cli.add_subcommand("kin", "Falcon kinematics: JSON lines on stdin, JSON lines on stdout");
+  auto* kin_cmd = cli.add_subcommand("kin", "kinematics of every device: JSON lines on stdin, JSON lines on stdout");
+  std::string dual_path = app::asset_path("devices/dual_falcon.toml").string();
+  std::string wrist_path = app::asset_path("devices/falcon_wrist.toml").string();
+  kin_cmd->add_option("--dual-falcon", dual_path, "5-DOF geometry")->capture_default_str();
+  kin_cmd->add_option("--falcon-wrist", wrist_path, "6-DOF wrist constants")->capture_default_str();
 
   try {
     cli.parse(argc, argv);
@@ -48,8 +53,14 @@ int falconry_main(int argc, char** argv) {
   }
 
   if (kin_cmd->parsed()) {
-    const devices::FalconModel model;
-    app::run_kin(model, std::cin, std::cout);
+    app::KinModels models;
+    Status s = app::load_dual_falcon(dual_path, models.dual);
+    if (s) s = app::load_falcon_wrist(wrist_path, models.wrist);
+    if (!s) {
+      std::cerr << "falconry: " << s.message() << '\n';
+      return 2;
+    }
+    app::run_kin(models, std::cin, std::cout);
     return 0;
   }
   if (devices_cmd->parsed()) return app::run_devices(std::cout, std::cerr);

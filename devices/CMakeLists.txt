@@ -8,6 +8,8 @@ add_library(falconry_devices STATIC
   falcon_mechanism.cpp
   falcon_emulator.cpp
   scripted_hand.cpp
+  dual_falcon.cpp
+  falcon_wrist.cpp
   ftdi_transport.cpp
 )
 target_link_libraries(falconry_devices

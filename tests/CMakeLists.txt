@@ -1,6 +1,8 @@
 include(GoogleTest)
 
 falconry_add_test(NAME falcon_kinematics_test SOURCES devices/falcon_kinematics_test.cpp LIBS falconry_devices)
+falconry_add_test(NAME dual_falcon_test SOURCES devices/dual_falcon_test.cpp LIBS falconry_devices)
+falconry_add_test(NAME falcon_wrist_test SOURCES devices/falcon_wrist_test.cpp LIBS falconry_devices)
 falconry_add_test(NAME falcon_protocol_test SOURCES devices/falcon_protocol_test.cpp LIBS falconry_devices)
 falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon_firmware_test.cpp LIBS falconry_engine)
 falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon_driver_test.cpp LIBS falconry_scenes)
@@ -9,8 +11,9 @@ falconry_add_test(NAME engine_test
   LIBS falconry_engine)
 falconry_add_test(NAME virtual_wall_test SOURCES scenes/virtual_wall_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME app_test
-  SOURCES app/kin_command_test.cpp app/config_test.cpp app/cli_test.cpp
+  SOURCES app/kin_command_test.cpp app/config_test.cpp app/device_config_test.cpp app/cli_test.cpp
   LIBS falconry_app nlohmann_json::nlohmann_json)
+target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 if(FALCONRY_FUZZ)
   # the code under test is compiled into the target so it carries the coverage instrumentation

@@ -12,12 +12,13 @@ namespace {
 
 using nlohmann::json;
 
-const devices::FalconModel& model() {
-  static const devices::FalconModel m;
+const KinModels& models() {
+  static const KinModels m;
   return m;
 }
+const devices::FalconModel& model() { return models().falcon; }
 
-json ask(const std::string& line) { return json::parse(kin_answer(model(), line)); }
+json ask(const std::string& line) { return json::parse(kin_answer(models(), line)); }
 
 TEST(KinCommand, EncodersGiveAnglesAndPositionInBothFrames) {
   const json r = ask(R"({"device":"falcon","encoders":[0,0,0]})");
@@ -67,6 +68,50 @@ TEST(KinCommand, UnreachableSaysSoInsteadOfNaN) {
   EXPECT_FALSE(f.contains("position_m"));
 }
 
+TEST(KinCommand, DualFalconPoseAndWrench) {
+  const double c = model().workspace_centre_m().z();
+  json req = {{"device", "dual-falcon"},
+              {"positions_m", {{0.0, 0.0, c + 0.01}, {0.0, 0.0, c}}},
+              {"force_N", {0.0, 0.0, -2.0}},
+              {"torque_Nm", {0.0, 0.1, 0.02}}};
+  const json r = ask(req.dump());
+  ASSERT_FALSE(r.contains("error")) << r.dump();
+  // Falcon 1 pulled 1 cm toward the user moves joint A by +1 cm in x
+  EXPECT_NEAR(r["joint_a_m"][0].get<double>(), 0.01, 1e-9);
+  EXPECT_NEAR(r["joint_a_m"][2].get<double>(), 0.0826, 1e-9);
+  EXPECT_NEAR(r["link_length_m"].get<double>(), std::hypot(0.01, 0.1652), 1e-9);
+  ASSERT_EQ(r["quaternion_wxyz"].size(), 4u);
+  const Vec3 fa(r["joint_forces_N"][0][0], r["joint_forces_N"][0][1], r["joint_forces_N"][0][2]);
+  const Vec3 fb(r["joint_forces_N"][1][0], r["joint_forces_N"][1][1], r["joint_forces_N"][1][2]);
+  EXPECT_LT((fa + fb - Vec3(0, 0, -2.0)).norm(), 1e-12);
+  EXPECT_NE(r["unrendered_roll_Nm"].get<double>(), 0.0);
+  ASSERT_EQ(r["motor_commands"].size(), 2u);
+  // encoders give the same pose
+  json enc_req = {{"device", "dual-falcon"}, {"encoders", json::array()}};
+  for (int i = 0; i < 2; ++i) {
+    const json e = ask(json{{"device", "falcon"}, {"position_m", req["positions_m"][i]}}.dump());
+    enc_req["encoders"].push_back(e["encoders"]);
+  }
+  const json r2 = ask(enc_req.dump());
+  EXPECT_NEAR(r2["handle_m"][0].get<double>(), r["handle_m"][0].get<double>(), 1e-9);
+}
+
+TEST(KinCommand, FalconWristInTheSeedsFrame) {
+  const json r = ask(R"({"device":"falcon-wrist","position_m":[0.0,0.0,0.12],"wrist_angles_rad":[0,0,0],)"
+                     R"("force_N":[0,0,1],"torque_Nm":[0.05,0,0.02]})");
+  ASSERT_FALSE(r.contains("error")) << r.dump();
+  // at zero angles R = R(F A_c) and J_SW_omega = [[0,0,0],[1,0,1],[0,1,0]]
+  EXPECT_EQ(r["rotation"], json::parse("[[1.0,0.0,0.0],[0.0,0.0,1.0],[0.0,-1.0,0.0]]"));
+  EXPECT_EQ(r["jacobian_w"], json::parse("[[0.0,0.0,-0.0],[1.0,0.0,1.0],[0.0,1.0,0.0]]"));
+  EXPECT_NEAR(r["tool_position_m"][2].get<double>(), 0.12 + models().wrist.offset_z_m, 1e-15);
+  EXPECT_EQ(r["wrist_torques_Nm"][0].get<double>(), 0.0) << "no y torque, nothing on joint 4";
+  // joint 5's axis is z of F, joint 6's lines up with joint 4's at zero angles
+  EXPECT_NEAR(r["wrist_torques_Nm"][1].get<double>(), 0.02, 1e-15);
+  EXPECT_EQ(r["wrist_torques_Nm"][2].get<double>(), 0.0);
+  ASSERT_EQ(r["wrist_currents_A"].size(), 3u);
+  ASSERT_EQ(r["motor_commands"].size(), 3u);
+}
+
 TEST(KinCommand, BadLinesGetAnErrorAndTheRunGoesOn) {
   std::istringstream in(
       "not json\n"
@@ -78,7 +123,7 @@ TEST(KinCommand, BadLinesGetAnErrorAndTheRunGoesOn) {
       "{\"device\":\"falcon\",\"position_m\":[0,\"a\",0.1]}\n"
       "{\"device\":\"falcon\",\"encoders\":[0,0,0]}\n");
   std::ostringstream out;
-  EXPECT_EQ(run_kin(model(), in, out), 7);
+  EXPECT_EQ(run_kin(models(), in, out), 7);
   std::istringstream lines(out.str());
   std::string line;
   std::vector<json> replies;

@@ -1,0 +1,65 @@
+#include "app/device_config.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "app/toml_reader.hpp"
+
+namespace falconry::app {
+
+using namespace falconry::devices;
+
+Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& geometry) {
+  TomlReader r(path);
+  DualFalconGeometry g = geometry;
+  std::array<Vec3, 2> rpy_deg{};
+  for (int i = 0; i < 2; ++i) {
+    const Vec3 ypr = g.falcons[i].device_R_falcon.eulerAngles(2, 1, 0) * 180.0 / M_PI;
+    rpy_deg[i] = Vec3(ypr[2], ypr[1], ypr[0]);
+  }
+  bool ok = r.only_known({"handle_ratio", "rigid_length_m", "falcon1.rotation_rpy_deg", "falcon1.centre_m",
+                          "falcon1.extension_m", "falcon2.rotation_rpy_deg", "falcon2.centre_m",
+                          "falcon2.extension_m"}) &&
+            r.number("handle_ratio", g.handle_ratio, 0.0, 1.0) &&
+            r.number("rigid_length_m", g.rigid_length_m, 0.01, 1.0);
+  for (int i = 0; i < 2 && ok; ++i) {
+    const std::string s = "falcon" + std::to_string(i + 1) + ".";
+    ok = r.vec3(s + "rotation_rpy_deg", rpy_deg[i], -360.0, 360.0) && r.vec3(s + "centre_m", g.falcons[i].centre_m, -2.0, 2.0) &&
+         r.vec3(s + "extension_m", g.falcons[i].extension_m, -1.0, 1.0);
+    constexpr double deg = M_PI / 180.0;
+    // roll about x, then pitch about y, then yaw about z
+    g.falcons[i].device_R_falcon = (Eigen::AngleAxisd(rpy_deg[i].z() * deg, Vec3::UnitZ()) *
+                                    Eigen::AngleAxisd(rpy_deg[i].y() * deg, Vec3::UnitY()) *
+                                    Eigen::AngleAxisd(rpy_deg[i].x() * deg, Vec3::UnitX()))
+                                       .toRotationMatrix();
+  }
+  if (!ok) return r.status();
+  geometry = g;
+  return Status::ok();
+}
+
+Status load_falcon_wrist(const std::filesystem::path& path, WristParams& params) {
+  TomlReader r(path);
+  WristParams p = params;
+  const bool ok =
+      r.only_known({"offset_z_m", "motor.gear_ratio", "motor.gear_efficiency", "motor.torque_constant_Nm_A",
+                    "motor.max_current_A", "motor.counts_per_motor_rev", "joints.min_rad", "joints.max_rad"}) &&
+      r.number("offset_z_m", p.offset_z_m, -0.5, 0.5) && r.number("motor.gear_ratio", p.gear_ratio, 1.0, 1000.0) &&
+      r.number("motor.gear_efficiency", p.gear_efficiency, 0.05, 1.0) &&
+      r.number("motor.torque_constant_Nm_A", p.torque_constant_Nm_A, 1e-4, 10.0) &&
+      r.number("motor.max_current_A", p.max_current_A, 0.0, 30.0) &&
+      r.number("motor.counts_per_motor_rev", p.counts_per_motor_rev, 1.0, 1e7) &&
+      r.vec3("joints.min_rad", p.joint_min_rad, -M_PI, M_PI) && r.vec3("joints.max_rad", p.joint_max_rad, -M_PI, M_PI);
+  if (!ok) return r.status();
+  if (!(p.joint_min_rad.array() < p.joint_max_rad.array()).all()) {
+    return Status::error("configuration '" + path.string() + "': joints.min_rad must be below joints.max_rad");
+  }
+  params = p;
+  return Status::ok();
+}
+
+std::filesystem::path asset_path(const std::filesystem::path& relative) {
+  return std::filesystem::path(FALCONRY_ASSET_DIR) / relative;
+}
+
+}  // namespace falconry::app

@@ -1,0 +1,19 @@
+// Composite-device geometry and motor constants from their TOML files
+// (assets/devices/dual_falcon.toml, assets/devices/falcon_wrist.toml).
+#pragma once
+
+#include <filesystem>
+
+#include "devices/dual_falcon.hpp"
+#include "devices/falcon_wrist.hpp"
+#include "devices/status.hpp"
+
+namespace falconry::app {
+
+Status load_dual_falcon(const std::filesystem::path& path, devices::DualFalconGeometry& geometry);
+Status load_falcon_wrist(const std::filesystem::path& path, devices::WristParams& params);
+
+// The shipped files, found beside the executable's source tree or installed assets.
+std::filesystem::path asset_path(const std::filesystem::path& relative);
+
+}  // namespace falconry::app

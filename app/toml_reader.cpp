@@ -1,0 +1,88 @@
+#include "app/toml_reader.hpp"
+
+#include <cmath>
+
+namespace falconry::app {
+
+TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string()) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    status_ = Status::error("configuration file '" + file_ + "' does not exist");
+    return;
+  }
+  try {
+    root_ = toml::parse_file(file_);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    status_ = Status::error("configuration '" + file_ + "', line " + std::to_string(where.line) + ", column " +
+                            std::to_string(where.column) + ": " + std::string(e.description()));
+  }
+}
+
+bool TomlReader::fail(const std::string& message) {
+  if (status_) status_ = Status::error("configuration '" + file_ + "': " + message);
+  return false;
+}
+
+const toml::node* TomlReader::node(const std::string& path) const { return root_.at_path(path).node(); }
+
+bool TomlReader::number(const std::string& path, double& out, double min, double max) {
+  if (!ok()) return false;
+  const toml::node* n = node(path);
+  if (!n) return true;
+  if (!(n->is_integer() || n->is_floating_point())) return fail(path + " must be a number");
+  const double v = *n->value<double>();
+  if (!std::isfinite(v) || v < min || v > max) {
+    return fail(path + " = " + std::to_string(v) + " is outside " + std::to_string(min) + " .. " +
+                std::to_string(max));
+  }
+  out = v;
+  return true;
+}
+
+bool TomlReader::string(const std::string& path, std::string& out) {
+  if (!ok()) return false;
+  const toml::node* n = node(path);
+  if (!n) return true;
+  if (!n->is_string()) return fail(path + " must be a string");
+  out = *n->value<std::string>();
+  return true;
+}
+
+bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max) {
+  if (!ok()) return false;
+  const toml::node* n = node(path);
+  if (!n) return true;
+  const toml::array* a = n->as_array();
+  if (!a || a->size() != 3) return fail(path + " must be an array of 3 numbers");
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) {
+    const toml::node& e = (*a)[static_cast<std::size_t>(i)];
+    if (!(e.is_integer() || e.is_floating_point())) return fail(path + " must be an array of 3 numbers");
+    v[i] = *e.value<double>();
+    if (!std::isfinite(v[i]) || v[i] < min || v[i] > max) {
+      return fail(path + " has " + std::to_string(v[i]) + ", outside " + std::to_string(min) + " .. " +
+                  std::to_string(max));
+    }
+  }
+  out = v;
+  return true;
+}
+
+bool TomlReader::only_known(const std::set<std::string>& known) {
+  if (!ok()) return false;
+  for (const auto& [key, value] : root_) {
+    const std::string name(key.str());
+    if (const toml::table* t = value.as_table()) {
+      for (const auto& [sub, v] : *t) {
+        const std::string full = name + "." + std::string(sub.str());
+        if (!known.count(full)) return fail("unknown key '" + full + "'");
+      }
+    } else if (!known.count(name)) {
+      return fail("unknown key '" + name + "'");
+    }
+  }
+  return true;
+}
+
+}  // namespace falconry::app

@@ -1,0 +1,40 @@
+// Checked reading of a TOML file: every value is looked up by its dotted path,
+// checked for type and range, and the first problem becomes one message that
+// names the file, the key and what is allowed. Unknown keys are errors.
+#pragma once
+
+#include <filesystem>
+#include <set>
+#include <string>
+#include <toml++/toml.h>
+
+#include "devices/eigen_types.hpp"
+#include "devices/status.hpp"
+
+namespace falconry::app {
+
+class TomlReader {
+ public:
+  // Parses the file; status() says why when it cannot.
+  explicit TomlReader(const std::filesystem::path& path);
+
+  const Status& status() const { return status_; }
+  bool ok() const { return status_.is_ok(); }
+
+  // Each reads `path` if present (leaving `out` alone if absent) and returns ok().
+  bool number(const std::string& path, double& out, double min, double max);
+  bool string(const std::string& path, std::string& out);
+  bool vec3(const std::string& path, Vec3& out, double min, double max);
+  // every key in the file must be one of these dotted paths
+  bool only_known(const std::set<std::string>& known);
+
+ private:
+  bool fail(const std::string& message);
+  const toml::node* node(const std::string& path) const;
+
+  std::string file_;
+  toml::table root_;
+  Status status_;
+};
+
+}  // namespace falconry::app

@@ -1,0 +1,63 @@
+#include "app/device_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace falconry::app {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(DeviceConfig, ShippedDualFalconFileIsTheSeedGeometry) {
+  devices::DualFalconGeometry g;  // all zero mounts
+  const Status s = load_dual_falcon(asset_path("devices/dual_falcon.toml"), g);
+  ASSERT_TRUE(s) << s.message();
+  const devices::DualFalconGeometry seed = devices::seed_dual_falcon_geometry();
+  EXPECT_EQ(g.handle_ratio, seed.handle_ratio);
+  EXPECT_EQ(g.rigid_length_m, seed.rigid_length_m);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(g.falcons[i].device_R_falcon.isApprox(seed.falcons[i].device_R_falcon, 1e-12)) << i;
+    EXPECT_LT((g.falcons[i].centre_m - seed.falcons[i].centre_m).norm(), 1e-4) << i;
+    EXPECT_LT((g.falcons[i].extension_m - seed.falcons[i].extension_m).norm(), 1e-4) << i;
+  }
+}
+
+TEST(DeviceConfig, ShippedWristFileLoads) {
+  devices::WristParams p;
+  p.gear_ratio = 1;
+  const Status s = load_falcon_wrist(asset_path("devices/falcon_wrist.toml"), p);
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ(p.gear_ratio, 19.0);
+  EXPECT_EQ(p.offset_z_m, 0.035);
+  EXPECT_EQ(p.joint_min_rad, Vec3(-2.0, -1.2, -2.5));
+}
+
+TEST(DeviceConfig, BadFilesSayWhatIsWrongAndChangeNothing) {
+  const auto path = std::filesystem::temp_directory_path() / "falconry_device_config_test.toml";
+  devices::WristParams p;
+  const devices::WristParams before = p;
+  std::ofstream(path) << "[motor]\ngear_ratio = 0.1\n";
+  Status s = load_falcon_wrist(path, p);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("motor.gear_ratio"));
+  std::ofstream(path) << "[joints]\nmin_rad = [1, 1, 1]\nmax_rad = [0, 0, 0]\n";
+  s = load_falcon_wrist(path, p);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("below"));
+  EXPECT_EQ(p.gear_ratio, before.gear_ratio);
+  devices::DualFalconGeometry g;
+  std::ofstream(path) << "[falcon3]\ncentre_m = [0, 0, 0]\n";
+  s = load_dual_falcon(path, g);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("unknown key 'falcon3.centre_m'"));
+  std::ofstream(path) << "[falcon1]\nextension_m = [0, 0]\n";
+  s = load_dual_falcon(path, g);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("array of 3 numbers"));
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace falconry::app
