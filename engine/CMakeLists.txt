@@ -4,5 +4,6 @@ add_library(falconry_engine STATIC
   haptic_loop.cpp
   safety.cpp
   plot.cpp
+  workspace_scaling.cpp
 )
 target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB)

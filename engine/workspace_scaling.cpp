@@ -1,0 +1,47 @@
+#include "engine/workspace_scaling.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace falconry::engine {
+
+Eigen::Quaterniond quaternion_power(const Eigen::Quaterniond& q_in, double k) {
+  Eigen::Quaterniond q = q_in.normalized();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  const double half_angle = std::atan2(s, q.w());
+  if (s < 1e-15) return Eigen::Quaterniond::Identity();
+  const Vec3 axis = q.vec() / s;
+  const double h = k * half_angle;
+  return Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * h, axis));
+}
+
+RotationScaling::RotationScaling(RotationScalingParams params, const Eigen::Quaterniond& home)
+    : params_(params), home_(home.normalized()), reference_(home.normalized()) {}
+
+double RotationScaling::gain(double angle) const {
+  if (params_.law == RotationScalingParams::Law::constant) return params_.k;
+  const double over = std::max(0.0, angle - params_.threshold_rad);
+  return std::min(params_.k_max, 1.0 + params_.gain_per_rad2 * over * over);
+}
+
+Eigen::Quaterniond RotationScaling::scale(const Eigen::Quaterniond& q) const {
+  Eigen::Quaterniond relative = q.normalized() * home_.conjugate();
+  if (relative.w() < 0) relative.coeffs() = -relative.coeffs();
+  const double angle = 2.0 * std::atan2(relative.vec().norm(), relative.w());
+  return (quaternion_power(relative, gain(angle)) * reference_).normalized();
+}
+
+void RotationScaling::rehome(const Eigen::Quaterniond& q) {
+  reference_ = scale(q);
+  home_ = q.normalized();
+}
+
+Vec3 SphericalConstraint::force_N(const Vec3& position_m) const {
+  const Vec3 d = position_m - centre_m;
+  const double r = d.norm();
+  if (r <= radius_m || r == 0.0) return Vec3::Zero();
+  return -stiffness_N_m * (r - radius_m) * (d / r);
+}
+
+}  // namespace falconry::engine
