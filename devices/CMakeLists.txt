@@ -10,6 +10,7 @@ add_library(falconry_devices STATIC
   scripted_hand.cpp
   dual_falcon.cpp
   falcon_wrist.cpp
+  usb_bulk_pipe.cpp
   ftdi_transport.cpp
 )
 target_link_libraries(falconry_devices

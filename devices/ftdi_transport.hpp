@@ -10,16 +10,15 @@
 // synchronous read would block a tick for up to a latency period.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "devices/falcon_transport.hpp"
+#include "devices/usb_bulk_pipe.hpp"
 
 struct ftdi_context;
-struct libusb_transfer;
 
 namespace falconry::devices {
 
@@ -55,33 +54,18 @@ class FtdiTransport final : public FalconTransport {
   Status set_line_8n1_no_flow_control() override;
   Status set_dtr(bool high) override;
   Status set_rts(bool high) override;
-  IoResult write(std::span<const std::uint8_t> bytes) override;
-  IoResult read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) override;
+  IoResult write(std::span<const std::uint8_t> bytes) override { return pipe_->write(bytes); }
+  IoResult read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) override {
+    return pipe_->read(buffer, timeout);
+  }
 
  private:
-  struct Transfer;
   FtdiTransport(ftdi_context* ftdi, std::string serial);
-  Status start_streaming();
   Status check(int rc, const char* what);
-  void handle_events(std::chrono::microseconds timeout);
-  static void on_in(libusb_transfer* transfer);
-  static void on_out(libusb_transfer* transfer);
-  std::size_t take(std::span<std::uint8_t> buffer);
 
   ftdi_context* ftdi_;
   std::string serial_;
-  bool gone_ = false;
-  bool closing_ = false;
-  int in_failures_in_row_ = 0;
-  std::uint64_t out_failures_ = 0;
-  std::uint64_t out_failures_reported_ = 0;
-  std::vector<std::unique_ptr<Transfer>> in_;
-  std::vector<std::unique_ptr<Transfer>> out_;
-
-  static constexpr std::size_t kRingBytes = 1 << 14;
-  std::array<std::uint8_t, kRingBytes> ring_{};
-  std::size_t ring_head_ = 0;
-  std::size_t ring_size_ = 0;
+  std::unique_ptr<UsbBulkPipe> pipe_;
 };
 
 }  // namespace falconry::devices
