@@ -3,6 +3,7 @@ add_library(falconry_devices STATIC
   falcon_model.cpp
   falcon_kinematics.cpp
   falcon_protocol.cpp
+  wrist_protocol.cpp
   falcon_firmware.cpp
   falcon_driver.cpp
   falcon_mechanism.cpp
