@@ -11,8 +11,11 @@ add_library(falconry_devices STATIC
   scripted_hand.cpp
   dual_falcon.cpp
   falcon_wrist.cpp
+  wrist_emulator.cpp
+  wrist_driver.cpp
   usb_bulk_pipe.cpp
   ftdi_transport.cpp
+  wrist_usb_transport.cpp
 )
 target_link_libraries(falconry_devices
   PUBLIC Eigen3::Eigen falconry_warnings

@@ -54,7 +54,7 @@ Status FalconEmulator::control(ControlRequest request, const char* what) {
 
 Status FalconEmulator::purge() {
   if (Status s = control(ControlRequest::purge, "purge"); !s) return s;
-  size_ = 0;
+  to_host_.clear();
   parser_.reset();
   return Status::ok();
 }
@@ -97,18 +97,6 @@ Status FalconEmulator::set_dtr(bool high) {
 }
 
 Status FalconEmulator::set_rts(bool) { return control(ControlRequest::rts, "set RTS"); }
-
-void FalconEmulator::queue(std::uint8_t byte, Nanos ready) {
-  if (size_ == kQueueCapacity) return;  // the FTDI buffer overflows: bytes are lost
-  queue_[(head_ + size_) % kQueueCapacity] = Pending{byte, ready};
-  ++size_;
-}
-
-std::size_t FalconEmulator::ready_bytes(Nanos now) const {
-  std::size_t n = 0;
-  while (n < size_ && queue_[(head_ + n) % kQueueCapacity].ready <= now) ++n;
-  return n;
-}
 
 void FalconEmulator::advance_to(Nanos now) {
   if (now <= simulated_until_) return;
@@ -158,9 +146,9 @@ void FalconEmulator::on_command(const FalconCommand& command, Nanos now) {
   if (faults_.garbage_probability > 0.0 &&
       std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < faults_.garbage_probability) {
     const int n = std::uniform_int_distribution<int>(1, 20)(rng_);
-    for (int k = 0; k < n; ++k) queue(static_cast<std::uint8_t>(rng_() & 0xFF), ready);
+    for (int k = 0; k < n; ++k) to_host_.push(static_cast<std::uint8_t>(rng_() & 0xFF), ready);
   }
-  for (std::uint8_t b : encode_report(report)) queue(b, ready);
+  to_host_.push_all(encode_report(report), ready);
 }
 
 void FalconEmulator::on_byte(std::uint8_t byte, Nanos now) {
@@ -171,24 +159,24 @@ void FalconEmulator::on_byte(std::uint8_t byte, Nanos now) {
         wake_window_ = {wake_window_[1], wake_window_[2], byte};
         if (wake_window_ == kWake && !faults_.silent_bootloader) {
           awake_ = true;
-          if (options_.wake_reply_leading_zero) queue(0x00, now);
-          for (std::uint8_t b : kWakeReply) queue(b, now);
+          if (options_.wake_reply_leading_zero) to_host_.push(0x00, now);
+          to_host_.push_all(kWakeReply, now);
         }
         return;
       }
       // awake: DTR low at the image rate, then 41 starts the download
       if (!dtr_ && at_baud(baud_, kImageBaud) && byte == 0x41) {
-        queue(faults_.wrong_sync_echo ? 0x3F : 0x41, now);
+        to_host_.push(faults_.wrong_sync_echo ? 0x3F : 0x41, now);
         if (!faults_.wrong_sync_echo) mode_ = Mode::loading;
       }
       return;
     case Mode::loading:
       if (!at_baud(baud_, kImageBaud)) return;
       if (static_cast<long>(image_bytes_) == faults_.corrupt_echo_at) {
-        queue(static_cast<std::uint8_t>(byte ^ 0x5A), now);
+        to_host_.push(static_cast<std::uint8_t>(byte ^ 0x5A), now);
         if (faults_.corrupt_echo_once) faults_.corrupt_echo_at = -1;
       } else {
-        queue(byte, now);
+        to_host_.push(byte, now);
       }
       ++image_bytes_;
       return;
@@ -222,25 +210,8 @@ IoResult FalconEmulator::write(std::span<const std::uint8_t> bytes) {
 
 IoResult FalconEmulator::read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) {
   if (faults_.unplugged) return {IoStatus::disconnected, 0};
-  Nanos now = clock_.now();
-  advance_to(now);
-  std::size_t n = ready_bytes(now);
-  if (n == 0 && timeout.count() > 0) {
-    // wait for the first pending byte, or the whole timeout
-    Nanos until = now + timeout;
-    if (size_ > 0) until = std::min(until, queue_[head_].ready);
-    clock_.sleep_until(until);
-    now = clock_.now();
-    advance_to(now);
-    n = ready_bytes(now);
-  }
-  n = std::min(n, buffer.size());
-  if (faults_.short_read_max > 0) n = std::min(n, faults_.short_read_max);
-  for (std::size_t i = 0; i < n; ++i) {
-    buffer[i] = queue_[head_].byte;
-    head_ = (head_ + 1) % kQueueCapacity;
-    --size_;
-  }
+  const std::size_t limit = faults_.short_read_max > 0 ? faults_.short_read_max : buffer.size();
+  const std::size_t n = emulated_read(to_host_, clock_, buffer, timeout, limit, [this](Nanos t) { advance_to(t); });
   return {IoStatus::ok, n};
 }
 

@@ -16,6 +16,7 @@
 #include "devices/falcon_model.hpp"
 #include "devices/falcon_protocol.hpp"
 #include "devices/falcon_transport.hpp"
+#include "devices/timed_byte_queue.hpp"
 
 namespace falconry::devices {
 
@@ -86,8 +87,6 @@ class FalconEmulator final : public FalconTransport {
   void advance_to(Nanos now);
   void on_byte(std::uint8_t byte, Nanos now);
   void on_command(const FalconCommand& command, Nanos now);
-  void queue(std::uint8_t byte, Nanos ready);
-  std::size_t ready_bytes(Nanos now) const;
   Status control(ControlRequest request, const char* what);
 
   const FalconModel& model_;
@@ -122,14 +121,7 @@ class FalconEmulator final : public FalconTransport {
   Vec3 theta_at_last_command_ = Vec3::Zero();  // for the homing index crossing
 
   // bytes to the host, each with the time it becomes readable
-  struct Pending {
-    std::uint8_t byte;
-    Nanos ready;
-  };
-  static constexpr std::size_t kQueueCapacity = 1 << 15;
-  std::array<Pending, kQueueCapacity> queue_{};
-  std::size_t head_ = 0;
-  std::size_t size_ = 0;
+  TimedByteQueue<1 << 15> to_host_;
 };
 
 }  // namespace falconry::devices
