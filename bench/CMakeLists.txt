@@ -1,2 +1,4 @@
 add_executable(falcon_bench falcon_bench.cpp)
 target_link_libraries(falcon_bench PRIVATE falconry_devices benchmark::benchmark)
+add_executable(composite_bench composite_bench.cpp)
+target_link_libraries(composite_bench PRIVATE falconry_devices benchmark::benchmark)

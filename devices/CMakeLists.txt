@@ -11,6 +11,7 @@ add_library(falconry_devices STATIC
   scripted_hand.cpp
   dual_falcon.cpp
   falcon_wrist.cpp
+  composite_mapping.cpp
   wrist_emulator.cpp
   wrist_driver.cpp
   usb_bulk_pipe.cpp
