@@ -32,6 +32,9 @@ int falconry_main(int argc, char** argv) {
   cli.add_option("--clock", run.clock, "real, or simulated (emulated device only: runs as fast as it can)")
       ->check(CLI::IsMember({"real", "simulated"}))
       ->capture_default_str();
+  cli.add_option("--spin", run.spin_us,
+                 "microseconds to busy-wait before each deadline: a tighter period for a core's worth of CPU")
+      ->check(CLI::Range(0, 900));
   bool headless = false;
   cli.add_flag("--headless", headless, "no window (this build always runs headless)");
 

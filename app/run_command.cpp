@@ -146,7 +146,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
 
   std::unique_ptr<Clock> clock;
   if (options.clock == "simulated") clock = std::make_unique<engine::SimulatedClock>();
-  else clock = std::make_unique<engine::RealTimeClock>();
+  else clock = std::make_unique<engine::RealTimeClock>(std::chrono::microseconds(options.spin_us));
 
   FirmwareImage image;
   if (!cfg.firmware.empty() || device == "falcon") {

@@ -14,6 +14,7 @@ struct RunOptions {
   Config config;
   std::string device = "auto";  // auto | emulated | falcon
   std::string clock = "real";   // real | simulated (emulated device only)
+  int spin_us = 0;              // real clock: busy-wait this long before each deadline
 };
 
 // Returns the process exit code: 0 done, 2 bad input or a device problem the user must fix.
