@@ -15,6 +15,7 @@
 #include "engine/clock.hpp"
 #include "engine/haptic_loop.hpp"
 #include "engine/plot.hpp"
+#include "engine/recorder.hpp"
 #include "engine/safety.hpp"
 #include "scenes/virtual_wall.hpp"
 
@@ -30,16 +31,6 @@ extern "C" void on_interrupt(int) {
   if (auto* loop = g_running_loop.load()) loop->stop();
 }
 
-// One row of the run's CSV, filled in the tick without allocating.
-struct Sample {
-  double t_s;
-  Vec3 position_m, velocity_m_s, force_N, hand_force_N;
-  double penetration_m;
-  std::array<std::int16_t, 3> commands, encoders;
-  std::uint8_t buttons;
-  bool valid;
-};
-
 // The emulator needs no Novint image; it echoes whatever it is sent. A
 // generated stand-in of the real image's size lets the handshake run byte for byte.
 std::vector<std::uint8_t> stand_in_image() {
@@ -54,29 +45,8 @@ std::vector<std::uint8_t> stand_in_image() {
   return image;
 }
 
-Status write_csv(const std::filesystem::path& path, const std::vector<Sample>& rows) {
-  std::ofstream f(path);
-  if (!f) return Status::error("cannot write '" + path.string() + "'");
-  f << "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,fx_N,fy_N,fz_N,penetration_m,"
-       "cmd1,cmd2,cmd3,enc1,enc2,enc3,buttons,hand_fx_N,hand_fy_N,hand_fz_N,pose_valid\n";
-  f.precision(9);
-  for (const Sample& s : rows) {
-    f << s.t_s;
-    for (const Vec3* v : {&s.position_m, &s.velocity_m_s, &s.force_N}) f << ',' << v->x() << ',' << v->y() << ',' << v->z();
-    f << ',' << s.penetration_m;
-    for (auto c : s.commands) f << ',' << c;
-    for (auto e : s.encoders) f << ',' << e;
-    f << ',' << int(s.buttons);
-    f << ',' << s.hand_force_N.x() << ',' << s.hand_force_N.y() << ',' << s.hand_force_N.z();
-    f << ',' << (s.valid ? 1 : 0) << '\n';
-  }
-  f.flush();
-  if (!f) return Status::error("writing '" + path.string() + "' failed (disk full?)");
-  return Status::ok();
-}
-
 // Position, force and the wall's force law of the run, one panel each.
-Status write_plot(const std::filesystem::path& path, const std::vector<Sample>& rows) {
+Status write_plot(const std::filesystem::path& path, const std::vector<engine::HapticSnapshot>& rows) {
   using engine::kPalette;
   using engine::PlotPanel;
   using engine::PlotSeries;
@@ -90,18 +60,18 @@ Status write_plot(const std::filesystem::path& path, const std::vector<Sample>& 
   }
   force.series.push_back(PlotSeries{"hand fx", {}, {}, kPalette[3]});
   wall.series.push_back(PlotSeries{"fx", {}, {}, kPalette[0]});
-  for (const Sample& s : rows) {
-    if (!s.valid) continue;
+  for (const engine::HapticSnapshot& s : rows) {
+    if (s.faults & engine::kFaultKinematics) continue;
     for (int k = 0; k < 3; ++k) {
       position.series[k].x.push_back(s.t_s);
-      position.series[k].y.push_back(1e3 * s.position_m[k]);
+      position.series[k].y.push_back(1e3 * s.tool_position_m[k]);
       force.series[k].x.push_back(s.t_s);
       force.series[k].y.push_back(s.force_N[k]);
     }
     force.series[3].x.push_back(s.t_s);
-    force.series[3].y.push_back(s.hand_force_N.x());
-    if (s.penetration_m > 0) {
-      wall.series[0].x.push_back(1e3 * s.penetration_m);
+    force.series[3].y.push_back(s.operator_force_N.x());
+    if (s.scene_value > 0) {
+      wall.series[0].x.push_back(1e3 * s.scene_value);
       wall.series[0].y.push_back(s.force_N.x());
     } else if (!wall.series[0].y.empty() && std::isfinite(wall.series[0].y.back())) {
       // a break between contacts, so they are not joined by a line
@@ -112,8 +82,11 @@ Status write_plot(const std::filesystem::path& path, const std::vector<Sample>& 
   return engine::write_png(path, engine::render_plot({position, force, wall}, 1200, 1200));
 }
 
-// how many rows are kept in memory for the CSV (ten minutes at 1 kHz)
-constexpr std::size_t kMaxRows = 600'000;
+// the CSV's columns
+const std::vector<std::string> kRunFields = {
+    "t_s", "tool_x_m", "tool_y_m", "tool_z_m", "tool_vx_m_s", "tool_vy_m_s", "tool_vz_m_s", "fx_N", "fy_N", "fz_N",
+    "scene", "joint1_Nm", "joint2_Nm", "joint3_Nm", "cmd1", "cmd2", "cmd3", "buttons", "hand_fx_N", "hand_fy_N",
+    "hand_fz_N", "period_error_us", "compute_us", "faults"};
 
 }  // namespace
 
@@ -201,10 +174,15 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
 
   if (options.clock == "real") out << "real-time: " << engine::request_realtime().to_string() << std::endl;
 
-  const std::size_t expected = static_cast<std::size_t>(cfg.duration_s * cfg.rate_hz) + 2;
-  std::vector<Sample> rows;
-  rows.reserve(std::min(expected, kMaxRows));
-  std::uint64_t dropped_rows = 0;
+  const auto csv = cfg.out / "falcon_run.csv";
+  const auto expected = static_cast<std::size_t>(cfg.duration_s * cfg.rate_hz) + 2;
+  Status recording;
+  // every row to disk; about 10 000 of them kept for the plot
+  engine::Recorder recorder(csv, kRunFields, recording, std::max<std::size_t>(1, expected / 10000));
+  if (!recording) {
+    err << "falconry: " << recording.message() << '\n';
+    return 2;
+  }
 
   engine::ForceGuard guard(cfg.limits);
   engine::HapticLoop loop(*clock, engine::LoopOptions{cfg.rate_hz});
@@ -213,6 +191,8 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
   g_running_loop.store(&loop);
   auto previous_handler = std::signal(SIGINT, on_interrupt);
 
+  engine::HapticSnapshot snap;
+  Nanos last_start = t0;
   loop.run(std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(cfg.duration_s)),
            [&](const engine::HapticLoop::TickInfo& tick) {
              driver.read(tick.now);
@@ -220,13 +200,28 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
              scenes::WallContact contact;
              if (st.position_valid) contact = scenes::wall_force(cfg.wall, st.position_m, st.velocity_m_s);
              driver.write(guard.filter(contact.force_N, tick.now));
-             if (rows.size() < rows.capacity()) {
-               rows.push_back(Sample{to_seconds(tick.now - t0), st.position_m, st.velocity_m_s, st.force_N,
-                                     hand ? hand->last_force_N() : Vec3::Zero(), contact.penetration_m,
-                                     st.commands.counts, st.encoder, st.buttons, st.position_valid});
-             } else {
-               ++dropped_rows;
+
+             snap.t_s = to_seconds(tick.now - t0);
+             snap.tick = tick.index;
+             snap.tool_position_m = st.position_m;
+             snap.tool_velocity_m_s = st.velocity_m_s;
+             snap.falcon_position_m[0] = st.position_m;
+             snap.buttons = st.buttons;
+             snap.force_N = st.force_N;
+             for (int i = 0; i < 3; ++i) {
+               snap.joint_torque_Nm[i] = st.torque_Nm[i];
+               snap.motor_commands[i] = st.commands.counts[i];
              }
+             snap.operator_force_N = hand ? hand->last_force_N() : Vec3::Zero();
+             snap.scene_value = contact.penetration_m;
+             snap.period_error_us = tick.index ? 1e-3 * double((tick.now - last_start - loop.period()).count()) : 0.0;
+             last_start = tick.now;
+             snap.faults = (st.position_valid ? 0u : engine::kFaultKinematics) |
+                           (st.connected() ? 0u : engine::kFaultDisconnected) |
+                           (guard.fault_latched() ? engine::kFaultNonFiniteWrench : 0u) |
+                           (st.commands.saturated ? engine::kFaultSaturated : 0u);
+             snap.compute_us = 1e-3 * double((clock->now() - tick.now).count());
+             recorder.record(snap);
              return st.connected();
            });
 
@@ -241,19 +236,18 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
       << " non-finite forces\n";
   if (emulator) out << "emulator: " << emulator->commands_received() << " commands received\n";
 
-  const auto csv = cfg.out / "falcon_run.csv";
-  if (Status s = write_csv(csv, rows); !s) {
-    err << "falconry: " << s.message() << '\n';
-    return 2;
-  }
-  out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
+  const Status recorded = recorder.stop();
+  out << "wrote " << recorder.written() << " rows to " << csv.string() << '\n';
   const auto png = cfg.out / "falcon_run.png";
-  if (Status s = write_plot(png, rows); !s) {
+  if (Status s = write_plot(png, recorder.kept()); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
   out << "wrote " << png.string() << '\n';
-  if (dropped_rows) out << "note: " << dropped_rows << " rows past the first " << kMaxRows << " were not kept\n";
+  if (!recorded) {
+    err << "falconry: " << recorded.message() << '\n';
+    return 2;
+  }
   if (!st.connected()) {
     err << "falconry: " << transport->describe()
         << " stopped answering during the run; its force was set to zero. Check the USB cable and the power "

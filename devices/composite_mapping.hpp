@@ -30,8 +30,8 @@ class DualFalconMapping {
   const FalconModel& model_;
   DualFalconGeometry geometry_;
   std::array<FalconFkState, 2> fk_{};
-  std::array<Mat3, 2> J_{};
-  std::array<Vec3, 2> p_{};
+  std::array<Mat3, 2> J_{Mat3::Zero(), Mat3::Zero()};
+  std::array<Vec3, 2> p_{Vec3::Zero(), Vec3::Zero()};
   StylusPose pose_;
   StylusWrench wrench_;
   DualMotorCommands commands_;

@@ -5,5 +5,7 @@ add_library(falconry_engine STATIC
   safety.cpp
   plot.cpp
   workspace_scaling.cpp
+  snapshot.cpp
+  recorder.cpp
 )
 target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB)

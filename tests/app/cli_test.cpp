@@ -87,7 +87,7 @@ TEST_F(Cli, EmulatedRunOnTheSimulatedClockWritesEveryTick) {
   std::ifstream csv(dir / "falcon_run.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_THAT(header, HasSubstr("t_s,x_m,y_m,z_m"));
+  EXPECT_THAT(header, HasSubstr("t_s,tool_x_m,tool_y_m,tool_z_m"));
   int rows = 0, with_force = 0;
   while (std::getline(csv, line)) {
     ++rows;

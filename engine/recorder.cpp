@@ -1,0 +1,80 @@
+#include "engine/recorder.hpp"
+
+#include <chrono>
+
+namespace falconry::engine {
+
+Recorder::Recorder(const std::filesystem::path& csv, const std::vector<std::string>& fields, Status& status,
+                   std::size_t keep_every, std::size_t keep_max)
+    : ring_(std::make_unique<SpscRing<HapticSnapshot, kRingRows>>()),
+      path_(csv),
+      keep_every_(keep_every),
+      keep_max_(keep_max) {
+  const auto& all = snapshot_fields();
+  if (fields.empty()) {
+    for (const SnapshotField& f : all) columns_.push_back(&f);
+  }
+  for (const std::string& name : fields) {
+    const SnapshotField* found = nullptr;
+    for (const SnapshotField& f : all) {
+      if (f.name == name) found = &f;
+    }
+    if (!found) {
+      std::string known;
+      for (const SnapshotField& f : all) known += (known.empty() ? "" : ", ") + f.name;
+      status = Status::error("cannot record '" + name + "': not a snapshot field. Known: " + known);
+      stopped_ = true;
+      return;
+    }
+    columns_.push_back(found);
+  }
+  file_.open(csv);
+  if (!file_) {
+    status = Status::error("cannot write '" + csv.string() + "'");
+    stopped_ = true;
+    return;
+  }
+  for (std::size_t i = 0; i < columns_.size(); ++i) file_ << (i ? "," : "") << columns_[i]->name;
+  file_ << '\n';
+  file_.precision(9);
+  status = Status::ok();
+  writer_ = std::thread([this] { drain(); });
+}
+
+Recorder::~Recorder() { (void)stop(); }
+
+void Recorder::write_row(const HapticSnapshot& s) {
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (i) file_ << ',';
+    file_ << columns_[i]->get(s);
+  }
+  file_ << '\n';
+  const std::uint64_t n = written_.fetch_add(1) ;
+  if (keep_every_ && n % keep_every_ == 0 && kept_.size() < keep_max_) kept_.push_back(s);
+}
+
+void Recorder::drain() {
+  while (true) {
+    const bool last_pass = stopping_.load(std::memory_order_acquire);
+    while (auto s = ring_->pop()) write_row(*s);
+    if (last_pass) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  file_.flush();
+}
+
+Status Recorder::stop() {
+  if (stopped_) return Status::ok();
+  stopped_ = true;
+  stopping_.store(true, std::memory_order_release);
+  writer_.join();
+  file_.close();
+  if (!file_) return Status::error("writing '" + path_.string() + "' failed (disk full?)");
+  if (ring_->dropped()) {
+    return Status::error(std::to_string(ring_->dropped()) + " rows could not be recorded to '" + path_.string() +
+                         "': the disk did not keep up");
+  }
+  return Status::ok();
+}
+
+}  // namespace falconry::engine

@@ -1,0 +1,55 @@
+#include "engine/snapshot.hpp"
+
+namespace falconry::engine {
+
+namespace {
+
+void add_vec3(std::vector<SnapshotField>& f, const std::string& prefix, const std::string& unit,
+              Vec3 HapticSnapshot::*member) {
+  const char* axis[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    f.push_back({prefix + axis[i] + unit, [member, i](const HapticSnapshot& s) { return (s.*member)[i]; }});
+  }
+}
+
+std::vector<SnapshotField> make_fields() {
+  std::vector<SnapshotField> f;
+  f.push_back({"t_s", [](const HapticSnapshot& s) { return s.t_s; }});
+  f.push_back({"tick", [](const HapticSnapshot& s) { return double(s.tick); }});
+  add_vec3(f, "tool_", "_m", &HapticSnapshot::tool_position_m);
+  add_vec3(f, "tool_v", "_m_s", &HapticSnapshot::tool_velocity_m_s);
+  for (int k = 0; k < 2; ++k) {
+    const char* axis[3] = {"x", "y", "z"};
+    for (int i = 0; i < 3; ++i) {
+      f.push_back({"falcon" + std::to_string(k + 1) + "_" + axis[i] + "_m",
+                   [k, i](const HapticSnapshot& s) { return s.falcon_position_m[k][i]; }});
+    }
+  }
+  const char* q[4] = {"qw", "qx", "qy", "qz"};
+  for (int i = 0; i < 4; ++i) f.push_back({q[i], [i](const HapticSnapshot& s) { return s.orientation_wxyz[i]; }});
+  add_vec3(f, "f", "_N", &HapticSnapshot::force_N);
+  add_vec3(f, "tau", "_Nm", &HapticSnapshot::torque_Nm);
+  for (int i = 0; i < 9; ++i) {
+    f.push_back({"joint" + std::to_string(i + 1) + "_Nm", [i](const HapticSnapshot& s) { return s.joint_torque_Nm[i]; }});
+  }
+  for (int i = 0; i < 6; ++i) {
+    f.push_back({"cmd" + std::to_string(i + 1), [i](const HapticSnapshot& s) { return double(s.motor_commands[i]); }});
+  }
+  add_vec3(f, "hand_f", "_N", &HapticSnapshot::operator_force_N);
+  f.push_back({"scene", [](const HapticSnapshot& s) { return s.scene_value; }});
+  f.push_back({"buttons", [](const HapticSnapshot& s) { return double(s.buttons); }});
+  f.push_back({"period_error_us", [](const HapticSnapshot& s) { return s.period_error_us; }});
+  f.push_back({"compute_us", [](const HapticSnapshot& s) { return s.compute_us; }});
+  f.push_back({"overruns", [](const HapticSnapshot& s) { return double(s.overruns); }});
+  f.push_back({"faults", [](const HapticSnapshot& s) { return double(s.faults); }});
+  return f;
+}
+
+}  // namespace
+
+const std::vector<SnapshotField>& snapshot_fields() {
+  static const std::vector<SnapshotField> fields = make_fields();
+  return fields;
+}
+
+}  // namespace falconry::engine

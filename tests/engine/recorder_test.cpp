@@ -1,0 +1,71 @@
+#include "engine/recorder.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <thread>
+
+namespace falconry::engine {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::filesystem::path temp(const char* name) { return std::filesystem::temp_directory_path() / name; }
+
+TEST(Recorder, WritesEveryRecordedRowBeforeStopReturns) {
+  const auto path = temp("falconry_recorder_all.csv");
+  Status s;
+  Recorder r(path, {"t_s", "fx_N", "tick"}, s, 100);
+  ASSERT_TRUE(s) << s.message();
+  // a producer thread at full speed, as the haptic thread would be
+  std::thread producer([&] {
+    for (int i = 0; i < 50000; ++i) {
+      HapticSnapshot snap;
+      snap.tick = static_cast<std::uint64_t>(i);
+      snap.t_s = i * 1e-3;
+      snap.force_N = Vec3(0.5 * i, 0, 0);
+      while (!r.record(snap)) std::this_thread::yield();
+    }
+  });
+  producer.join();
+  ASSERT_TRUE(r.stop());
+  EXPECT_EQ(r.written(), 50000u);
+  EXPECT_EQ(r.kept().size(), 500u);
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line, "t_s,fx_N,tick");
+  long rows = 0, last_tick = -1;
+  bool ordered = true;
+  while (std::getline(f, line)) {
+    const long tick = std::stol(line.substr(line.rfind(',') + 1));
+    if (tick != last_tick + 1) ordered = false;
+    last_tick = tick;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 50000);
+  EXPECT_TRUE(ordered);
+  std::filesystem::remove(path);
+}
+
+TEST(Recorder, UnknownFieldsAndUnwritableFilesAreErrors) {
+  Status s;
+  Recorder bad_field(temp("falconry_recorder_bad.csv"), {"t_s", "warp_factor"}, s);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("warp_factor"));
+  EXPECT_THAT(s.message(), HasSubstr("tool_x_m"));
+  Recorder bad_path("/nonexistent-folder/x.csv", {}, s);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("cannot write"));
+}
+
+TEST(Recorder, AllFieldsHaveDistinctNames) {
+  std::set<std::string> names;
+  for (const auto& f : snapshot_fields()) EXPECT_TRUE(names.insert(f.name).second) << f.name;
+  EXPECT_GT(names.size(), 40u);
+}
+
+}  // namespace
+}  // namespace falconry::engine
