@@ -13,7 +13,7 @@ Status load_config(const std::filesystem::path& path, Config& config) {
   const bool ok =
       r.only_known({"falcon.firmware", "falcon.serial", "loop.rate_hz", "run.duration_s", "run.out",
                     "wall.offset_m", "wall.stiffness_N_m", "wall.damping_N_s_m", "safety.max_force_N",
-                    "safety.ramp_s"}) &&
+                    "safety.max_torque_Nm", "safety.ramp_s"}) &&
       r.string("falcon.firmware", firmware) && r.string("falcon.serial", next.serial) &&
       r.number("loop.rate_hz", next.rate_hz, 500.0, 4000.0) &&
       r.number("run.duration_s", next.duration_s, 0.001, 86400.0) && r.string("run.out", out) &&
@@ -21,6 +21,7 @@ Status load_config(const std::filesystem::path& path, Config& config) {
       r.number("wall.stiffness_N_m", next.wall.stiffness_N_m, 0.0, 10000.0) &&
       r.number("wall.damping_N_s_m", next.wall.damping_N_s_m, 0.0, 100.0) &&
       r.number("safety.max_force_N", next.limits.max_force_N, 0.0, 20.0) &&
+      r.number("safety.max_torque_Nm", next.limits.max_torque_Nm, 0.0, 5.0) &&
       r.number("safety.ramp_s", ramp_s, 0.0, 10.0);
   if (!ok) return r.status();
   if (!firmware.empty()) {

@@ -7,5 +7,6 @@ add_library(falconry_engine STATIC
   workspace_scaling.cpp
   snapshot.cpp
   recorder.cpp
+  teleoperation.cpp
 )
 target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB)

@@ -1,6 +1,7 @@
 #include "engine/safety.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace falconry::engine {
 
@@ -33,6 +34,35 @@ Vec3 ForceGuard::filter(const Vec3& force_N, Nanos now) {
     ++limited_;
   }
   return ramp_factor(now) * f;
+}
+
+Wrench ForceGuard::filter(const Wrench& w, Nanos now, Nanos period, Nanos nominal_period) {
+  if (started_ && period > limits_.stall_ticks * nominal_period) {
+    ++stalls_;
+    start(now);  // ramp in again from zero
+  }
+  if (!w.force_N.allFinite() || !w.torque_Nm.allFinite()) {
+    ++non_finite_;
+    latched_ = true;
+  }
+  if (latched_ || !started_) return Wrench{};
+  Wrench out = w;
+  const double f = out.force_N.norm(), t = out.torque_Nm.norm();
+  if (f > limits_.max_force_N) out.force_N *= limits_.max_force_N / f;
+  if (t > limits_.max_torque_Nm) out.torque_Nm *= limits_.max_torque_Nm / t;
+  if (f > limits_.max_force_N || t > limits_.max_torque_Nm) ++limited_;
+  const double ramp = ramp_factor(now);
+  out.force_N *= ramp;
+  out.torque_Nm *= ramp;
+  return out;
+}
+
+PassivityCheck passivity(double K, double B, double T, double b) {
+  PassivityCheck c;
+  c.required_damping_N_s_m = 0.5 * K * T + std::abs(B);
+  c.margin_N_s_m = b - c.required_damping_N_s_m;
+  c.max_stiffness_N_m = std::max(0.0, 2.0 * (b - std::abs(B)) / T);
+  return c;
 }
 
 }  // namespace falconry::engine

@@ -1,6 +1,9 @@
-// Safety between a scene's wrench and a device: a non-finite force is zero
-// output in the same tick and a latched, counted fault; the force is limited
-// per device; it ramps in at start and after a fault is cleared.
+// Safety between a scene's wrench and a device: a non-finite wrench is zero
+// output in the same tick and a latched, counted fault; force and torque are
+// limited per device; output ramps in at start and after a fault is cleared;
+// a loop that stalls for more than a few ticks zeroes the output and ramps in
+// again (the devices' own watchdogs, 3 ms on a Falcon and 5 ms on the wrist,
+// have already cut their motors while the loop was away).
 #pragma once
 
 #include <cstdint>
@@ -11,8 +14,15 @@
 namespace falconry::engine {
 
 struct ForceLimits {
-  double max_force_N = 8.9;  // the Falcon's rated force
+  double max_force_N = 8.9;     // the Falcon's rated force
+  double max_torque_Nm = 0.25;  // the wrist's (or stylus') torque; chosen near the wrist's saturation
   Nanos ramp{std::chrono::milliseconds(500)};
+  int stall_ticks = 5;  // a period longer than this many nominal periods is a stall
+};
+
+struct Wrench {
+  Vec3 force_N = Vec3::Zero();
+  Vec3 torque_Nm = Vec3::Zero();
 };
 
 class ForceGuard {
@@ -23,12 +33,16 @@ class ForceGuard {
   void start(Nanos now);
   // the force to send this tick
   Vec3 filter(const Vec3& force_N, Nanos now);
+  // the wrench to send this tick; `period` is the time since the last tick
+  // (a stall when longer than stall_ticks nominal periods)
+  Wrench filter(const Wrench& w, Nanos now, Nanos period, Nanos nominal_period);
   // clears a latched fault; output ramps in again from zero
   void clear_fault(Nanos now);
 
   bool fault_latched() const { return latched_; }
   std::uint64_t non_finite_count() const { return non_finite_; }
   std::uint64_t limited_count() const { return limited_; }
+  std::uint64_t stall_count() const { return stalls_; }
   double ramp_factor(Nanos now) const;
 
  private:
@@ -38,6 +52,21 @@ class ForceGuard {
   bool latched_ = false;
   std::uint64_t non_finite_ = 0;
   std::uint64_t limited_ = 0;
+  std::uint64_t stalls_ = 0;
 };
+
+// Colgate & Brown (1994), "Factors affecting the Z-width of a haptic display":
+// a virtual wall of stiffness K and damping B sampled at period T is passive
+// when the physical damping b (device plus hand) satisfies b > K T / 2 + |B|.
+struct PassivityCheck {
+  double required_damping_N_s_m = 0.0;  // K T / 2 + |B|
+  double margin_N_s_m = 0.0;            // b minus that; < 0: may go unstable
+  double max_stiffness_N_m = 0.0;       // the K that would just be passive with this B
+  bool passive() const { return margin_N_s_m > 0.0; }
+};
+
+// b: the damping the device and the hand add (N s/m); a relaxed grip gives a
+// few N s/m. Chosen default: 4 N s/m, the scripted hand's.
+PassivityCheck passivity(double stiffness_N_m, double damping_N_s_m, double period_s, double physical_damping_N_s_m = 4.0);
 
 }  // namespace falconry::engine

@@ -15,7 +15,7 @@ TEST(ForceGuard, NothingBeforeStart) {
 }
 
 TEST(ForceGuard, RampsInLinearly) {
-  ForceGuard g(ForceLimits{8.9, milliseconds(500)});
+  ForceGuard g(ForceLimits{8.9, 1.0, milliseconds(500)});
   g.start(milliseconds(0));
   EXPECT_EQ(g.filter(Vec3(2, 0, 0), milliseconds(0)), Vec3::Zero());
   EXPECT_TRUE(g.filter(Vec3(2, 0, 0), milliseconds(250)).isApprox(Vec3(1, 0, 0)));
@@ -23,7 +23,7 @@ TEST(ForceGuard, RampsInLinearly) {
 }
 
 TEST(ForceGuard, LimitsTheMagnitudeAndKeepsTheDirection) {
-  ForceGuard g(ForceLimits{5.0, Nanos{0}});
+  ForceGuard g(ForceLimits{5.0, 1.0, Nanos{0}});
   g.start(Nanos{0});
   const Vec3 f = g.filter(Vec3(6, 8, 0), milliseconds(1));
   EXPECT_NEAR(f.norm(), 5.0, 1e-12);
@@ -32,7 +32,7 @@ TEST(ForceGuard, LimitsTheMagnitudeAndKeepsTheDirection) {
 }
 
 TEST(ForceGuard, NonFiniteForceIsZeroInTheSameTickAndLatches) {
-  ForceGuard g(ForceLimits{8.9, Nanos{0}});
+  ForceGuard g(ForceLimits{8.9, 1.0, Nanos{0}});
   g.start(Nanos{0});
   EXPECT_EQ(g.filter(Vec3(std::nan(""), 1, 1), milliseconds(1)), Vec3::Zero());
   EXPECT_TRUE(g.fault_latched());
@@ -40,11 +40,60 @@ TEST(ForceGuard, NonFiniteForceIsZeroInTheSameTickAndLatches) {
   EXPECT_EQ(g.filter(Vec3(INFINITY, 0, 0), milliseconds(3)), Vec3::Zero());
   EXPECT_EQ(g.non_finite_count(), 2u);
   // clearing ramps in again from zero
-  ForceGuard r(ForceLimits{8.9, milliseconds(100)});
+  ForceGuard r(ForceLimits{8.9, 1.0, milliseconds(100)});
   r.start(Nanos{0});
   (void)r.filter(Vec3(NAN, 0, 0), milliseconds(200));
   r.clear_fault(milliseconds(300));
   EXPECT_TRUE(r.filter(Vec3(4, 0, 0), milliseconds(350)).isApprox(Vec3(2, 0, 0)));
+}
+
+}  // namespace
+}  // namespace falconry::engine
+
+namespace falconry::engine {
+namespace {
+
+TEST(ForceGuardWrench, LimitsForceAndTorqueSeparately) {
+  ForceGuard g(ForceLimits{5.0, 0.2, Nanos{0}, 5});
+  g.start(Nanos{0});
+  const Nanos T = std::chrono::milliseconds(1);
+  const Wrench w = g.filter(Wrench{Vec3(0, 6, 8), Vec3(0.3, 0, 0.4)}, T, T, T);
+  EXPECT_NEAR(w.force_N.norm(), 5.0, 1e-12);
+  EXPECT_NEAR(w.torque_Nm.norm(), 0.2, 1e-12);
+  EXPECT_TRUE(w.torque_Nm.normalized().isApprox(Vec3(0.6, 0, 0.8)));
+  const Wrench nan = g.filter(Wrench{Vec3::Zero(), Vec3(NAN, 0, 0)}, 2 * T, T, T);
+  EXPECT_EQ(nan.force_N, Vec3::Zero());
+  EXPECT_EQ(nan.torque_Nm, Vec3::Zero());
+  EXPECT_TRUE(g.fault_latched());
+}
+
+TEST(ForceGuardWrench, AStalledLoopZeroesAndRampsInAgain) {
+  ForceGuard g(ForceLimits{8.9, 1.0, std::chrono::milliseconds(100), 5});
+  const Nanos T = std::chrono::milliseconds(1);
+  g.start(Nanos{0});
+  const Wrench full = g.filter(Wrench{Vec3(2, 0, 0), Vec3::Zero()}, std::chrono::milliseconds(500), T, T);
+  EXPECT_NEAR(full.force_N.x(), 2.0, 1e-12);
+  // the next tick comes 6 ms late: a stall
+  const Wrench after = g.filter(Wrench{Vec3(2, 0, 0), Vec3::Zero()}, std::chrono::milliseconds(506), 6 * T, T);
+  EXPECT_EQ(after.force_N, Vec3::Zero());
+  EXPECT_EQ(g.stall_count(), 1u);
+  const Wrench ramping = g.filter(Wrench{Vec3(2, 0, 0), Vec3::Zero()}, std::chrono::milliseconds(556), T, T);
+  EXPECT_NEAR(ramping.force_N.x(), 1.0, 1e-9);
+  // a late tick under the limit is not a stall
+  (void)g.filter(Wrench{}, std::chrono::milliseconds(560), 4 * T, T);
+  EXPECT_EQ(g.stall_count(), 1u);
+}
+
+TEST(Passivity, ColgateAndBrownCondition) {
+  // b > K T / 2 + |B|
+  const PassivityCheck ok = passivity(2000.0, 0.5, 1e-3, 4.0);
+  EXPECT_NEAR(ok.required_damping_N_s_m, 1.5, 1e-12);
+  EXPECT_TRUE(ok.passive());
+  EXPECT_NEAR(ok.max_stiffness_N_m, 7000.0, 1e-9);
+  EXPECT_FALSE(passivity(8000.0, 0.5, 1e-3, 4.0).passive());
+  // a faster loop renders a stiffer wall
+  EXPECT_TRUE(passivity(8000.0, 0.5, 0.25e-3, 4.0).passive());
+  EXPECT_FALSE(passivity(100.0, 5.0, 1e-3, 4.0).passive()) << "damping needs physical damping too";
 }
 
 }  // namespace

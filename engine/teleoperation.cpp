@@ -1,0 +1,62 @@
+#include "engine/teleoperation.hpp"
+
+#include <cmath>
+
+namespace falconry::engine {
+
+Vec3 rotation_log(const Eigen::Quaterniond& q_in) {
+  Eigen::Quaterniond q = q_in.normalized();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  if (s < 1e-12) return 2.0 * q.vec();  // small angle: log ~ 2 v
+  return (2.0 * std::atan2(s, q.w()) / s) * q.vec();
+}
+
+Eigen::Quaterniond rotation_exp(const Vec3& v) {
+  const double angle = v.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
+}
+
+void AdmittanceController::reset(const Vec3& x_m, const Eigen::Quaterniond& q_m) {
+  x_ = x_m;
+  v_.setZero();
+  q_ = q_m.normalized();
+  w_.setZero();
+}
+
+void AdmittanceController::step(const Vec3& x_m, const Eigen::Quaterniond& q_m, const Vec3& force_N,
+                                const Vec3& torque_Nm, double dt) {
+  // backward Euler: v+ = (M v + dt (F - K (x - x_m))) / (M + dt B + dt^2 K), x+ = x + dt v+
+  const double M = params_.mass.force, B = params_.damping.force, K = params_.stiffness.force;
+  v_ = (M * v_ + dt * (force_N - K * (x_ - x_m))) / (M + dt * B + dt * dt * K);
+  x_ += dt * v_;
+  // the same on the orientation error e = log(q_c q_m^-1), with e+ ~ e + dt w+
+  const double I = params_.mass.moment, Br = params_.damping.moment, Kr = params_.stiffness.moment;
+  const Vec3 e = rotation_log(q_ * q_m.conjugate());
+  w_ = (I * w_ + dt * (torque_Nm - Kr * e)) / (I + dt * Br + dt * dt * Kr);
+  q_ = (rotation_exp(dt * w_) * q_).normalized();
+}
+
+CouplingGains coupling_preset_uncoupled() { return CouplingGains{{0.0, 0.0}, {0.0, 0.0}}; }
+
+CouplingGains coupling_preset_coupled() {
+  // seed 000, Table 1: coupling damping <5.0, 1.2>, stiffness <170.0, 4.0>
+  return CouplingGains{{170.0, 4.0}, {5.0, 1.2}};
+}
+
+CouplingWrench coupling(const CouplingGains& g, const Vec3& x_master, const Vec3& v_master, const Vec3& x_slave,
+                        const Vec3& v_slave, const Eigen::Quaterniond& q_master, const Vec3& w_master,
+                        const Eigen::Quaterniond& q_slave, const Vec3& w_slave) {
+  CouplingWrench c;
+  const Vec3 spring = g.stiffness.force * (x_master - x_slave) + g.damping.force * (v_master - v_slave);
+  const Vec3 twist = g.stiffness.moment * rotation_log(q_master * q_slave.conjugate()) +
+                     g.damping.moment * (w_master - w_slave);
+  c.master_force_N = -spring;
+  c.master_torque_Nm = -twist;
+  c.slave_force_N = -c.master_force_N;
+  c.slave_torque_Nm = -c.master_torque_Nm;
+  return c;
+}
+
+}  // namespace falconry::engine
