@@ -8,5 +8,6 @@ add_library(falconry_engine STATIC
   snapshot.cpp
   recorder.cpp
   teleoperation.cpp
+  physics_world.cpp
 )
-target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB)
+target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB PkgConfig::BULLET)

@@ -10,7 +10,7 @@ falconry_add_test(NAME falcon_protocol_test SOURCES devices/falcon_protocol_test
 falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon_firmware_test.cpp LIBS falconry_engine)
 falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon_driver_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME engine_test
-  SOURCES engine/clock_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/exchange_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp
+  SOURCES engine/clock_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/exchange_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
   LIBS falconry_engine)
 falconry_add_test(NAME virtual_wall_test SOURCES scenes/virtual_wall_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME app_test

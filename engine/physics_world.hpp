@@ -1,0 +1,71 @@
+// A Bullet world (double precision) stepped at the haptic rate, with the
+// contact wrench one body exerts on another about a chosen point, summed from
+// the contact manifolds of the last step (normal and friction impulses over
+// the step). Bullet stays behind this header.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "devices/eigen_types.hpp"
+#include "engine/safety.hpp"
+
+namespace falconry::engine {
+
+struct Material {
+  double friction = 0.5;
+  double rolling_friction = 0.0;
+  double restitution = 0.0;
+};
+
+struct BodyPose {
+  BodyPose() = default;
+  // (no aggregate initialisation: a braced {} Eigen quaternion is left uninitialised)
+  explicit BodyPose(const Vec3& p, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity())
+      : position_m(p), orientation(q) {}
+  Vec3 position_m = Vec3::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+};
+
+enum class BodyKind { dynamic, fixed, kinematic };
+
+class PhysicsWorld {
+ public:
+  explicit PhysicsWorld(const Vec3& gravity_m_s2 = Vec3(0, 0, -9.81));
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // bodies are numbered in the order they are added; mass is ignored unless dynamic
+  int add_box(const Vec3& half_extents_m, double mass_kg, const BodyPose& pose, BodyKind kind,
+              const Material& material = {});
+  int add_sphere(double radius_m, double mass_kg, const BodyPose& pose, BodyKind kind, const Material& material = {});
+  // an infinite static plane {p : n . p = offset}
+  int add_plane(const Vec3& normal, double offset_m, const Material& material = {});
+
+  // moves a kinematic body; Bullet infers its velocity from the motion
+  void set_kinematic_pose(int body, const BodyPose& pose);
+  // places a dynamic body, at rest
+  void reset_body(int body, const BodyPose& pose);
+
+  // one step of exactly dt (no substeps: the haptic loop is the clock)
+  void step(double dt_s);
+
+  BodyPose pose(int body) const;
+  Vec3 linear_velocity(int body) const;
+  Vec3 angular_velocity(int body) const;
+
+  // The force and torque (about `point`, world frame) that body `from` exerted
+  // on body `on` during the last step. Rolling friction is not included.
+  Wrench contact_wrench(int on, int from, const Vec3& point) const;
+  bool in_contact(int a, int b) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double last_dt_ = 0.0;
+};
+
+}  // namespace falconry::engine
