@@ -42,6 +42,28 @@ class TripleBuffer {
   std::atomic<std::uint8_t> middle_{1};
 };
 
+// UI -> haptic: a parameter set (gains) published whole by the UI and taken by
+// the haptic thread at a tick boundary, so a tick never sees half of an edit.
+template <class Params>
+class ParameterInbox {
+ public:
+  explicit ParameterInbox(const Params& initial) : buffer_(initial) {}
+  // UI thread
+  void publish(const Params& p) {
+    buffer_.back() = p;
+    buffer_.publish();
+  }
+  // haptic thread, at the start of a tick: true when `live` was replaced
+  bool take(Params& live) {
+    if (!buffer_.update()) return false;
+    live = buffer_.front();
+    return true;
+  }
+
+ private:
+  TripleBuffer<Params> buffer_;
+};
+
 // Bounded single-producer single-consumer queue. push() fails (and counts)
 // when full instead of waiting.
 template <class T, std::size_t kCapacity>

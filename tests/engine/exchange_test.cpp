@@ -73,6 +73,38 @@ TEST(TripleBuffer, NoUpdateWithoutAPublish) {
   EXPECT_FALSE(b.update());
 }
 
+TEST(ParameterInbox, EditsArriveWholeAtATickBoundary) {
+  struct Gains {
+    double k = 100.0, b = 1.0;  // an edit always keeps b = k / 100
+  };
+  ParameterInbox<Gains> inbox(Gains{});
+  std::atomic<bool> done{false};
+  std::atomic<int> taken{0};
+  std::atomic<int> last{0};
+  // the UI edits until the haptic side has taken many edits, however the threads are scheduled
+  std::thread ui([&] {
+    int i = 0;
+    while (taken.load() < 500 && i < 20'000'000) {
+      ++i;
+      inbox.publish(Gains{100.0 + i, (100.0 + i) / 100.0});
+    }
+    last.store(i);
+    done.store(true);
+  });
+  Gains live;
+  bool half_applied = false;
+  while (!done.load()) {
+    if (inbox.take(live)) taken.fetch_add(1);  // a tick boundary
+    if (live.b != live.k / 100.0) half_applied = true;
+  }
+  ui.join();
+  inbox.take(live);
+  EXPECT_FALSE(half_applied);
+  EXPECT_EQ(live.k, 100.0 + last.load()) << "the last edit wins";
+  EXPECT_GE(taken.load(), 500);
+  EXPECT_FALSE(inbox.take(live)) << "nothing new";
+}
+
 TEST(SpscRing, EverythingPushedIsPoppedOnceInOrder) {
   auto ring = std::make_unique<SpscRing<Checked, 1024>>();
   constexpr std::uint64_t kItems = 300000;
