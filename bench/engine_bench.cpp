@@ -2,6 +2,9 @@
 // controller, the coupling, publishing a snapshot and recording it.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <memory>
+
 #include "engine/exchange.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
