@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 namespace falconry::engine {
@@ -36,7 +37,8 @@ TEST(TripleBuffer, ReaderGetsWholeValuesInOrderUnderHammering) {
   // two really interleave however the threads are scheduled
   std::thread writer([&] {
     std::uint64_t i = 0;
-    while (seen.load() < 2000 && i < 50'000'000) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (seen.load() < 2000 && std::chrono::steady_clock::now() < give_up) {
       ++i;
       buffer.back() = Checked::of(i);
       buffer.publish();
@@ -84,7 +86,8 @@ TEST(ParameterInbox, EditsArriveWholeAtATickBoundary) {
   // the UI edits until the haptic side has taken many edits, however the threads are scheduled
   std::thread ui([&] {
     int i = 0;
-    while (taken.load() < 500 && i < 20'000'000) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (taken.load() < 500 && std::chrono::steady_clock::now() < give_up) {
       ++i;
       inbox.publish(Gains{100.0 + i, (100.0 + i) / 100.0});
     }
