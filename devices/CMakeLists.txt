@@ -12,6 +12,7 @@ add_library(falconry_devices STATIC
   dual_falcon.cpp
   falcon_wrist.cpp
   composite_mapping.cpp
+  haptic_device.cpp
   wrist_emulator.cpp
   wrist_driver.cpp
   usb_bulk_pipe.cpp

@@ -159,12 +159,17 @@ Status download_once(FalconTransport& t, std::span<const std::uint8_t> image, co
     if (t.write(kWake).status == IoStatus::disconnected) {
       return Status::error(step_error(HandshakeStep::wake, "the Falcon disconnected", kReplugAdvice));
     }
-    IoStatus st;
-    reply_size = read_exactly(t, reply, options.reply_timeout, st);
-    if (st == IoStatus::disconnected) {
-      return Status::error(step_error(HandshakeStep::wake, "the Falcon disconnected", kReplugAdvice));
+    // read until the answer is in, or the line stays quiet for a timeout
+    reply_size = 0;
+    while (!woke && reply_size < reply.size()) {
+      const IoResult r = t.read(std::span(reply).subspan(reply_size), options.reply_timeout);
+      if (r.status == IoStatus::disconnected) {
+        return Status::error(step_error(HandshakeStep::wake, "the Falcon disconnected", kReplugAdvice));
+      }
+      if (r.bytes == 0) break;
+      reply_size += r.bytes;
+      woke = contains_wake_reply(std::span(reply).first(reply_size));
     }
-    woke = contains_wake_reply(std::span(reply).first(reply_size));
   }
   if (!woke) {
     return Status::error(step_error(

@@ -9,5 +9,6 @@ add_library(falconry_engine STATIC
   recorder.cpp
   teleoperation.cpp
   physics_world.cpp
+  haptic_runtime.cpp
 )
 target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB PkgConfig::BULLET)

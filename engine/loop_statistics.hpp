@@ -55,6 +55,7 @@ class LoopStatistics {
   void clear();
   LoopSummary summary() const;
   Nanos nominal_period() const { return period_; }
+  std::uint64_t overruns() const { return overruns_; }
 
  private:
   Nanos period_;

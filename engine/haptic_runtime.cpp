@@ -1,0 +1,80 @@
+#include "engine/haptic_runtime.hpp"
+
+#include <limits>
+
+namespace falconry::engine {
+
+HapticRuntime::HapticRuntime(Clock& clock, devices::HapticDevice& device, SceneTick scene, RuntimeOptions options)
+    : clock_(clock),
+      device_(device),
+      scene_(std::move(scene)),
+      options_(options),
+      loop_(clock, LoopOptions{options.rate_hz}),
+      guard_(options.limits) {}
+
+HapticRuntime::~HapticRuntime() { stop(); }
+
+void HapticRuntime::start(Recorder* recorder) {
+  if (running()) return;
+  recorder_ = recorder;
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread([this] {
+    if (options_.request_realtime) realtime_ = request_realtime();
+    t0_ = clock_.now();
+    last_start_ = t0_;
+    guard_.start(t0_);
+    // until stop(): the loop's own end is far away
+    loop_.run(Nanos{std::numeric_limits<std::int64_t>::max() / 4}, [this](const HapticLoop::TickInfo& t) { return tick(t); });
+    // however the loop ended, the motors end at zero
+    device_.write(Vec3::Zero(), Vec3::Zero());
+    device_.stop();
+    running_.store(false, std::memory_order_release);
+  });
+}
+
+void HapticRuntime::stop() {
+  loop_.stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
+  device_.read(t.now);
+  const devices::DeviceSample& sample = device_.sample();
+  const double t_s = to_seconds(t.now - t0_);
+  Wrench wanted;
+  if (sample.valid) wanted = scene_(sample, t_s, t.dt_s);
+  const Nanos period = t.index ? t.now - last_start_ : loop_.period();
+  last_start_ = t.now;
+  const Wrench out = guard_.filter(wanted, t.now, period, loop_.period());
+  device_.write(out.force_N, out.torque_Nm);
+  const devices::DeviceOutput& o = device_.output();
+
+  HapticSnapshot& s = snapshots_.back();
+  s.t_s = t_s;
+  s.tick = t.index;
+  s.falcon_position_m = sample.falcon_position_m;
+  s.tool_position_m = sample.position_m;
+  s.tool_velocity_m_s = sample.velocity_m_s;
+  s.orientation_wxyz = {sample.orientation.w(), sample.orientation.x(), sample.orientation.y(), sample.orientation.z()};
+  s.buttons = sample.buttons;
+  s.force_N = o.force_N;
+  s.torque_Nm = o.torque_Nm;
+  s.joint_torque_Nm = o.joint_torque_Nm;
+  s.motor_commands = o.motor_commands;
+  s.period_error_us = 1e-3 * double((period - loop_.period()).count());
+  s.compute_us = 1e-3 * double((clock_.now() - t.now).count());
+  const std::uint32_t faults = (sample.valid ? 0u : kFaultKinematics) | (device_.connected() ? 0u : kFaultDisconnected) |
+                               (guard_.fault_latched() ? kFaultNonFiniteWrench : 0u) |
+                               (o.saturated ? kFaultSaturated : 0u);
+  // a fault that was not there the tick before is a new one
+  if (faults & ~last_faults_ & ~kFaultSaturated) ++fault_count_;
+  last_faults_ = faults;
+  s.faults = faults;
+  s.fault_count = fault_count_;
+  s.overruns = loop_.statistics().overruns();
+  if (recorder_) recorder_->record(s);
+  snapshots_.publish();
+  return device_.connected();
+}
+
+}  // namespace falconry::engine

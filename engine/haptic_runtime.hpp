@@ -1,0 +1,76 @@
+// The haptic thread: any HapticDevice, a scene that turns the device's pose
+// into a wrench, safety between them, at a fixed rate on its own thread.
+// Each tick: read the device, step the scene, filter, write, publish a
+// snapshot (lock-free), record it (lock-free). Starting and stopping leave
+// every motor at zero: the device is stopped (zero output, deactivated) when
+// the loop ends, however it ends.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <thread>
+
+#include "devices/haptic_device.hpp"
+#include "engine/exchange.hpp"
+#include "engine/haptic_loop.hpp"
+#include "engine/recorder.hpp"
+#include "engine/safety.hpp"
+#include "engine/snapshot.hpp"
+
+namespace falconry::engine {
+
+// The scene's part of a tick: the wrench for the device's pose. `t_s` is the
+// time since the loop started, `dt_s` the nominal period.
+using SceneTick = std::function<Wrench(const devices::DeviceSample& sample, double t_s, double dt_s)>;
+
+struct RuntimeOptions {
+  double rate_hz = 1000.0;
+  ForceLimits limits{};
+  bool request_realtime = false;  // SCHED_FIFO and mlockall for the haptic thread
+};
+
+class HapticRuntime {
+ public:
+  HapticRuntime(Clock& clock, devices::HapticDevice& device, SceneTick scene, RuntimeOptions options = {});
+  ~HapticRuntime();  // stops
+  HapticRuntime(const HapticRuntime&) = delete;
+  HapticRuntime& operator=(const HapticRuntime&) = delete;
+
+  // The device must have been started. The recorder, if any, must outlive the run.
+  void start(Recorder* recorder = nullptr);
+  // Ends the loop, joins the thread, stops the device (zero output).
+  void stop();
+  bool running() const { return running_.load(std::memory_order_acquire); }
+
+  // UI side: the newest snapshot (single reader)
+  const HapticSnapshot& latest() {
+    snapshots_.update();
+    return snapshots_.front();
+  }
+  // after stop()
+  LoopSummary summary() const { return loop_.statistics().summary(); }
+  std::optional<RealtimeStatus> realtime() const { return realtime_; }
+  const ForceGuard& guard() const { return guard_; }
+
+ private:
+  bool tick(const HapticLoop::TickInfo& t);
+
+  Clock& clock_;
+  devices::HapticDevice& device_;
+  SceneTick scene_;
+  RuntimeOptions options_;
+  HapticLoop loop_;
+  ForceGuard guard_;
+  TripleBuffer<HapticSnapshot> snapshots_;
+  Recorder* recorder_ = nullptr;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::optional<RealtimeStatus> realtime_;
+  Nanos t0_{0};
+  Nanos last_start_{0};
+  std::uint32_t fault_count_ = 0;
+  std::uint32_t last_faults_ = 0;
+};
+
+}  // namespace falconry::engine

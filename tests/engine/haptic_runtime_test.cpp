@@ -1,0 +1,163 @@
+#include "engine/haptic_runtime.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include "devices/falcon_emulator.hpp"
+#include "devices/scripted_hand.hpp"
+#include "devices/wrist_emulator.hpp"
+#include "engine/clock.hpp"
+#include "scenes/virtual_wall.hpp"
+
+namespace falconry::engine {
+namespace {
+
+using namespace falconry::devices;
+
+const FalconModel& model() {
+  static const FalconModel m;
+  return m;
+}
+
+// an emulated Falcon held by a scripted hand, with its driver
+struct EmulatedFalcon {
+  EmulatedFalcon(Clock& clock, HandTrajectory trajectory)
+      : emulator(model(), clock), hand(model(), std::move(trajectory), clock.now()), driver(model(), emulator) {
+    emulator.set_actor(&hand);
+  }
+  FalconEmulator emulator;
+  ScriptedHand hand;
+  FalconDriver driver;
+};
+
+// homing strokes for the first six seconds (a second Falcon homes after the
+// first), then the grip is held at the centre
+HandTrajectory hold_after_homing() {
+  return [](double t) -> Vec3 {
+    return t < 6.0 ? Vec3(0.045 * std::sin(M_PI * t), 0.0, 0.0) : Vec3(Vec3::Zero());
+  };
+}
+
+std::vector<std::uint8_t> image() { return std::vector<std::uint8_t>(1000, 0x5A); }
+
+void run_until(HapticRuntime& rt, double t_s) {
+  while (rt.running() && rt.latest().t_s < t_s) std::this_thread::sleep_for(std::chrono::microseconds(200));
+}
+
+std::filesystem::path csv(const char* name) { return std::filesystem::temp_directory_path() / name; }
+
+TEST(HapticRuntime, RendersASceneOnItsOwnThreadAndEndsAtZero) {
+  SimulatedClock clock;
+  EmulatedFalcon f(clock, homing_stroke_then(exploring_circle()));
+  FalconDevice device(f.driver, image());
+  ASSERT_TRUE(device.start(clock));
+  scenes::VirtualWallParams wall;
+  HapticRuntime rt(clock, device, [&](const DeviceSample& s, double, double) {
+    return Wrench{scenes::wall_force(wall, s.position_m, s.velocity_m_s).force_N, Vec3::Zero()};
+  });
+  Status st;
+  Recorder rec(csv("falconry_runtime_wall.csv"), {"t_s", "fx_N"}, st, 1, 100000);
+  ASSERT_TRUE(st);
+  rt.start(&rec);
+  run_until(rt, 4.0);
+  EXPECT_TRUE(rt.running());
+  rt.stop();
+  ASSERT_TRUE(rec.stop());
+  EXPECT_FALSE(rt.running());
+  const LoopSummary sum = rt.summary();
+  EXPECT_GE(sum.ticks, 4000u);
+  double peak = 0.0;
+  for (const HapticSnapshot& s : rec.kept()) peak = std::max(peak, s.force_N.x());
+  EXPECT_GT(peak, 3.0) << "the hand pushed into the wall and felt it";
+  EXPECT_EQ(f.emulator.motor_torque_Nm(), Vec3::Zero()) << "stopping leaves the motors at zero";
+  EXPECT_EQ(f.driver.state().phase, FalconPhase::homed);
+  std::filesystem::remove(csv("falconry_runtime_wall.csv"));
+}
+
+TEST(HapticRuntime, ANonFiniteWrenchIsZeroInTheSameTick) {
+  SimulatedClock clock;
+  EmulatedFalcon f(clock, hold_after_homing());
+  FalconDevice device(f.driver, image());
+  ASSERT_TRUE(device.start(clock));
+  HapticRuntime rt(clock, device, [](const DeviceSample&, double t, double) {
+    return Wrench{t < 1.0 ? Vec3(1.0, 0, 0) : Vec3(NAN, 0, 0), Vec3::Zero()};
+  });
+  Status st;
+  Recorder rec(csv("falconry_runtime_nan.csv"), {"t_s"}, st, 1, 100000);
+  ASSERT_TRUE(st);
+  rt.start(&rec);
+  run_until(rt, 1.5);
+  rt.stop();
+  ASSERT_TRUE(rec.stop());
+  bool seen_before = false, checked = false;
+  for (const HapticSnapshot& s : rec.kept()) {
+    if (s.t_s < 1.0 && s.t_s > 0.6) seen_before = seen_before || s.force_N.x() > 0.5;
+    if (s.t_s >= 1.0) {
+      EXPECT_EQ(s.force_N, Vec3::Zero()) << "at t = " << s.t_s;
+      EXPECT_TRUE(s.faults & kFaultNonFiniteWrench);
+      checked = true;
+    }
+  }
+  EXPECT_TRUE(seen_before);
+  EXPECT_TRUE(checked);
+  EXPECT_EQ(rt.guard().non_finite_count() > 0, true);
+  EXPECT_EQ(f.emulator.motor_torque_Nm(), Vec3::Zero());
+  std::filesystem::remove(csv("falconry_runtime_nan.csv"));
+}
+
+TEST(HapticRuntime, TheStylusRendersATorqueWithBothFalcons) {
+  SimulatedClock clock;
+  EmulatedFalcon a(clock, hold_after_homing()), b(clock, hold_after_homing());
+  DualFalconDevice device({&a.driver, &b.driver}, seed_dual_falcon_geometry(), image());
+  ASSERT_TRUE(device.start(clock));
+  HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) {
+    return Wrench{Vec3::Zero(), Vec3(0.0, 0.15, 0.0)};  // a torque about y: tilt the stylus
+  });
+  rt.start();
+  run_until(rt, 8.0);
+  const HapticSnapshot s = rt.latest();
+  rt.stop();
+  EXPECT_FALSE(s.faults & kFaultKinematics);
+  EXPECT_LT(s.force_N.norm(), 1e-9) << "a pure torque";
+  EXPECT_NEAR(s.torque_Nm.y(), 0.15, 1e-9);
+  int moving_1 = 0, moving_2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    moving_1 += s.motor_commands[static_cast<std::size_t>(i)] != 0;
+    moving_2 += s.motor_commands[static_cast<std::size_t>(3 + i)] != 0;
+  }
+  // a torque about y across the vertical stylus is a couple: +x at joint A, -x at joint B
+  EXPECT_GT(moving_1, 0);
+  EXPECT_GT(moving_2, 0);
+  EXPECT_EQ(a.emulator.motor_torque_Nm(), Vec3::Zero());
+  EXPECT_EQ(b.emulator.motor_torque_Nm(), Vec3::Zero());
+}
+
+TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
+  SimulatedClock clock;
+  EmulatedFalcon f(clock, hold_after_homing());
+  WristParams params;
+  WristEmulator wrist_emulator(params, clock);
+  WristDriver wrist(params, wrist_emulator);
+  FalconWristDevice device(f.driver, wrist, params, image());
+  ASSERT_TRUE(device.start(clock));
+  // a torque about the device's x, which is z of frame F: only joint 5 at the home pose
+  HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) {
+    return Wrench{Vec3::Zero(), Vec3(0.02, 0.0, 0.0)};
+  });
+  rt.start();
+  run_until(rt, 7.0);
+  const HapticSnapshot s = rt.latest();
+  rt.stop();
+  EXPECT_EQ(s.joint_torque_Nm[3], 0.0) << "joint 4";
+  EXPECT_NEAR(s.joint_torque_Nm[4], 0.02, 1e-3) << "joint 5";
+  EXPECT_NEAR(s.torque_Nm.x(), 0.02, 1e-9);
+  EXPECT_EQ(s.motor_commands[0], 0) << "no force, no Falcon torque";
+  EXPECT_EQ(wrist_emulator.current_A(), Vec3::Zero()) << "stopping leaves the wrist at zero";
+  EXPECT_EQ(f.emulator.motor_torque_Nm(), Vec3::Zero());
+}
+
+}  // namespace
+}  // namespace falconry::engine
