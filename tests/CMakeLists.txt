@@ -13,6 +13,7 @@ falconry_add_test(NAME engine_test
   SOURCES engine/clock_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/exchange_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
   LIBS falconry_engine)
 falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME virtual_wall_test SOURCES scenes/virtual_wall_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME app_test
   SOURCES app/kin_command_test.cpp app/config_test.cpp app/device_config_test.cpp app/cli_test.cpp

@@ -1,0 +1,123 @@
+// The real-time path allocates nothing: this program replaces the global
+// operator new with a counting one and runs whole ticks (device read, scene,
+// safety, device write, snapshot, record) of all three devices over their
+// emulators. Its own executable, because of the replaced operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "devices/falcon_emulator.hpp"
+#include "devices/haptic_device.hpp"
+#include "devices/scripted_hand.hpp"
+#include "devices/wrist_emulator.hpp"
+#include "engine/clock.hpp"
+#include "engine/exchange.hpp"
+#include "engine/safety.hpp"
+#include "engine/snapshot.hpp"
+#include "scenes/virtual_wall.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace falconry::engine {
+namespace {
+
+using namespace falconry::devices;
+
+const FalconModel& model() {
+  static const FalconModel m;
+  return m;
+}
+
+HandTrajectory strokes() {
+  return [circle = exploring_circle()](double t) -> Vec3 {
+    return t < 6.0 ? Vec3(0.045 * std::sin(M_PI * t), 0, 0) : circle(t);
+  };
+}
+
+// whole ticks of `device`; returns the allocations counted during them
+long allocations_in_ticks(Clock& clock, SimulatedClock& sim, HapticDevice& device, int ticks) {
+  ForceGuard guard;
+  guard.start(clock.now());
+  scenes::VirtualWallParams wall;
+  TripleBuffer<HapticSnapshot> snapshots;
+  auto ring = std::make_unique<SpscRing<HapticSnapshot, 256>>();
+  const Nanos T = std::chrono::milliseconds(1);
+  auto tick = [&] {
+    sim.advance(T);
+    device.read(clock.now());
+    const DeviceSample& s = device.sample();
+    Wrench w{scenes::wall_force(wall, s.position_m, s.velocity_m_s).force_N, Vec3(0.01, 0.005, 0.0)};
+    const Wrench out = guard.filter(w, clock.now(), T, T);
+    device.write(out.force_N, out.torque_Nm);
+    HapticSnapshot& snap = snapshots.back();
+    snap.tool_position_m = s.position_m;
+    snap.force_N = device.output().force_N;
+    snapshots.publish();
+    ring->push(snap);
+    (void)ring->pop();
+  };
+  for (int k = 0; k < 100; ++k) tick();  // warm-up: first-time paths may allocate
+  g_allocations.store(0);
+  g_counting.store(true);
+  for (int k = 0; k < ticks; ++k) tick();
+  g_counting.store(false);
+  return g_allocations.load();
+}
+
+TEST(NoAllocation, FalconTick) {
+  SimulatedClock clock;
+  FalconEmulator emu(model(), clock);
+  ScriptedHand hand(model(), strokes(), clock.now());
+  emu.set_actor(&hand);
+  FalconDriver driver(model(), emu);
+  FalconDevice device(driver, std::vector<std::uint8_t>(1000, 0x5A));
+  ASSERT_TRUE(device.start(clock));
+  EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
+  EXPECT_TRUE(device.sample().valid);
+}
+
+TEST(NoAllocation, DualFalconTick) {
+  SimulatedClock clock;
+  FalconEmulator e1(model(), clock), e2(model(), clock);
+  ScriptedHand h1(model(), strokes(), clock.now()), h2(model(), strokes(), clock.now());
+  e1.set_actor(&h1);
+  e2.set_actor(&h2);
+  FalconDriver d1(model(), e1), d2(model(), e2);
+  DualFalconDevice device({&d1, &d2}, seed_dual_falcon_geometry(), std::vector<std::uint8_t>(1000, 0x5A),
+                          [](const Vec3& p) { return Vec3(-100.0 * p); });
+  ASSERT_TRUE(device.start(clock));
+  EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
+  EXPECT_TRUE(device.sample().valid);
+}
+
+TEST(NoAllocation, FalconWristTick) {
+  SimulatedClock clock;
+  FalconEmulator emu(model(), clock);
+  ScriptedHand hand(model(), strokes(), clock.now());
+  emu.set_actor(&hand);
+  FalconDriver driver(model(), emu);
+  WristParams params;
+  WristEmulator wrist_emu(params, clock);
+  WristDriver wrist(params, wrist_emu);
+  FalconWristDevice device(driver, wrist, params, std::vector<std::uint8_t>(1000, 0x5A));
+  ASSERT_TRUE(device.start(clock));
+  EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
+  EXPECT_TRUE(device.sample().valid);
+}
+
+}  // namespace
+}  // namespace falconry::engine
