@@ -19,6 +19,10 @@
 #include "engine/snapshot.hpp"
 #include "scenes/virtual_wall.hpp"
 
+// GCC pairs the replaced operators with the built-in ones when it inlines and
+// warns of a mismatch that is not there: both sides here use malloc and free.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
