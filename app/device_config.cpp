@@ -9,9 +9,11 @@ namespace falconry::app {
 
 using namespace falconry::devices;
 
-Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& geometry) {
+Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& geometry,
+                        engine::SphericalConstraint* constraint) {
   TomlReader r(path);
   DualFalconGeometry g = geometry;
+  engine::SphericalConstraint c = constraint ? *constraint : engine::SphericalConstraint{};
   std::array<Vec3, 2> rpy_deg{};
   for (int i = 0; i < 2; ++i) {
     const Vec3 ypr = g.falcons[i].device_R_falcon.eulerAngles(2, 1, 0) * 180.0 / M_PI;
@@ -19,7 +21,10 @@ Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& g
   }
   bool ok = r.only_known({"handle_ratio", "rigid_length_m", "falcon1.rotation_rpy_deg", "falcon1.centre_m",
                           "falcon1.extension_m", "falcon2.rotation_rpy_deg", "falcon2.centre_m",
-                          "falcon2.extension_m"}) &&
+                          "falcon2.extension_m", "constraint.centre_m", "constraint.radius_m",
+                          "constraint.stiffness_N_m"}) &&
+            r.vec3("constraint.centre_m", c.centre_m, -1.0, 1.0) && r.number("constraint.radius_m", c.radius_m, 0.0, 1.0) &&
+            r.number("constraint.stiffness_N_m", c.stiffness_N_m, 0.0, 10000.0) &&
             r.number("handle_ratio", g.handle_ratio, 0.0, 1.0) &&
             r.number("rigid_length_m", g.rigid_length_m, 0.01, 1.0);
   for (int i = 0; i < 2 && ok; ++i) {
@@ -35,6 +40,7 @@ Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& g
   }
   if (!ok) return r.status();
   geometry = g;
+  if (constraint) *constraint = c;
   return Status::ok();
 }
 

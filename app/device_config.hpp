@@ -7,10 +7,14 @@
 #include "devices/dual_falcon.hpp"
 #include "devices/falcon_wrist.hpp"
 #include "devices/status.hpp"
+#include "engine/workspace_scaling.hpp"
 
 namespace falconry::app {
 
-Status load_dual_falcon(const std::filesystem::path& path, devices::DualFalconGeometry& geometry);
+// The file's [constraint] section, the spherical constraint on each Falcon,
+// goes into `constraint` when one is given.
+Status load_dual_falcon(const std::filesystem::path& path, devices::DualFalconGeometry& geometry,
+                        engine::SphericalConstraint* constraint = nullptr);
 Status load_falcon_wrist(const std::filesystem::path& path, devices::WristParams& params);
 
 // The shipped files, found beside the executable's source tree or installed assets.

@@ -24,6 +24,17 @@ TEST(DeviceConfig, ShippedDualFalconFileIsTheSeedGeometry) {
   }
 }
 
+TEST(DeviceConfig, TheConstraintComesFromTheSameFile) {
+  devices::DualFalconGeometry g = devices::seed_dual_falcon_geometry();
+  engine::SphericalConstraint c;
+  c.radius_m = 0.0;
+  c.stiffness_N_m = 0.0;
+  ASSERT_TRUE(load_dual_falcon(asset_path("devices/dual_falcon.toml"), g, &c));
+  EXPECT_EQ(c.radius_m, 0.223);
+  EXPECT_EQ(c.stiffness_N_m, 1000.0);
+  EXPECT_EQ(c.centre_m, Vec3(-0.210, 0.0, 0.0));
+}
+
 TEST(DeviceConfig, ShippedWristFileLoads) {
   devices::WristParams p;
   p.gear_ratio = 1;
