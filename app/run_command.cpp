@@ -5,15 +5,18 @@
 #include <csignal>
 #include <fstream>
 #include <memory>
+#include <thread>
 #include <ostream>
 #include <vector>
 
 #include "devices/falcon_driver.hpp"
 #include "devices/falcon_emulator.hpp"
+#include "devices/haptic_device.hpp"
 #include "devices/ftdi_transport.hpp"
 #include "devices/scripted_hand.hpp"
 #include "engine/clock.hpp"
 #include "engine/haptic_loop.hpp"
+#include "engine/haptic_runtime.hpp"
 #include "engine/plot.hpp"
 #include "engine/recorder.hpp"
 #include "engine/safety.hpp"
@@ -25,10 +28,10 @@ using namespace falconry::devices;
 
 namespace {
 
-std::atomic<engine::HapticLoop*> g_running_loop{nullptr};
+std::atomic<engine::HapticRuntime*> g_running{nullptr};
 
 extern "C" void on_interrupt(int) {
-  if (auto* loop = g_running_loop.load()) loop->stop();
+  if (auto* runtime = g_running.load()) runtime->request_stop();
 }
 
 // The emulator needs no Novint image; it echoes whatever it is sent. A
@@ -172,8 +175,6 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     return 2;
   }
 
-  if (options.clock == "real") out << "real-time: " << engine::request_realtime().to_string() << std::endl;
-
   const auto csv = cfg.out / "falcon_run.csv";
   const auto expected = static_cast<std::size_t>(cfg.duration_s * cfg.rate_hz) + 2;
   Status recording;
@@ -184,56 +185,45 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     return 2;
   }
 
-  engine::ForceGuard guard(cfg.limits);
-  engine::HapticLoop loop(*clock, engine::LoopOptions{cfg.rate_hz});
-  const Nanos t0 = clock->now();
-  guard.start(t0);
-  g_running_loop.store(&loop);
+  // the scene: a virtual wall; its penetration goes into each snapshot
+  // (written and read on the haptic thread only)
+  double penetration_m = 0.0;
+  engine::RuntimeOptions ro;
+  ro.rate_hz = cfg.rate_hz;
+  ro.limits = cfg.limits;
+  ro.request_realtime = options.clock == "real";
+  ro.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(cfg.duration_s));
+  ro.annotate = [&](engine::HapticSnapshot& s) {
+    s.scene_value = penetration_m;
+    s.operator_force_N = hand ? hand->last_force_N() : Vec3::Zero();
+  };
+  FalconDevice falcon(driver, {});  // brought up above, with the homing prompts
+  engine::HapticRuntime runtime(
+      *clock, falcon,
+      [&](const DeviceSample& s, double, double) {
+        const scenes::WallContact c = scenes::wall_force(cfg.wall, s.position_m, s.velocity_m_s);
+        penetration_m = c.penetration_m;
+        return engine::Wrench{c.force_N, Vec3::Zero()};
+      },
+      ro);
+
+  out << "running: the virtual wall for " << cfg.duration_s << " s at " << cfg.rate_hz << " Hz (Ctrl-C stops)"
+      << std::endl;
+  g_running.store(&runtime);
   auto previous_handler = std::signal(SIGINT, on_interrupt);
-
-  engine::HapticSnapshot snap;
-  Nanos last_start = t0;
-  loop.run(std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(cfg.duration_s)),
-           [&](const engine::HapticLoop::TickInfo& tick) {
-             driver.read(tick.now);
-             const FalconState& st = driver.state();
-             scenes::WallContact contact;
-             if (st.position_valid) contact = scenes::wall_force(cfg.wall, st.position_m, st.velocity_m_s);
-             driver.write(guard.filter(contact.force_N, tick.now));
-
-             snap.t_s = to_seconds(tick.now - t0);
-             snap.tick = tick.index;
-             snap.tool_position_m = st.position_m;
-             snap.tool_velocity_m_s = st.velocity_m_s;
-             snap.falcon_position_m[0] = st.position_m;
-             snap.buttons = st.buttons;
-             snap.force_N = st.force_N;
-             for (int i = 0; i < 3; ++i) {
-               snap.joint_torque_Nm[i] = st.torque_Nm[i];
-               snap.motor_commands[i] = st.commands.counts[i];
-             }
-             snap.operator_force_N = hand ? hand->last_force_N() : Vec3::Zero();
-             snap.scene_value = contact.penetration_m;
-             snap.period_error_us = tick.index ? 1e-3 * double((tick.now - last_start - loop.period()).count()) : 0.0;
-             last_start = tick.now;
-             snap.faults = (st.position_valid ? 0u : engine::kFaultKinematics) |
-                           (st.connected() ? 0u : engine::kFaultDisconnected) |
-                           (guard.fault_latched() ? engine::kFaultNonFiniteWrench : 0u) |
-                           (st.commands.saturated ? engine::kFaultSaturated : 0u);
-             snap.compute_us = 1e-3 * double((clock->now() - tick.now).count());
-             recorder.record(snap);
-             return st.connected();
-           });
-
+  runtime.start(&recorder);
+  // the loop ends at the duration, on Ctrl-C, or when the device stops answering
+  while (runtime.running()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  runtime.stop();
   std::signal(SIGINT, previous_handler);
-  g_running_loop.store(nullptr);
-  driver.deactivate();
+  g_running.store(nullptr);
 
   const FalconState& st = driver.state();
-  out << "loop: " << loop.statistics().summary().to_string() << '\n';
+  if (const auto rt = runtime.realtime()) out << "real-time: " << rt->to_string() << '\n';
+  out << "loop: " << runtime.summary().to_string() << '\n';
   out << "device: " << st.reports << " reports, " << st.fk_failures << " kinematics faults, " << st.saturated_ticks
-      << " saturated ticks, " << st.discarded_bytes << " garbage bytes skipped, " << guard.non_finite_count()
-      << " non-finite forces\n";
+      << " saturated ticks, " << st.discarded_bytes << " garbage bytes skipped, "
+      << runtime.guard().non_finite_count() << " non-finite forces\n";
   if (emulator) out << "emulator: " << emulator->commands_received() << " commands received\n";
 
   const Status recorded = recorder.stop();

@@ -1,5 +1,6 @@
 #include "engine/haptic_runtime.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace falconry::engine {
@@ -23,8 +24,9 @@ void HapticRuntime::start(Recorder* recorder) {
     t0_ = clock_.now();
     last_start_ = t0_;
     guard_.start(t0_);
-    // until stop(): the loop's own end is far away
-    loop_.run(Nanos{std::numeric_limits<std::int64_t>::max() / 4}, [this](const HapticLoop::TickInfo& t) { return tick(t); });
+    // until stop(), or the set duration
+    const Nanos forever{std::numeric_limits<std::int64_t>::max() / 4};
+    loop_.run(std::min(options_.duration, forever), [this](const HapticLoop::TickInfo& t) { return tick(t); });
     // however the loop ended, the motors end at zero
     device_.write(Vec3::Zero(), Vec3::Zero());
     device_.stop();
@@ -72,6 +74,7 @@ bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
   s.faults = faults;
   s.fault_count = fault_count_;
   s.overruns = loop_.statistics().overruns();
+  if (options_.annotate) options_.annotate(s);
   if (recorder_) recorder_->record(s);
   snapshots_.publish();
   return device_.connected();

@@ -24,10 +24,16 @@ namespace falconry::engine {
 // time since the loop started, `dt_s` the nominal period.
 using SceneTick = std::function<Wrench(const devices::DeviceSample& sample, double t_s, double dt_s)>;
 
+// Adds what only the caller knows (the scene's figure, an emulated hand's
+// force) to the tick's snapshot before it is published and recorded.
+using SnapshotAnnotation = std::function<void(HapticSnapshot& snapshot)>;
+
 struct RuntimeOptions {
   double rate_hz = 1000.0;
   ForceLimits limits{};
   bool request_realtime = false;  // SCHED_FIFO and mlockall for the haptic thread
+  Nanos duration = Nanos::max();  // the loop ends by itself after this much time
+  SnapshotAnnotation annotate{};
 };
 
 class HapticRuntime {
@@ -41,6 +47,8 @@ class HapticRuntime {
   void start(Recorder* recorder = nullptr);
   // Ends the loop, joins the thread, stops the device (zero output).
   void stop();
+  // Asks the loop to end after its current tick; safe from a signal handler.
+  void request_stop() { loop_.stop(); }
   bool running() const { return running_.load(std::memory_order_acquire); }
 
   // UI side: the newest snapshot (single reader)

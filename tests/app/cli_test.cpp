@@ -119,7 +119,7 @@ TEST_F(Cli, InterruptedRunKeepsItsData) {
   for (int i = 0; i < 100; ++i) {
     std::ifstream l(log);
     std::string text((std::istreambuf_iterator<char>(l)), {});
-    if (text.find("real-time:") != std::string::npos) break;
+    if (text.find("running:") != std::string::npos) break;
     usleep(50'000);
   }
   usleep(1'000'000);
