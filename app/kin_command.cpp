@@ -44,6 +44,8 @@ std::array<Vec3, 2> vec3_pair(const json& request, const char* key) {
 
 json to_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+json to_json(const MotorCommands& c) { return json::array({c.counts[0], c.counts[1], c.counts[2]}); }
+
 json to_json_rows(const Mat3& m) {
   json rows = json::array();
   for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
@@ -98,7 +100,7 @@ json falcon_from_position(const FalconModel& model, const json& request) {
     const Vec3 tau = joint_torques_Nm(J, force);
     const MotorCommands cmd = motor_commands(tau);
     out["torques_Nm"] = to_json(tau);
-    out["motor_commands"] = json::array({cmd.counts[0], cmd.counts[1], cmd.counts[2]});
+    out["motor_commands"] = to_json(cmd);
     out["saturated"] = cmd.saturated;
   }
   return out;
@@ -130,8 +132,6 @@ FalconSample falcon_sample(const FalconModel& model, const Vec3* encoders, const
   }
   return {p, J};
 }
-
-json to_json(const MotorCommands& c) { return json::array({c.counts[0], c.counts[1], c.counts[2]}); }
 
 json quaternion_json(const Eigen::Quaterniond& q) { return json::array({q.w(), q.x(), q.y(), q.z()}); }
 

@@ -15,11 +15,9 @@
 #include "devices/ftdi_transport.hpp"
 #include "devices/scripted_hand.hpp"
 #include "engine/clock.hpp"
-#include "engine/haptic_loop.hpp"
 #include "engine/haptic_runtime.hpp"
 #include "engine/plot.hpp"
 #include "engine/recorder.hpp"
-#include "engine/safety.hpp"
 #include "scenes/virtual_wall.hpp"
 
 namespace falconry::app {

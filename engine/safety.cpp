@@ -22,18 +22,8 @@ double ForceGuard::ramp_factor(Nanos now) const {
 }
 
 Vec3 ForceGuard::filter(const Vec3& force_N, Nanos now) {
-  if (!force_N.allFinite()) {
-    ++non_finite_;
-    latched_ = true;
-  }
-  if (latched_ || !started_) return Vec3::Zero();
-  Vec3 f = force_N;
-  const double norm = f.norm();
-  if (norm > limits_.max_force_N) {
-    f *= limits_.max_force_N / norm;
-    ++limited_;
-  }
-  return ramp_factor(now) * f;
+  // a force-only device: the same guard, with no period to judge a stall by
+  return filter(Wrench{force_N, Vec3::Zero()}, now, Nanos{0}, Nanos{1}).force_N;
 }
 
 Wrench ForceGuard::filter(const Wrench& w, Nanos now, Nanos period, Nanos nominal_period) {

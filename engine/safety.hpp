@@ -31,7 +31,7 @@ class ForceGuard {
 
   // begins (or restarts) the ramp
   void start(Nanos now);
-  // the force to send this tick
+  // the force to send this tick, for a force-only device without stall detection
   Vec3 filter(const Vec3& force_N, Nanos now);
   // the wrench to send this tick; `period` is the time since the last tick
   // (a stall when longer than stall_ticks nominal periods)
