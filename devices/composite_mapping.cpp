@@ -4,21 +4,28 @@ namespace falconry::devices {
 
 bool DualFalconMapping::update(const std::array<Vec3, 2>& theta_rad) {
   std::array<Vec3, 2> p;
+  std::array<Mat3, 2> J;
   for (int i = 0; i < 2; ++i) {
     const FkResult fk = forward_kinematics(model_, theta_rad[i], fk_[i]);
     if (fk.status != FkStatus::converged) return false;
-    J_[i] = fk.dx_dtheta;
+    J[i] = fk.dx_dtheta;
     p[i] = mechanism_to_device(model_, fk.position_m);
   }
-  p_ = p;
-  pose_ = stylus_pose(geometry_, p_[0], p_[1]);
+  set_falcons(p, J);
   return true;
+}
+
+void DualFalconMapping::set_falcons(const std::array<Vec3, 2>& falcon_p_m, const std::array<Mat3, 2>& dx_dtheta) {
+  p_ = falcon_p_m;
+  J_ = dx_dtheta;
+  pose_ = stylus_pose(geometry_, p_[0], p_[1]);
 }
 
 const DualMotorCommands& DualFalconMapping::render(const Vec3& force_N, const Vec3& torque_Nm,
                                                    const std::array<Vec3, 2>& extra_N) {
   wrench_ = distribute_wrench(geometry_, pose_, force_N, torque_Nm);
-  commands_ = dual_motor_commands(J_, {wrench_.falcon_forces_N[0] + extra_N[0], wrench_.falcon_forces_N[1] + extra_N[1]});
+  forces_ = {wrench_.falcon_forces_N[0] + extra_N[0], wrench_.falcon_forces_N[1] + extra_N[1]};
+  commands_ = dual_motor_commands(J_, forces_);
   return commands_;
 }
 

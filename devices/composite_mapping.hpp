@@ -19,12 +19,17 @@ class DualFalconMapping {
 
   // false when either Falcon's forward kinematics failed (the pose is not updated)
   bool update(const std::array<Vec3, 2>& theta_rad);
+  // the same from Falcons already solved (drivers that ran their own FK):
+  // each grip in its device frame and its forward Jacobian (mechanism frame)
+  void set_falcons(const std::array<Vec3, 2>& falcon_p_m, const std::array<Mat3, 2>& dx_dtheta);
   // extra: forces added per Falcon (its device frame) before saturation, e.g. the spherical constraint
   const DualMotorCommands& render(const Vec3& force_N, const Vec3& torque_Nm, const std::array<Vec3, 2>& extra_N);
 
   const StylusPose& pose() const { return pose_; }
   const StylusWrench& wrench() const { return wrench_; }
   const std::array<Vec3, 2>& falcon_positions_m() const { return p_; }
+  // each Falcon's force (its device frame) of the last render, extras included, before saturation
+  const std::array<Vec3, 2>& falcon_forces_N() const { return forces_; }
 
  private:
   const FalconModel& model_;
@@ -32,6 +37,7 @@ class DualFalconMapping {
   std::array<FalconFkState, 2> fk_{};
   std::array<Mat3, 2> J_{Mat3::Zero(), Mat3::Zero()};
   std::array<Vec3, 2> p_{Vec3::Zero(), Vec3::Zero()};
+  std::array<Vec3, 2> forces_{Vec3::Zero(), Vec3::Zero()};
   StylusPose pose_;
   StylusWrench wrench_;
   DualMotorCommands commands_;

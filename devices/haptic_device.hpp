@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "devices/clock.hpp"
+#include "devices/composite_mapping.hpp"
 #include "devices/dual_falcon.hpp"
 #include "devices/eigen_types.hpp"
 #include "devices/falcon_driver.hpp"
@@ -94,16 +95,15 @@ class DualFalconDevice final : public HapticDevice {
   const DeviceSample& sample() const override { return sample_; }
   const DeviceOutput& output() const override { return output_; }
   bool connected() const override;
-  const StylusPose& pose() const { return pose_; }
-  const StylusWrench& wrench() const { return wrench_; }
+  const StylusPose& pose() const { return mapping_.pose(); }
+  const StylusWrench& wrench() const { return mapping_.wrench(); }
 
  private:
   std::array<FalconDriver*, 2> drivers_;
   DualFalconGeometry geometry_;
+  DualFalconMapping mapping_;
   std::vector<std::uint8_t> firmware_;
   PerFalconForce per_falcon_force_;
-  StylusPose pose_;
-  StylusWrench wrench_;
   DeviceSample sample_;
   DeviceOutput output_;
 };
