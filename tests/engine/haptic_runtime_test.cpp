@@ -11,37 +11,18 @@
 #include "devices/wrist_emulator.hpp"
 #include "engine/clock.hpp"
 #include "scenes/virtual_wall.hpp"
+#include "tests/support/emulated_falcon.hpp"
 
 namespace falconry::engine {
 namespace {
 
 using namespace falconry::devices;
 
-const FalconModel& model() {
-  static const FalconModel m;
-  return m;
-}
+using falconry::testing::EmulatedFalcon;
 
-// an emulated Falcon held by a scripted hand, with its driver
-struct EmulatedFalcon {
-  EmulatedFalcon(Clock& clock, HandTrajectory trajectory)
-      : emulator(model(), clock), hand(model(), std::move(trajectory), clock.now()), driver(model(), emulator) {
-    emulator.set_actor(&hand);
-  }
-  FalconEmulator emulator;
-  ScriptedHand hand;
-  FalconDriver driver;
-};
+HandTrajectory hold_after_homing() { return falconry::testing::strokes_then_hold(); }
 
-// homing strokes for the first six seconds (a second Falcon homes after the
-// first), then the grip is held at the centre
-HandTrajectory hold_after_homing() {
-  return [](double t) -> Vec3 {
-    return t < 6.0 ? Vec3(0.045 * std::sin(M_PI * t), 0.0, 0.0) : Vec3(Vec3::Zero());
-  };
-}
-
-std::vector<std::uint8_t> image() { return std::vector<std::uint8_t>(1000, 0x5A); }
+std::vector<std::uint8_t> image() { return falconry::testing::test_firmware(); }
 
 void run_until(HapticRuntime& rt, double t_s) {
   while (rt.running() && rt.latest().t_s < t_s) std::this_thread::sleep_for(std::chrono::microseconds(200));

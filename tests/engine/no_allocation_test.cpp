@@ -18,6 +18,7 @@
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
 #include "scenes/virtual_wall.hpp"
+#include "tests/support/emulated_falcon.hpp"
 
 // GCC pairs the replaced operators with the built-in ones when it inlines and
 // warns of a mismatch that is not there: both sides here use malloc and free.
@@ -41,16 +42,10 @@ namespace {
 
 using namespace falconry::devices;
 
-const FalconModel& model() {
-  static const FalconModel m;
-  return m;
-}
+using falconry::testing::EmulatedFalcon;
+using falconry::testing::test_firmware;
 
-HandTrajectory strokes() {
-  return [circle = exploring_circle()](double t) -> Vec3 {
-    return t < 6.0 ? Vec3(0.045 * std::sin(M_PI * t), 0, 0) : circle(t);
-  };
-}
+HandTrajectory strokes() { return falconry::testing::strokes_then(exploring_circle()); }
 
 // whole ticks of `device`; returns the allocations counted during them
 long allocations_in_ticks(Clock& clock, SimulatedClock& sim, HapticDevice& device, int ticks) {
@@ -84,11 +79,8 @@ long allocations_in_ticks(Clock& clock, SimulatedClock& sim, HapticDevice& devic
 
 TEST(NoAllocation, FalconTick) {
   SimulatedClock clock;
-  FalconEmulator emu(model(), clock);
-  ScriptedHand hand(model(), strokes(), clock.now());
-  emu.set_actor(&hand);
-  FalconDriver driver(model(), emu);
-  FalconDevice device(driver, std::vector<std::uint8_t>(1000, 0x5A));
+  EmulatedFalcon f(clock, strokes());
+  FalconDevice device(f.driver, test_firmware());
   ASSERT_TRUE(device.start(clock));
   EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
   EXPECT_TRUE(device.sample().valid);
@@ -96,12 +88,8 @@ TEST(NoAllocation, FalconTick) {
 
 TEST(NoAllocation, DualFalconTick) {
   SimulatedClock clock;
-  FalconEmulator e1(model(), clock), e2(model(), clock);
-  ScriptedHand h1(model(), strokes(), clock.now()), h2(model(), strokes(), clock.now());
-  e1.set_actor(&h1);
-  e2.set_actor(&h2);
-  FalconDriver d1(model(), e1), d2(model(), e2);
-  DualFalconDevice device({&d1, &d2}, seed_dual_falcon_geometry(), std::vector<std::uint8_t>(1000, 0x5A),
+  EmulatedFalcon a(clock, strokes()), b(clock, strokes());
+  DualFalconDevice device({&a.driver, &b.driver}, seed_dual_falcon_geometry(), test_firmware(),
                           [](const Vec3& p) { return Vec3(-100.0 * p); });
   ASSERT_TRUE(device.start(clock));
   EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
@@ -110,14 +98,11 @@ TEST(NoAllocation, DualFalconTick) {
 
 TEST(NoAllocation, FalconWristTick) {
   SimulatedClock clock;
-  FalconEmulator emu(model(), clock);
-  ScriptedHand hand(model(), strokes(), clock.now());
-  emu.set_actor(&hand);
-  FalconDriver driver(model(), emu);
+  EmulatedFalcon f(clock, strokes());
   WristParams params;
   WristEmulator wrist_emu(params, clock);
   WristDriver wrist(params, wrist_emu);
-  FalconWristDevice device(driver, wrist, params, std::vector<std::uint8_t>(1000, 0x5A));
+  FalconWristDevice device(f.driver, wrist, params, test_firmware());
   ASSERT_TRUE(device.start(clock));
   EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
   EXPECT_TRUE(device.sample().valid);
