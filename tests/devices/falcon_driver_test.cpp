@@ -86,7 +86,7 @@ TEST_F(DriverTest, HomingFollowsTheStrokeAndShowsItOnTheLeds) {
   });
   ASSERT_TRUE(h) << h.message();
   EXPECT_TRUE(emulator->homed()[0] && emulator->homed()[1] && emulator->homed()[2]);
-  EXPECT_TRUE(leds_seen.count(kLedRed) || leds_seen.count(0)) << "red blinks while waiting";
+  EXPECT_TRUE(leds_seen.count(kLedRed)) << "red blinks while waiting";
   EXPECT_EQ(emulator->leds(), kLedGreen);
   EXPECT_FALSE(emulator->homing_mode()) << "the last packet leaves homing mode";
   ASSERT_FALSE(progress.empty());

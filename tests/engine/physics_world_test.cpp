@@ -70,6 +70,19 @@ TEST(PhysicsWorld, ABallRollsTowardTheLoweredEdgeOfAKinematicPlate) {
   EXPECT_GT(w.linear_velocity(ball).x(), 0.0);
 }
 
+TEST(PhysicsWorld, AResetBodyIsPlacedAtRest) {
+  PhysicsWorld w;
+  w.add_box(Vec3(0.1, 0.1, 0.005), 0.0, BodyPose{Vec3(0, 0, -0.005)}, BodyKind::fixed);
+  const int ball = w.add_sphere(0.02, 0.05, BodyPose{Vec3(0, 0, 0.3)}, BodyKind::dynamic);
+  for (int k = 0; k < 100; ++k) w.step(kDt);
+  ASSERT_LT(w.linear_velocity(ball).z(), -0.5) << "falling";
+  w.reset_body(ball, BodyPose{Vec3(0.05, 0.0, 0.3)});
+  EXPECT_TRUE(w.pose(ball).position_m.isApprox(Vec3(0.05, 0.0, 0.3)));
+  EXPECT_EQ(w.linear_velocity(ball), Vec3::Zero());
+  w.step(kDt);
+  EXPECT_NEAR(w.linear_velocity(ball).z(), -9.81 * kDt, 1e-6) << "and falls again from rest";
+}
+
 TEST(PhysicsWorld, NoContactNoWrench) {
   PhysicsWorld w;
   const int plate = w.add_box(Vec3(0.1, 0.1, 0.005), 0.0, BodyPose{}, BodyKind::fixed);
