@@ -26,6 +26,7 @@ add_library(falconry_app STATIC
   presets.cpp
   scene_config.cpp
   experiment_command.cpp
+  needle_experiment.cpp
   panel.cpp
   headless_command.cpp
   window_app.cpp

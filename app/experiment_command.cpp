@@ -13,6 +13,7 @@
 #include "engine/plot.hpp"
 #include "engine/teleoperation.hpp"
 #include "scenes/ball_beam.hpp"
+#include "scenes/needle.hpp"
 
 namespace falconry::app {
 
@@ -52,6 +53,11 @@ PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene) {
 
 PoseTrajectory scripted_player(scenes::Scene& scene) {
   if (auto* game = dynamic_cast<scenes::BallBeamScene*>(&scene)) return ball_beam_player(*game);
+  if (auto* needle = dynamic_cast<scenes::NeedleScene*>(&scene)) {
+    NeedlePlan plan;
+    plan.penetrations = 1000;  // as many as the run has time for
+    return needle_player(*needle, plan);
+  }
   return scripted_pose;
 }
 
@@ -92,62 +98,9 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
   return engine::write_png(path, engine::render_plot(panels, 1200, 1400));
 }
 
-}  // namespace
-
-int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& err) {
-  if (o.experiment != "ball-beam") {
-    err << "falconry: unknown experiment '" << o.experiment << "'; the experiments are: ball-beam\n";
-    return 2;
-  }
-  DeviceChoice choice;
-  if (Status s = parse_device(o.device, choice); !s) {
-    err << "falconry: " << s.message() << '\n';
-    return 2;
-  }
-  if (o.operator_kind != "scripted" && o.operator_kind != "human") {
-    err << "falconry: --operator must be scripted or human (got '" << o.operator_kind << "')\n";
-    return 2;
-  }
-  if (o.operator_kind == "scripted" && !choice.emulated) {
-    err << "falconry: a scripted operator can only hold an emulated device; use --operator human with '"
-        << o.device << "'\n";
-    return 2;
-  }
-  // every tick is kept in memory for the plot: about 0.8 kB each
-  if (!(o.duration_s > 0.0 && o.duration_s <= 300.0)) {
-    err << "falconry: --duration must be more than 0 and at most 300 s for an experiment\n";
-    return 2;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(o.config.out, ec);
-  if (ec) {
-    err << "falconry: cannot create output folder '" << o.config.out.string() << "': " << ec.message() << '\n';
-    return 2;
-  }
-  SessionOptions so;
-  so.config = o.config;
-  so.clock = o.operator_kind == "scripted" ? "simulated" : "real";
-  so.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(o.duration_s));
-  so.keep_every = 1;
-  if (o.operator_kind == "scripted")
-    so.script_for = scripted_player;
-  Session session(so);
-  std::string error;
-  if (!session.open("ball-beam", o.device, error)) {
-    err << "falconry: " << error << '\n';
-    return 2;
-  }
-  out << "experiment: ball and beam on " << session.device_name() << ", " << o.operator_kind << " operator, "
-      << o.duration_s << " s of " << so.clock << " time\n"
-      << std::flush;
-  if (!session.run_to_end(error)) {
-    err << "falconry: " << error << '\n';
-    return 2;
-  }
-  const engine::LoopSummary summary = session.summary();
-  const auto& rows = session.kept();
-  const bool wrist = choice.kind == DeviceKind::kFalconWrist;
-  const auto csv = o.config.out / "ball_beam.csv";
+Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
+                               bool wrist, std::ostream& out) {
+  const auto csv = folder / "ball_beam.csv";
   {
     std::ofstream f(csv);
     f << "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
@@ -163,21 +116,107 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
         << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
         << s.operator_joint_torque_Nm.z() << ',' << s.scene_value << ',' << s.figures[0] << '\n';
     }
-    if (!f) {
-      err << "falconry: writing " << csv.string() << " failed (disk full?)\n";
-      return 2;
-    }
+    if (!f) return Status::error("writing " + csv.string() + " failed (disk full?)");
   }
-  const auto png = o.config.out / "ball_beam_torques.png";
-  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) {
-    err << "falconry: " << s.message() << '\n';
-    return 2;
-  }
+  const auto png = folder / "ball_beam_torques.png";
+  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;
   const engine::HapticSnapshot& last = rows.back();
-  out << "loop: " << summary.to_string() << '\n';
   out << "result: " << static_cast<int>(last.figures[0]) << " falls; this round " << last.scene_value
       << " s; best finished round " << last.figures[1] << " s\n";
   out << "wrote " << rows.size() << " rows to " << csv.string() << "\nwrote " << png.string() << '\n';
+  return Status::ok();
+}
+
+}  // namespace
+
+int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& err) {
+  const bool needle = o.experiment == "needle";
+  if (o.experiment != "ball-beam" && !needle) {
+    err << "falconry: unknown experiment '" << o.experiment << "'; the experiments are: ball-beam needle\n";
+    return 2;
+  }
+  const std::string device = !o.device.empty() ? o.device : needle ? "emulated-dual-falcon" : "emulated-falcon-wrist";
+  DeviceChoice choice;
+  if (Status s = parse_device(device, choice); !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
+  }
+  if (o.operator_kind != "scripted" && o.operator_kind != "human") {
+    err << "falconry: --operator must be scripted or human (got '" << o.operator_kind << "')\n";
+    return 2;
+  }
+  if (o.operator_kind == "scripted" && !choice.emulated) {
+    err << "falconry: a scripted operator can only hold an emulated device; use --operator human with '" << device
+        << "'\n";
+    return 2;
+  }
+  double seconds = o.duration_s;
+  if (needle) {
+    if (o.scheme != "uncoupled" && o.scheme != "coupled") {
+      err << "falconry: --scheme must be uncoupled or coupled (got '" << o.scheme << "')\n";
+      return 2;
+    }
+    if (o.plan.penetrations < 1 || o.plan.penetrations > 25) {
+      err << "falconry: --penetrations must be 1 to 25 (got " << o.plan.penetrations << ")\n";
+      return 2;
+    }
+    // the scripted plan sets the length; a human gets the same time
+    seconds = needle_plan_seconds(o.plan) + 0.5;
+  }
+  // every tick is kept in memory for the plot: about 0.8 kB each
+  if (!(seconds > 0.0 && seconds <= 300.0)) {
+    err << "falconry: --duration must be more than 0 and at most 300 s for an experiment\n";
+    return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.config.out, ec);
+  if (ec) {
+    err << "falconry: cannot create output folder '" << o.config.out.string() << "': " << ec.message() << '\n';
+    return 2;
+  }
+  SessionOptions so;
+  so.config = o.config;
+  so.clock = o.operator_kind == "scripted" ? "simulated" : "real";
+  so.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(seconds));
+  so.keep_every = 1;
+  if (o.operator_kind == "scripted") {
+    if (needle) {
+      const NeedlePlan plan = o.plan;
+      so.script_for = [plan](scenes::Scene& scene) {
+        return needle_player(dynamic_cast<scenes::NeedleScene&>(scene), plan);
+      };
+    } else {
+      so.script_for = scripted_player;
+    }
+  }
+  Session session(so);
+  std::string error;
+  if (!session.open(o.experiment, device, error)) {
+    err << "falconry: " << error << '\n';
+    return 2;
+  }
+  if (needle) {
+    // the scheme, before the first tick takes the parameters
+    scenes::ParamValues v = session.published_params();
+    v[0] = o.scheme == "coupled" ? 1.0 : 0.0;
+    session.publish_params(v);
+  }
+  out << "experiment: " << session.scene()->title() << " on " << session.device_name() << ", " << o.operator_kind
+      << " operator" << (needle ? ", " + o.scheme + " scheme" : std::string()) << ", " << seconds << " s of "
+      << so.clock << " time\n"
+      << std::flush;
+  if (!session.run_to_end(error)) {
+    err << "falconry: " << error << '\n';
+    return 2;
+  }
+  out << "loop: " << session.summary().to_string() << '\n';
+  const Status s = needle ? write_needle_results(o.config.out, session.kept(), out)
+                          : write_ball_beam_results(o.config.out, session.kept(),
+                                                    choice.kind == DeviceKind::kFalconWrist, out);
+  if (!s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
+  }
   return 0;
 }
 

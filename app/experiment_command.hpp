@@ -3,12 +3,14 @@
 // ball-and-beam game on a device for a while; the run's CSV and a plot of the
 // wrist's joint torques against time (to set beside the seed's Figs. 8-10)
 // are written.
+// `falconry experiment needle`: seed 000's (see needle_experiment.hpp).
 #pragma once
 
 #include <iosfwd>
 #include <string>
 
 #include "app/config.hpp"
+#include "app/needle_experiment.hpp"
 #include "app/operator_hand.hpp"
 
 namespace falconry::scenes {
@@ -21,15 +23,18 @@ namespace falconry::app {
 struct ExperimentOptions {
   Config config;
   std::string experiment = "ball-beam";
-  std::string device = "emulated-falcon-wrist";
+  std::string device;  // empty: the experiment's own (ball-beam: emulated-falcon-wrist; needle: emulated-dual-falcon)
   std::string operator_kind = "scripted";  // scripted (emulated devices) | human (a real device)
-  double duration_s = 20.0;
+  double duration_s = 20.0;                // ball-beam; the needle run's length follows from its plan
+  // needle
+  std::string scheme = "uncoupled";  // uncoupled (seed Fig. 6) | coupled (Fig. 7)
+  NeedlePlan plan{};
 };
 
 // the scripted player of the ball-and-beam game (it runs on the haptic thread)
 PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene);
-// for a session: the ball-and-beam player on that scene, the wandering
-// scripted_pose on any other
+// for a session: the ball-and-beam player or the needle's on those scenes
+// (insertions without end), the wandering scripted_pose on any other
 PoseTrajectory scripted_player(scenes::Scene& scene);
 
 int run_experiment(const ExperimentOptions& options, std::ostream& out, std::ostream& err);

@@ -59,15 +59,27 @@ int falconry_main(int argc, char** argv) {
 
   auto* run_cmd = cli.add_subcommand("run", "one Falcon in real time: firmware, homing, a virtual wall, CSV and plot");
   run_cmd->fallthrough();
-  auto* experiment_cmd = cli.add_subcommand("experiment", "a seed paper's experiment, headless: ball-beam");
+  auto* experiment_cmd =
+      cli.add_subcommand("experiment", "a seed paper's experiment, headless: ball-beam (seed 001), needle (seed 000)");
   experiment_cmd->fallthrough();
   app::ExperimentOptions experiment;
   experiment_cmd->add_option("name", experiment.experiment, "which experiment")->required()
-      ->check(CLI::IsMember({"ball-beam"}));
+      ->check(CLI::IsMember({"ball-beam", "needle"}));
   experiment_cmd->add_option("--operator", experiment.operator_kind,
                              "scripted (an emulated device held by a script) or human (a real device)")
       ->check(CLI::IsMember({"scripted", "human"}))
       ->capture_default_str();
+  experiment_cmd->add_option("--scheme", experiment.scheme,
+                             "needle: uncoupled (admittance only, seed Fig. 6) or coupled (with the master/slave "
+                             "coupling, Fig. 7)")
+      ->check(CLI::IsMember({"uncoupled", "coupled"}))
+      ->capture_default_str();
+  experiment_cmd->add_option("--penetrations", experiment.plan.penetrations,
+                             "needle: insertions the scripted operator makes (the run lasts as long as they take)")
+      ->check(CLI::Range(1, 25))
+      ->capture_default_str();
+  experiment_cmd->add_flag("--same-site", experiment.plan.same_site,
+                           "needle: every insertion through the first one's hole (default: a new site each time)");
   auto* devices_cmd = cli.add_subcommand("devices", "list connected Falcons and their firmware state");
   auto* kin_cmd = cli.add_subcommand("kin", "kinematics of every device: JSON lines on stdin, JSON lines on stdout");
   std::string dual_path = app::asset_path("devices/dual_falcon.toml").string();
@@ -112,7 +124,13 @@ int falconry_main(int argc, char** argv) {
   if (experiment_cmd->parsed()) {
     experiment.config = run.config;
     if (cli.count("--device")) experiment.device = run.device;
-    if (duration_s > 0) experiment.duration_s = duration_s;
+    if (duration_s > 0) {
+      if (experiment.experiment == "needle") {
+        std::cerr << "falconry: the needle experiment lasts as long as its --penetrations take; drop --duration\n";
+        return 2;
+      }
+      experiment.duration_s = duration_s;
+    }
     return app::run_experiment(experiment, std::cout, std::cerr);
   }
 

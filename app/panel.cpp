@@ -102,6 +102,7 @@ std::string fault_text(std::uint32_t f) {
   if (f & engine::kFaultKinematics) s += " kinematics";
   if (f & engine::kFaultLoopStall) s += " loop-stall";
   if (f & engine::kFaultSaturated) s += " saturated";
+  if (f & engine::kFaultSlave) s += " slave-out-of-reach(holding)";
   return s.empty() ? " none" : s;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "app/toml_reader.hpp"
+#include "scenes/needle.hpp"
 
 namespace falconry::app {
 
@@ -42,6 +43,103 @@ Status load_ball_beam(const std::filesystem::path& path, scenes::BallBeamConfig&
   if (v.plate_height_m - v.plate_half_m * std::sin(v.max_tilt_rad) < 0.1)
     return Status::error(path.string() + ": the plate is too low to tilt that far without touching the floor");
   v.mode = mode == "analytic" ? 1 : 0;
+  c = v;
+  return Status::ok();
+}
+
+namespace {
+
+void read_layer(TomlReader& r, const std::string& name, scenes::TissueLayer& l, std::set<std::string>& known) {
+  auto number = [&](const char* key, double& v, double min, double max) {
+    known.insert(name + "." + key);
+    r.number(name + "." + key, v, min, max);
+  };
+  number("thickness_m", l.thickness_m, 0.0005, 0.2);
+  number("k1_N_m", l.k1_N_m, 0.0, 1e5);
+  number("k2_N_m2", l.k2_N_m2, 0.0, 1e8);
+  number("puncture_N", l.puncture_N, 0.0, 20.0);
+  number("coulomb_in_N_m", l.coulomb_in_N_m, 0.0, 1e4);
+  number("coulomb_out_N_m", l.coulomb_out_N_m, 0.0, 1e4);
+  number("viscous_N_s_m2", l.viscous_N_s_m2, 0.0, 1e5);
+  number("stick_N_m", l.stick_N_m, 0.0, 1e4);
+  number("stick_band_m_s", l.stick_band_m_s, 0.0, 0.1);
+  number("cutting_N", l.cutting_N, 0.0, 10.0);
+  number("lateral_N_m2", l.lateral_N_m2, 0.0, 1e7);
+  number("damping_N_s_m", l.damping_N_s_m, 0.0, 100.0);
+}
+
+}  // namespace
+
+Status load_needle(const std::filesystem::path& path, scenes::NeedleConfig& c) {
+  TomlReader r(path);
+  if (!r.ok()) return r.status();
+  scenes::NeedleConfig v = c;
+  std::set<std::string> known{"phantom.surface_z_m", "phantom.centre_x_m", "phantom.centre_y_m",
+                              "phantom.half_size_m", "phantom.hole_radius_m", "phantom.home_above_m",
+                              "teleoperation.scheme", "teleoperation.translation_scale", "teleoperation.rotation_k",
+                              "teleoperation.force_gain", "teleoperation.torque_gain", "teleoperation.switch_s",
+                              "admittance.stiffness", "admittance.damping", "admittance.mass_kg",
+                              "admittance.inertia_kg_m2", "coupling.stiffness", "coupling.damping",
+                              "sensor.noise_N", "sensor.noise_Nm", "sensor.cutoff_Hz", "arm.tool_m",
+                              "arm.servo_time_constant_s", "arm.joint_speed_rad_s", "arm.reengage_m",
+                              "arm.reengage_rad"};
+  r.number("phantom.surface_z_m", v.tissue.surface_z_m, 0.005, 0.3);
+  r.number("phantom.centre_x_m", v.tissue.centre_m.x(), 0.1, 0.6);
+  r.number("phantom.centre_y_m", v.tissue.centre_m.y(), -0.4, 0.4);
+  r.number("phantom.half_size_m", v.tissue.half_size_m, 0.01, 0.2);
+  r.number("phantom.hole_radius_m", v.tissue.hole_radius_m, 0.0001, 0.01);
+  r.number("phantom.home_above_m", v.home_above_m, 0.0, 0.05);
+  read_layer(r, "skin", v.tissue.layers[0], known);
+  read_layer(r, "wax", v.tissue.layers[1], known);
+  std::string scheme = v.scheme == scenes::TeleoperationScheme::kCoupled ? "coupled" : "uncoupled";
+  r.string("teleoperation.scheme", scheme);
+  r.number("teleoperation.translation_scale", v.translation_scale, 0.2, 4.0);
+  r.number("teleoperation.rotation_k", v.rotation_k, 0.5, 4.0);
+  r.number("teleoperation.force_gain", v.force_gain, 0.0, 3.0);
+  r.number("teleoperation.torque_gain", v.torque_gain, 0.0, 3.0);
+  r.number("teleoperation.switch_s", v.switch_s, 0.0, 5.0);
+  // <force, moment> pairs, as in Table 1
+  Vec3 pair_k(v.admittance.stiffness.force, v.admittance.stiffness.moment, 0.0);
+  Vec3 pair_b(v.admittance.damping.force, v.admittance.damping.moment, 0.0);
+  Vec3 pair_kc(v.coupling.stiffness.force, v.coupling.stiffness.moment, 0.0);
+  Vec3 pair_bc(v.coupling.damping.force, v.coupling.damping.moment, 0.0);
+  auto pair = [&](const std::string& key, Vec3& out, double min, double max) {
+    std::vector<double> values;
+    if (!r.numbers(key, values, 2, min, max)) return;
+    if (!values.empty()) out = Vec3(values[0], values[1], 0.0);
+  };
+  pair("admittance.stiffness", pair_k, 0.01, 1000.0);
+  pair("admittance.damping", pair_b, 0.0, 200.0);
+  pair("coupling.stiffness", pair_kc, 0.0, 1000.0);
+  pair("coupling.damping", pair_bc, 0.0, 50.0);
+  v.admittance.stiffness = {pair_k.x(), pair_k.y()};
+  v.admittance.damping = {pair_b.x(), pair_b.y()};
+  v.coupling.stiffness = {pair_kc.x(), pair_kc.y()};
+  v.coupling.damping = {pair_bc.x(), pair_bc.y()};
+  r.number("admittance.mass_kg", v.admittance.mass.force, 0.01, 10.0);
+  r.number("admittance.inertia_kg_m2", v.admittance.mass.moment, 1e-4, 1.0);
+  r.number("sensor.noise_N", v.sensor_noise_N, 0.0, 0.2);
+  r.number("sensor.noise_Nm", v.sensor_noise_Nm, 0.0, 0.01);
+  r.number("sensor.cutoff_Hz", v.sensor_cutoff_Hz, 1.0, 400.0);
+  r.number("arm.tool_m", v.arm.tool_m, 0.02, 0.3);
+  r.number("arm.servo_time_constant_s", v.servo_time_constant_s, 0.0005, 0.1);
+  r.number("arm.joint_speed_rad_s", v.joint_speed_rad_s, 0.1, 10.0);
+  r.number("arm.reengage_m", v.reengage_m, 0.0005, 0.05);
+  r.number("arm.reengage_rad", v.reengage_rad, 0.01, 1.0);
+  r.only_known(known);
+  if (!r.ok()) return r.status();
+  if (scheme != "uncoupled" && scheme != "coupled")
+    return Status::error(path.string() + ": teleoperation.scheme must be \"uncoupled\" or \"coupled\" (got \"" +
+                         scheme + "\")");
+  v.scheme = scheme == "coupled" ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
+  // the arm must reach the needle's home and the bottom of the phantom below it
+  const scenes::NeedleScene probe(v);
+  const Vec3 home = probe.needle_home_m();
+  const double bottom = v.tissue.layers[0].thickness_m + v.tissue.layers[1].thickness_m;
+  if (!probe.joints_for(home) || !probe.joints_for(home - Vec3(0, 0, v.home_above_m + bottom)))
+    return Status::error(path.string() + ": the arm cannot reach the phantom from its base (home " +
+                         std::to_string(home.x()) + ", " + std::to_string(home.y()) + ", " + std::to_string(home.z()) +
+                         " m); move the phantom (phantom.centre_x_m, phantom.surface_z_m) nearer the arm");
   c = v;
   return Status::ok();
 }

@@ -5,9 +5,13 @@
 
 #include "devices/status.hpp"
 #include "scenes/ball_beam_config.hpp"
+#include "scenes/needle_config.hpp"
 
 namespace falconry::app {
 
 Status load_ball_beam(const std::filesystem::path& path, scenes::BallBeamConfig& config);
+// also checks that the arm reaches the phantom: its home above the skin and
+// the bottom of the wax under it
+Status load_needle(const std::filesystem::path& path, scenes::NeedleConfig& config);
 
 }  // namespace falconry::app

@@ -49,6 +49,12 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
       return false;
     }
   }
+  if (scene == "needle") {
+    if (Status s = load_needle(asset_path("scenes/needle.toml"), settings.needle); !s) {
+      error = s.message();
+      return false;
+    }
+  }
   auto new_scene = scenes::make_scene(scene, settings);
   if (!new_scene) {
     error = "unknown scene '" + scene + "'; the scenes are:";
@@ -113,12 +119,12 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
     s.operator_torque_Nm = rig_->hand_torque_Nm(s);
     s.operator_joint_torque_Nm = rig_->hand_joint_torque_Nm();
   };
+  opts.scene_faults = [this] { return scene_->faults(); };
   runtime_ = std::make_unique<engine::HapticRuntime>(
       rig_->clock(), rig_->device(),
       [this](const devices::DeviceSample& sample, double t, double dt) {
         if (inbox_.take(live_)) {
           scene_->apply(live_);
-  scene_->attach(rig_->device().degrees_of_freedom());
           ++applied_;
         }
         return scene_->tick(sample, t, dt);

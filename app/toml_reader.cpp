@@ -49,16 +49,19 @@ bool TomlReader::string(const std::string& path, std::string& out) {
   return true;
 }
 
-bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max) {
+bool TomlReader::numbers(const std::string& path, std::vector<double>& out, std::size_t count, double min,
+                         double max) {
+  out.clear();
   if (!ok()) return false;
   const toml::node* n = node(path);
   if (!n) return true;
   const toml::array* a = n->as_array();
-  if (!a || a->size() != 3) return fail(path + " must be an array of 3 numbers");
-  Vec3 v;
-  for (int i = 0; i < 3; ++i) {
-    const toml::node& e = (*a)[static_cast<std::size_t>(i)];
-    if (!(e.is_integer() || e.is_floating_point())) return fail(path + " must be an array of 3 numbers");
+  const std::string shape = path + " must be an array of " + std::to_string(count) + " numbers";
+  if (!a || a->size() != count) return fail(shape);
+  std::vector<double> v(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const toml::node& e = (*a)[i];
+    if (!(e.is_integer() || e.is_floating_point())) return fail(shape);
     v[i] = *e.value<double>();
     if (!std::isfinite(v[i]) || v[i] < min || v[i] > max) {
       return fail(path + " has " + std::to_string(v[i]) + ", outside " + std::to_string(min) + " .. " +
@@ -66,6 +69,13 @@ bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max
     }
   }
   out = v;
+  return true;
+}
+
+bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max) {
+  std::vector<double> v;
+  if (!numbers(path, v, 3, min, max)) return false;
+  if (!v.empty()) out = Vec3(v[0], v[1], v[2]);
   return true;
 }
 

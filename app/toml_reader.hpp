@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <vector>
 #include <toml++/toml.h>
 
 #include "devices/eigen_types.hpp"
@@ -25,6 +26,8 @@ class TomlReader {
   bool number(const std::string& path, double& out, double min, double max);
   bool string(const std::string& path, std::string& out);
   bool vec3(const std::string& path, Vec3& out, double min, double max);
+  // an array of exactly `count` numbers; `out` is left empty when absent
+  bool numbers(const std::string& path, std::vector<double>& out, std::size_t count, double min, double max);
   // every key in the file must be one of these dotted paths
   bool only_known(const std::set<std::string>& known);
 

@@ -84,7 +84,8 @@ bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
   s.compute_us = 1e-3 * double((clock_.now() - t.now).count());
   const std::uint32_t faults = (sample.valid ? 0u : kFaultKinematics) | (device_.connected() ? 0u : kFaultDisconnected) |
                                (guard_.fault_latched() ? kFaultNonFiniteWrench : 0u) |
-                               (o.saturated ? kFaultSaturated : 0u);
+                               (o.saturated ? kFaultSaturated : 0u) |
+                               (options_.scene_faults ? options_.scene_faults() : 0u);
   // a fault that was not there the tick before is a new one
   if (faults & ~last_faults_ & ~kFaultSaturated) ++fault_count_;
   last_faults_ = faults;

@@ -35,6 +35,8 @@ struct RuntimeOptions {
   int cpu = -1;                   // >= 0: pin the haptic thread to this CPU
   Nanos duration = Nanos::max();  // the loop ends by itself after this much time
   SnapshotAnnotation annotate{};
+  // faults only the scene can see (kFault* bits), asked after its tick
+  std::function<std::uint32_t()> scene_faults{};
 };
 
 class HapticRuntime {

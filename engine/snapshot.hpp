@@ -19,6 +19,8 @@ inline constexpr std::uint32_t kFaultDisconnected = 1u << 1;
 inline constexpr std::uint32_t kFaultKinematics = 1u << 2;
 inline constexpr std::uint32_t kFaultLoopStall = 1u << 3;
 inline constexpr std::uint32_t kFaultSaturated = 1u << 4;
+// the scene's own: a slave arm asked for a pose it cannot reach (and holding)
+inline constexpr std::uint32_t kFaultSlave = 1u << 5;
 
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 16;
@@ -50,7 +52,7 @@ struct HapticSnapshot {
   Vec3 operator_torque_Nm = Vec3::Zero();  // and its torque, where the hand can twist
   Vec3 operator_joint_torque_Nm = Vec3::Zero();  // that torque on the wrist's joints 4-6 (the seed's sensor)
   std::array<SnapshotBody, kSnapshotBodies> bodies{};
-  std::array<double, 8> figures{};  // the scene's other figures (its header says which)
+  std::array<double, 12> figures{};  // the scene's other figures (its header says which)
   std::array<double, kSnapshotParams> params{};
   std::uint64_t params_applied = 0;  // parameter sets taken so far
   double ramp = 0.0;                 // the force ramp's factor, 0..1

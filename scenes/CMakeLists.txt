@@ -5,5 +5,6 @@ add_library(falconry_scenes STATIC
   ball_beam.cpp
   tissue.cpp
   slave_arm.cpp
+  needle.cpp
 )
 target_link_libraries(falconry_scenes PUBLIC falconry_engine falconry_render)

@@ -1,18 +1,20 @@
 #include "scenes/scene.hpp"
 
 #include "scenes/ball_beam.hpp"
+#include "scenes/needle.hpp"
 #include "scenes/wall_scene.hpp"
 
 namespace falconry::scenes {
 
 const std::vector<std::string>& scene_names() {
-  static const std::vector<std::string> names{"wall", "ball-beam"};
+  static const std::vector<std::string> names{"wall", "ball-beam", "needle"};
   return names;
 }
 
 std::unique_ptr<Scene> make_scene(const std::string& name, const SceneSettings& settings) {
   if (name == "wall") return std::make_unique<WallScene>(settings.wall);
   if (name == "ball-beam") return std::make_unique<BallBeamScene>(settings.ball_beam);
+  if (name == "needle") return std::make_unique<NeedleScene>(settings.needle);
   return nullptr;
 }
 

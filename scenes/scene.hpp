@@ -17,6 +17,7 @@
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
 #include "scenes/ball_beam_config.hpp"
+#include "scenes/needle_config.hpp"
 #include "scenes/virtual_wall.hpp"
 
 namespace falconry::scenes {
@@ -45,6 +46,8 @@ class Scene {
   virtual engine::Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) = 0;
   // the scene's state that the frame needs, and its live gains
   virtual void annotate(engine::HapticSnapshot& snapshot) const = 0;
+  // faults of the scene's own (engine::kFaultSlave), as of its last tick
+  virtual std::uint32_t faults() const { return 0; }
 
   // --- render thread ---
   virtual void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const = 0;
@@ -66,6 +69,7 @@ const std::vector<std::string>& scene_names();
 struct SceneSettings {
   VirtualWallParams wall{};
   BallBeamConfig ball_beam{};
+  NeedleConfig needle{};
 };
 // nullptr for an unknown name
 std::unique_ptr<Scene> make_scene(const std::string& name, const SceneSettings& settings = {});

@@ -48,6 +48,22 @@ Vec3 slave_wrist_centre(const SlaveArmGeometry& g, const Joints6& q) {
   return shoulder + g.upper_arm_m * upper + g.forearm_m * fore;
 }
 
+ArmLinks slave_links(const SlaveArmGeometry& g, const Joints6& q) {
+  const Mat3 r1 = rz(q[0]);
+  const Vec3 shoulder = Vec3(0, 0, g.base_height_m) + r1 * Vec3(0, g.shoulder_offset_m, 0);
+  const Mat3 upper = r1 * ry(-q[1]);
+  const Mat3 fore = arm_rotation(q);
+  const Mat3 tool = fore * wrist_rotation(q);
+  const Vec3 elbow = shoulder + g.upper_arm_m * upper.col(0);
+  const Vec3 wrist = elbow + g.forearm_m * fore.col(0);
+  ArmLinks l;
+  l.shoulder = ArmPose(shoulder, Eigen::Quaterniond(r1));
+  l.elbow = ArmPose(elbow, Eigen::Quaterniond(upper));
+  l.wrist = ArmPose(wrist, Eigen::Quaterniond(fore));
+  l.flange = ArmPose(wrist + g.wrist_to_flange_m * tool.col(0), Eigen::Quaterniond(tool));
+  return l;
+}
+
 ArmPose slave_forward(const SlaveArmGeometry& g, const Joints6& q) {
   const Mat3 r = arm_rotation(q) * wrist_rotation(q);
   const Vec3 tip = slave_wrist_centre(g, q) + (g.wrist_to_flange_m + g.tool_m) * r.col(0);

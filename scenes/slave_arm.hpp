@@ -45,6 +45,14 @@ struct ArmPose {
   Eigen::Quaterniond orientation;  // the tool frame; its x is the approach
 };
 
+// the arm's joints in space, for drawing it: the shoulder (turned by joint
+// 1), the elbow (the upper arm's frame, x along it), the wrist centre (the
+// forearm's frame) and the flange (the tool's frame)
+struct ArmLinks {
+  ArmPose shoulder, elbow, wrist, flange;
+};
+ArmLinks slave_links(const SlaveArmGeometry& g, const Joints6& q);
+
 // the tool pose for the joints
 ArmPose slave_forward(const SlaveArmGeometry& g, const Joints6& q);
 // the wrist centre for the joints (the first three only)

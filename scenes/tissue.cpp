@@ -30,7 +30,7 @@ TissueConfig skin_over_wax() {
   return c;
 }
 
-TissuePhantom::TissuePhantom(const TissueConfig& config) : config_(config) {}
+TissuePhantom::TissuePhantom(const TissueConfig& config) : config_(config) { holes_.reserve(kMaxHoles); }
 
 double TissuePhantom::layer_top(int i) const { return i == 0 ? 0.0 : config_.layers[0].thickness_m; }
 
@@ -91,7 +91,7 @@ TissueForce TissuePhantom::update(const NeedleTip& n, double) {
     const double f = l.k1_N_m * z + l.k2_N_m2 * z * z;
     if (f >= l.puncture_N) {
       punctured_[static_cast<std::size_t>(pushing)] = true;
-      if (pushing == 0 && hole_ < 0) {
+      if (pushing == 0 && hole_ < 0 && holes_.size() < kMaxHoles) {
         holes_.push_back(Hole{Vec2(entry_.x(), entry_.y()), 0.0});
         hole_ = static_cast<int>(holes_.size()) - 1;
       }

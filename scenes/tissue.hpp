@@ -43,7 +43,7 @@ struct TissueLayer {
   double coulomb_out_N_m = 50.0;  // while withdrawing (C_n)
   double viscous_N_s_m2 = 200.0;  // b, per metre of shaft
   double stick_N_m = 80.0;        // D, the most that sticking holds, per metre of shaft
-  double stick_band_m_s = 0.001;  // |v| below this: stuck
+  double stick_band_m_s = 0.004;  // |v| below this: stuck (see needle.toml)
   double cutting_N = 0.4;         // at the tip, advancing into uncut tissue
   double lateral_N_m2 = 3.0e4;    // per metre of shaft, per metre off the path
   double damping_N_s_m = 2.0;     // along the needle, while the surface is pushed in
@@ -84,6 +84,10 @@ struct Hole {
 
 class TissuePhantom {
  public:
+  // the holes remembered (reserved up front: the haptic thread never
+  // allocates); a puncture past these is felt but not remembered
+  static constexpr std::size_t kMaxHoles = 256;
+
   explicit TissuePhantom(const TissueConfig& config = skin_over_wax());
 
   // one tick: the force of the tissue on the needle for its pose and motion

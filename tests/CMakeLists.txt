@@ -40,3 +40,5 @@ set_tests_properties(XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndE
 falconry_add_test(NAME ball_beam_test SOURCES scenes/ball_beam_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME tissue_test SOURCES scenes/tissue_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME slave_arm_test SOURCES scenes/slave_arm_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME needle_test SOURCES scenes/needle_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME needle_experiment_test SOURCES app/needle_experiment_test.cpp LIBS falconry_app)

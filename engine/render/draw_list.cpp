@@ -17,6 +17,11 @@ void DrawList::add(MeshId mesh, const Mat4f& model, const Colour& colour, bool c
   items.push_back(DrawItem{mesh, model, colour, casts_shadow});
 }
 
+void DrawList::add_surface(const Mesh& mesh, const Mat4f& model, const Colour& colour, bool casts_shadow) {
+  add(kSurfaceMeshBase + static_cast<MeshId>(surfaces.size()), model, colour, casts_shadow);
+  surfaces.push_back(&mesh);
+}
+
 void DrawList::arrow(const Vec3f& from, const Vec3f& vector, const Colour& colour, float r) {
   const float length = vector.norm();
   if (length < 1e-4f) return;

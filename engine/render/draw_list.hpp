@@ -18,6 +18,10 @@ enum class Primitive : std::uint32_t { kBox, kSphere, kCylinder, kCone, kPlane, 
 // a mesh the renderer holds: a primitive's id is its enum value; added meshes follow
 using MeshId = std::uint32_t;
 inline MeshId mesh_id(Primitive p) { return static_cast<MeshId>(p); }
+// ids from here on name a frame's own surfaces (DrawList::add_surface)
+inline constexpr MeshId kSurfaceMeshBase = 1u << 30;
+
+struct Mesh;
 
 using Colour = Eigen::Vector4f;  // linear RGB and opacity, 0..1
 
@@ -45,6 +49,12 @@ struct DrawList {
   void add(Primitive p, const Mat4f& model, const Colour& colour, bool casts_shadow = true) {
     add(mesh_id(p), model, colour, casts_shadow);
   }
+  // A mesh of the scene's whose vertices change from frame to frame (a
+  // tissue surface that dimples). The mesh must live until the frame is
+  // drawn; the renderer keeps a buffer per surface slot (the n-th surface of
+  // a frame) and replaces its vertices each frame.
+  void add_surface(const Mesh& mesh, const Mat4f& model, const Colour& colour, bool casts_shadow = true);
+  std::vector<const Mesh*> surfaces;
   // a straight arrow from `from` along `vector`; nothing when it is shorter than 0.1 mm
   void arrow(const Vec3f& from, const Vec3f& vector, const Colour& colour, float shaft_radius_m);
   // a torque: an arc of `arc_radius_m` about the axis, turning the right-hand

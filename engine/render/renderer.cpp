@@ -130,6 +130,7 @@ struct Renderer::Impl {
         u_light_direction = -1, u_eye = -1, u_shadow_map = -1, u_light_model = -1;
   GLuint shadow_fbo = 0, shadow_texture = 0;
   std::vector<GpuMesh> meshes;
+  std::vector<MeshId> surfaces;  // a frame's n-th surface: its mesh
 
   ~Impl() {
     for (GpuMesh& m : meshes) {
@@ -148,12 +149,14 @@ struct Renderer::Impl {
   void draw_items(const DrawList& list, Pass pass, const Mat4f& view_projection, const Mat4f& light) {
     const bool shadow_pass = pass == Pass::kShadow;
     for (const DrawItem& item : list.items) {
-      if (item.mesh >= meshes.size()) continue;
+      MeshId id = item.mesh;
+      if (id >= kSurfaceMeshBase) id = id - kSurfaceMeshBase < surfaces.size() ? surfaces[id - kSurfaceMeshBase] : ~0u;
+      if (id >= meshes.size()) continue;
       const bool translucent = item.colour.w() < 1.0f;
       if (shadow_pass && (!item.casts_shadow || translucent)) continue;
       if (pass == Pass::kOpaque && translucent) continue;
       if (pass == Pass::kTranslucent && !translucent) continue;
-      const GpuMesh& m = meshes[item.mesh];
+      const GpuMesh& m = meshes[id];
       if (shadow_pass) {
         const Mat4f lm = light * item.model;
         glUniformMatrix4fv(u_light_model, 1, GL_FALSE, lm.data());
@@ -250,6 +253,27 @@ void Renderer::update_mesh(MeshId id, const Mesh& mesh) {
 
 void Renderer::render(const DrawList& list, const RenderView& view, int width, int height) {
   Impl& r = *impl_;
+  // the frame's surfaces: a buffer per slot, made once, its vertices replaced
+  // each frame (and the whole buffer when the slot's topology changes)
+  for (std::size_t i = 0; i < list.surfaces.size(); ++i) {
+    const Mesh& mesh = *list.surfaces[i];
+    if (i == r.surfaces.size()) r.surfaces.push_back(add_mesh(mesh, true));
+    GpuMesh& m = r.meshes[r.surfaces[i]];
+    if (mesh.vertices.size() == m.vertex_count && static_cast<GLsizei>(mesh.indices.size()) == m.index_count) {
+      update_mesh(r.surfaces[i], mesh);
+      continue;
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)),
+                 mesh.vertices.data(), GL_DYNAMIC_DRAW);
+    glBindVertexArray(m.vao);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+                 mesh.indices.data(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
+    m.vertex_count = mesh.vertices.size();
+    m.index_count = static_cast<GLsizei>(mesh.indices.size());
+  }
   // the light's frustum: an orthographic box around the bounds, seen from the light
   const Vec3f l = list.light_direction.normalized();
   const float radius = std::max(list.bounds_radius_m, 0.01f);
@@ -293,7 +317,12 @@ void Renderer::render(const DrawList& list, const RenderView& view, int width, i
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
+    // closed translucent shapes show their near faces only: back faces
+    // blended in unsorted were seen as stripes through a block of wax
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
     r.draw_items(list, Impl::Pass::kTranslucent, vp, light);
+    glDisable(GL_CULL_FACE);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }

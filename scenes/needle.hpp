@@ -1,0 +1,130 @@
+// Needle insertion by teleoperation (seed 000, sections 5 and 6): the device
+// is the master of a six-axis slave arm that holds a needle over a two-layer
+// phantom (artificial skin over soft wax). Each tick:
+//
+//   master pose --translation scaling, quaternion rotation scaling (k)--> x_m
+//   admittance controller (Table 1):  M x_c'' + B x_c' + K (x_c - x_m) = F_in
+//   arm: inverse kinematics of x_c, a joint servo toward it, the needle's tip
+//        where the joints put it (forward kinematics)
+//   tissue (Okamura et al.) on the needle -> F/T sensor at the tip (noise, low-pass)
+//
+// Scheme "uncoupled" (Fig. 6): F_in is the sensor's wrench and the master
+// displays it, scaled. Scheme "coupled" (Fig. 7): a spring-damper between x_m
+// and the slave's tip gives F_master = -(K_c x_e + B_c v_e), which is
+// displayed, and -F_master is added to F_in. A switch while running blends
+// the coupling in (or out) over switch_s, so the hand feels no step.
+//
+// A target the arm cannot reach (out of its workspace, or past a joint
+// limit) holds the arm where it is and raises engine::kFaultSlave; the master
+// then feels no force. The arm takes the master up again when the commanded
+// pose comes back near the held one, or at once on button 1 (a clutch: the
+// master's present pose becomes the held pose).
+//
+// World frame: the device frame's axes (x toward the operator, y right, z
+// up), origin on the table under the arm's base. The needle's tool frame is
+// the arm's (x along the needle, toward its tip); with the master at home it
+// points straight down.
+//
+// Snapshot: scene_value is the tip's depth below the skin [m]. figures: [0]
+// the skin's dimple [m], [1] the tip's layer (-1 outside, 0 skin, 1 wax),
+// [2..4] the sensor's force (on the needle, world) [N], [5..7] its torque
+// about the tip [N m], [8] the holes so far, [9] the coupling's share (0
+// uncoupled .. 1 coupled, between them while a switch blends). bodies: [0] the tool (tip), [1] the shoulder (turned by
+// joint 1), [2] the elbow (the upper arm's frame), [3] the wrist centre (the
+// forearm's frame), [4] the flange (the tool's frame), [5] x_m, [6] x_c.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <random>
+
+#include "engine/render/mesh.hpp"
+#include "scenes/needle_config.hpp"
+#include "scenes/scene.hpp"
+
+namespace falconry::scenes {
+
+class NeedleScene final : public Scene {
+ public:
+  explicit NeedleScene(const NeedleConfig& config = {});
+  std::string name() const override { return "needle"; }
+  std::string title() const override { return "needle insertion"; }
+  const std::vector<SceneParam>& params() const override { return params_; }
+  void apply(const ParamValues& values) override;
+  engine::Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
+  void annotate(engine::HapticSnapshot& snapshot) const override;
+  std::uint32_t faults() const override { return fault_ ? engine::kFaultSlave : 0u; }
+  void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
+  void home_camera(engine::OrbitCamera& camera) const override;
+  std::string overlay(const engine::HapticSnapshot& snapshot) const override;
+  void attach(int degrees_of_freedom) override { dof_ = degrees_of_freedom; }
+
+  // --- haptic thread (and the scripted operator, which runs there) ---
+  bool homed() const { return homed_; }
+  // the master's position that commands this x_m (the translation scaling, inverted)
+  Vec3 hand_for_target(const Vec3& x_m) const;
+  const Eigen::Quaterniond& master_home_orientation() const { return master_home_q_; }
+  // where the needle's tip is at the master's home
+  Vec3 needle_home_m() const;
+  TeleoperationScheme scheme() const { return scheme_; }
+  const ArmPose& master_target() const { return x_m_; }
+  const ArmPose& slave_tool() const { return tool_; }
+  const engine::AdmittanceController& admittance() const { return admittance_; }
+  const engine::CouplingWrench& coupling_wrench() const { return coupling_; }  // unblended
+  double coupling_blend() const { return blend_; }
+  const TissueForce& tissue_force() const { return tissue_force_; }
+  const engine::Wrench& sensor() const { return sensor_; }
+  const Joints6& joints() const { return q_; }
+  const TissuePhantom& phantom() const { return phantom_; }
+  const NeedleConfig& config() const { return config_; }
+  bool slave_fault() const { return fault_; }
+
+  // the joints that hold the needle's tip at `tip` pointing down
+  std::optional<Joints6> joints_for(const Vec3& tip) const;
+
+ private:
+  void home(const devices::DeviceSample& sample);
+  void publish_holes();
+
+  NeedleConfig config_;
+  std::vector<SceneParam> params_;
+  TissuePhantom phantom_;
+  engine::AdmittanceController admittance_;
+  TeleoperationScheme scheme_;
+  // haptic thread state
+  bool homed_ = false;
+  int dof_ = 5;
+  Eigen::Quaterniond tool_home_;  // the needle pointing down
+  // the master's home, and the slave pose it commands: x_m = anchor + s (p - p_home),
+  // q_m = (q q_home^-1)^k q_anchor
+  Vec3 master_home_p_ = Vec3::Zero();
+  Eigen::Quaterniond master_home_q_ = Eigen::Quaterniond::Identity();
+  ArmPose anchor_;
+  ArmPose x_m_, tool_;
+  Vec3 v_m_ = Vec3::Zero(), w_m_ = Vec3::Zero();  // the master's rates, slave side
+  Vec3 v_tool_ = Vec3::Zero(), w_tool_ = Vec3::Zero();
+  Eigen::Quaterniond last_q_m_ = Eigen::Quaterniond::Identity();
+  Joints6 q_{}, q_cmd_{};
+  bool fault_ = false;
+  double blend_ = 0.0;  // the coupling's share, 0..1
+  engine::CouplingWrench coupling_;
+  TissueForce tissue_force_;
+  engine::Wrench sensor_;
+  std::mt19937 noise_rng_{0x5eed};
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  std::uint8_t last_buttons_ = 0;
+
+  // the holes for the frame: appended by the haptic thread, read by the
+  // render thread (a count published after its entries)
+  static constexpr std::size_t kDrawnHoles = 64;
+  std::array<std::atomic<float>, 2 * kDrawnHoles> hole_xy_{};
+  std::atomic<std::size_t> hole_count_{0};
+
+  // render thread only: the skin's surface, rebuilt each frame
+  mutable engine::HeightGrid skin_grid_;
+  mutable engine::Mesh skin_mesh_;
+};
+
+}  // namespace falconry::scenes

@@ -1,0 +1,197 @@
+// `falconry experiment needle` end to end on emulated masters and the
+// simulated clock: both schemes stay stable through 20 s of scripted
+// insertions at Table 1's gains and show the skin's peak and its drop, a
+// second insertion through the same hole peaks lower, every kind of master
+// drives the slave, and bad input is exit code 2. And needle.toml: the
+// shipped file is the defaults, a bad one changes nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "app/experiment_command.hpp"
+#include "app/scene_config.hpp"
+
+namespace falconry::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp(const std::string& name) { return fs::temp_directory_path() / ("falconry_needle_" + name); }
+
+struct Insertion {
+  double peak_N = 0.0, peak_depth_m = 0.0, after_N = 1e9, deepest_m = 0.0;
+};
+
+struct NeedleRun {
+  int rows = 0;
+  int faults = 0;
+  double max_displayed_N = 0.0, max_speed_m_s = 0.0, end_displayed_N = 0.0;
+  std::vector<Insertion> insertions;
+};
+
+NeedleRun read_needle_csv(const fs::path& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::map<std::string, std::size_t> col;
+  {
+    std::stringstream ss(line);
+    std::string name;
+    for (std::size_t i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
+  }
+  NeedleRun r;
+  double last_t = -1, last_z = 0;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(cell == "coupled" ? 1.0 : cell == "uncoupled" ? 0.0 : std::stod(cell));
+    rows.push_back(v);
+  }
+  for (const auto& v : rows) {
+    ++r.rows;
+    r.faults += static_cast<int>(v[col.at("slave_fault")]);
+    const double shown = std::hypot(v[col.at("displayed_fx_N")], v[col.at("displayed_fy_N")], v[col.at("displayed_fz_N")]);
+    r.max_displayed_N = std::max(r.max_displayed_N, shown);
+    r.end_displayed_N = shown;
+    const double t = v[col.at("t_s")], z = v[col.at("slave_z_m")];
+    if (last_t >= 0 && t > last_t) r.max_speed_m_s = std::max(r.max_speed_m_s, std::abs(z - last_z) / (t - last_t));
+    last_t = t;
+    last_z = z;
+    const int p = static_cast<int>(v[col.at("penetration")]);
+    if (p == 0) continue;
+    if (static_cast<int>(r.insertions.size()) < p) r.insertions.resize(static_cast<std::size_t>(p));
+    Insertion& in = r.insertions[static_cast<std::size_t>(p - 1)];
+    const double depth = v[col.at("depth_m")], force = v[col.at("sensor_axial_N")];
+    if (depth > in.deepest_m) {
+      in.deepest_m = depth;
+      if (force > in.peak_N) {
+        in.peak_N = force;
+        in.peak_depth_m = depth;
+      }
+    }
+  }
+  // after the peak: the least force in the next 2 mm on the way in
+  for (const auto& v : rows) {
+    const int p = static_cast<int>(v[col.at("penetration")]);
+    if (p == 0) continue;
+    Insertion& in = r.insertions[static_cast<std::size_t>(p - 1)];
+    const double depth = v[col.at("depth_m")];
+    if (depth > in.peak_depth_m && depth < in.peak_depth_m + 0.002)
+      in.after_N = std::min(in.after_N, v[col.at("sensor_axial_N")]);
+  }
+  return r;
+}
+
+ExperimentOptions needle(const std::string& name) {
+  ExperimentOptions o;
+  o.experiment = "needle";
+  o.config.out = temp(name);
+  fs::remove_all(o.config.out);
+  return o;
+}
+
+TEST(NeedleExperiment, BothSchemesStayStableThrough20SecondsOfInsertionsAtTableOneGains) {
+  for (const char* scheme : {"uncoupled", "coupled"}) {
+    ExperimentOptions o = needle(scheme);
+    o.scheme = scheme;
+    o.plan.penetrations = 2;  // 2 x 9.3 s and the settling: 20.5 s
+    std::ostringstream out, err;
+    ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
+    const NeedleRun r = read_needle_csv(o.config.out / "needle.csv");
+    EXPECT_GE(r.rows, 20000) << scheme;
+    ASSERT_EQ(r.insertions.size(), 2u) << scheme << '\n' << out.str();
+    for (const Insertion& in : r.insertions) {
+      EXPECT_GT(in.deepest_m, 0.015) << scheme << ": through the skin, well into the wax";
+      EXPECT_GT(in.peak_N, 1.3) << scheme << ": the skin holds to its puncture force (1.5 N)";
+      EXPECT_LT(in.after_N, 0.7 * in.peak_N) << scheme << ": and the force drops by 30 % or more once through";
+    }
+    EXPECT_EQ(r.faults, 0) << scheme;
+    EXPECT_LT(r.max_displayed_N, 2.5) << scheme << ": nothing grows";
+    EXPECT_LT(r.max_speed_m_s, 0.1) << scheme << ": the slave never lurches (the script moves at 6 and 15 mm/s)";
+    EXPECT_LT(r.end_displayed_N, 0.1) << scheme << ": out of the phantom at the end, at rest";
+    EXPECT_TRUE(fs::exists(o.config.out / "needle_force_depth.png"));
+    fs::remove_all(o.config.out);
+  }
+}
+
+TEST(NeedleExperiment, ASecondInsertionThroughTheSameHolePeaksLower) {
+  ExperimentOptions o = needle("same_site");
+  o.plan.penetrations = 2;
+  o.plan.same_site = true;
+  std::ostringstream out, err;
+  ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
+  const NeedleRun r = read_needle_csv(o.config.out / "needle.csv");
+  ASSERT_EQ(r.insertions.size(), 2u);
+  EXPECT_GT(r.insertions[0].peak_N, 1.3);
+  EXPECT_LT(r.insertions[1].peak_N, 0.6 * r.insertions[0].peak_N) << "no skin to puncture the second time";
+  fs::remove_all(o.config.out);
+}
+
+TEST(NeedleExperiment, EveryKindOfMasterDrivesTheSlave) {
+  for (const char* device : {"emulated", "emulated-falcon-wrist"}) {
+    ExperimentOptions o = needle(device);
+    o.device = device;
+    o.plan.penetrations = 1;
+    std::ostringstream out, err;
+    ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
+    const NeedleRun r = read_needle_csv(o.config.out / "needle.csv");
+    ASSERT_EQ(r.insertions.size(), 1u) << device;
+    EXPECT_GT(r.insertions[0].deepest_m, 0.015) << device;
+    EXPECT_GT(r.insertions[0].peak_N, 1.3) << device;
+    EXPECT_EQ(r.faults, 0) << device;
+    fs::remove_all(o.config.out);
+  }
+}
+
+TEST(NeedleExperiment, BadInputIsExitCodeTwo) {
+  ExperimentOptions o = needle("bad");
+  std::ostringstream out, err;
+  o.scheme = "sideways";
+  EXPECT_EQ(run_experiment(o, out, err), 2);
+  EXPECT_NE(err.str().find("--scheme"), std::string::npos) << err.str();
+  o.scheme = "coupled";
+  o.plan.penetrations = 0;
+  EXPECT_EQ(run_experiment(o, out, err), 2);
+  o.plan.penetrations = 1;
+  o.device = "dual-falcon";  // real hardware cannot be held by a script
+  EXPECT_EQ(run_experiment(o, out, err), 2);
+  EXPECT_FALSE(fs::exists(o.config.out / "needle.csv"));
+  fs::remove_all(o.config.out);
+}
+
+TEST(SceneConfig, TheShippedNeedleFileIsTheDefaultsAndABadOneChangesNothing) {
+  scenes::NeedleConfig c;
+  ASSERT_TRUE(load_needle(FALCONRY_SOURCE_DIR "/assets/scenes/needle.toml", c));
+  const scenes::NeedleConfig d;
+  EXPECT_EQ(c.tissue.layers[0].puncture_N, d.tissue.layers[0].puncture_N) << "the file documents the defaults";
+  EXPECT_EQ(c.tissue.layers[1].stick_band_m_s, d.tissue.layers[1].stick_band_m_s);
+  EXPECT_EQ(c.tissue.surface_z_m, d.tissue.surface_z_m);
+  EXPECT_EQ(c.admittance.stiffness.force, 160.0) << "Table 1";
+  EXPECT_EQ(c.coupling.damping.moment, 1.2) << "Table 1";
+  EXPECT_EQ(c.scheme, scenes::TeleoperationScheme::kUncoupled);
+  const fs::path p = temp("needle.toml");
+  auto refused = [&](const std::string& text, const std::string& expect) {
+    std::ofstream(p) << text;
+    scenes::NeedleConfig keep;
+    const Status s = load_needle(p, keep);
+    EXPECT_FALSE(s) << text;
+    EXPECT_NE(s.message().find(expect), std::string::npos) << s.message();
+    EXPECT_EQ(keep.tissue.layers[0].puncture_N, d.tissue.layers[0].puncture_N);
+  };
+  refused("[skin]\npuncture_N = 50.0\n", "skin.puncture_N");
+  refused("[skin]\npunture_N = 2.0\n", "punture_N");
+  refused("[admittance]\nstiffness = [160.0]\n", "array of 2 numbers");
+  refused("[teleoperation]\nscheme = \"both\"\n", "teleoperation.scheme");
+  refused("[phantom]\ncentre_x_m = 0.6\nsurface_z_m = 0.005\n", "cannot reach");
+  fs::remove(p);
+}
+
+}  // namespace
+}  // namespace falconry::app
