@@ -1,11 +1,14 @@
-// One tick of each scene's own work, compute only: the wall's force law, and
-// the ball and beam's plate pose, Bullet step, contact wrench, rounds and the
-// displayed torque. Target (DESIGN.md): median <= 20 us.
+// One tick of each scene's own work, compute only: the wall's force law, the
+// ball and beam's plate pose, Bullet step, contact wrench, rounds and the
+// displayed torque, and the needle's teleoperation (scaling, admittance,
+// coupling, the arm's inverse kinematics and servo, the tissue, the sensor).
+// Target (DESIGN.md): median <= 20 us.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
 #include "scenes/ball_beam.hpp"
+#include "scenes/needle.hpp"
 #include "scenes/wall_scene.hpp"
 
 namespace {
@@ -42,6 +45,27 @@ void BM_WallTick(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WallTick)->Unit(benchmark::kMicrosecond);
+
+// in and out of the phantom every 12.6 s, swaying and nodding a little:
+// the tip spends most of its time in the skin or the wax
+void BM_NeedleTick(benchmark::State& state) {
+  scenes::NeedleConfig c;
+  c.scheme = state.range(0) ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
+  scenes::NeedleScene scene(c);
+  scene.attach(5);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.001;
+    devices::DeviceSample d = swaying(t);
+    d.position_m.z() = -0.02 * (1.0 - std::cos(0.5 * t));
+    d.position_m.x() *= 0.1;
+    d.position_m.y() *= 0.1;
+    benchmark::DoNotOptimize(scene.tick(d, t, 0.001));
+  }
+  state.counters["holes"] = static_cast<double>(scene.phantom().holes().size());
+  state.counters["slave_fault"] = scene.slave_fault();
+}
+BENCHMARK(BM_NeedleTick)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -35,7 +35,7 @@ enum Param : std::size_t {
   kSensorNoise,
 };
 
-constexpr double kOmegaCutoffHz = 30.0;  // the master's angular velocity filter
+constexpr double kRateCutoffHz = 30.0;  // the master's velocity and angular velocity filter
 constexpr int kGrid = 97;                // the skin's surface, vertices per side
 
 double low_pass_factor(double dt, double cutoff_hz) { return dt / (dt + 1.0 / (2.0 * M_PI * cutoff_hz)); }
@@ -121,10 +121,16 @@ void NeedleScene::apply(const ParamValues& v) {
   config_.sensor_noise_N = std::max(0.0, v[kSensorNoise]);
 }
 
-void NeedleScene::home(const devices::DeviceSample& s) {
+void NeedleScene::home(const devices::DeviceSample& s, bool clutch) {
+  // Position: relative, from wherever the hand is when the scene starts (an
+  // absolute map would drive a needle held low straight into the phantom).
+  // Orientation: absolute at the start, as the devices report it (identity
+  // with the stylus or the wrist upright: the needle points down), so the
+  // needle is as upright as the stylus; a clutch makes both relative.
   master_home_p_ = s.position_m;
-  master_home_q_ = s.orientation;
+  master_home_q_ = clutch ? s.orientation : Quaterniond::Identity();
   anchor_ = tool_;
+  if (!clutch) anchor_.orientation = tool_home_;
   last_q_m_ = tool_.orientation;
   homed_ = true;
 }
@@ -146,12 +152,12 @@ void NeedleScene::publish_holes() {
 }
 
 engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
-  if (!homed_) home(s);
+  if (!homed_) home(s, false);
   // button 1: the clutch. The master's pose now commands the pose the arm holds.
   const bool clutch = (s.buttons & 1) && !(last_buttons_ & 1);
   last_buttons_ = s.buttons;
   if (clutch) {
-    home(s);
+    home(s, true);
     admittance_.reset(tool_.position_m, tool_.orientation);
     fault_ = false;
   }
@@ -163,9 +169,12 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
                                   anchor_.orientation)
                                      .normalized()
                                : anchor_.orientation;
-  v_m_ = config_.translation_scale * s.velocity_m_s;
+  // the master's rates for the coupling's damper, low-passed: B_c times the
+  // encoders' velocity noise was a 0.05 N buzz in the hand
+  const double a_rate = low_pass_factor(dt, kRateCutoffHz);
+  v_m_ += a_rate * (config_.translation_scale * s.velocity_m_s - v_m_);
   const Vec3 w_raw = engine::rotation_log((x_m_.orientation * last_q_m_.conjugate()).normalized()) / dt;
-  w_m_ += low_pass_factor(dt, kOmegaCutoffHz) * (w_raw - w_m_);
+  w_m_ += a_rate * (w_raw - w_m_);
   last_q_m_ = x_m_.orientation;
 
   // the scheme: the coupling's share moves toward it over switch_s

@@ -85,7 +85,7 @@ class NeedleScene final : public Scene {
   std::optional<Joints6> joints_for(const Vec3& tip) const;
 
  private:
-  void home(const devices::DeviceSample& sample);
+  void home(const devices::DeviceSample& sample, bool clutch);
   void publish_holes();
 
   NeedleConfig config_;

@@ -63,6 +63,23 @@ TEST_F(Cli, OutOfRangeRateIsExitTwo) {
   EXPECT_THAT(r.output, HasSubstr("--rate"));
 }
 
+TEST_F(Cli, NeedleExperimentFlagsAreChecked) {
+  Result r = run("experiment needle --scheme sideways --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--scheme"));
+  r = run("experiment needle --penetrations 0 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--penetrations"));
+  r = run("experiment needle --duration 5 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("drop --duration"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "needle.csv"));
+  r = run("experiment needle --penetrations 1 --scheme coupled --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("coupled scheme"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "needle.csv"));
+}
+
 TEST_F(Cli, MissingFirmwareForARealFalconIsExitTwoAndSaysWhereToGetIt) {
   const Result r = run("--device falcon --firmware " + (dir / "nvent_firmware.bin").string());
   EXPECT_EQ(r.exit_code, 2);
