@@ -314,7 +314,14 @@ void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) con
   // the needle: a holder at the flange, a steel shaft, a bevelled tip
   const Vec3 axis = (tip - flange).normalized();
   link(d, flange, flange + 0.02 * axis, 0.008f, Colour(0.2f, 0.4f, 0.75f, 1.0f));
-  link(d, flange + 0.02 * axis, tip, 0.0012f, Colour(0.3f, 0.34f, 0.42f, 1.0f));
+  // the shaft above the skin; below it, drawn after the phantom's translucent
+  // layers so it shows through them (an x-ray of the inserted part)
+  const Colour steel(0.3f, 0.34f, 0.42f, 1.0f);
+  const Vec3 shaft_top = flange + 0.02 * axis;
+  Vec3 entry = tip;
+  const double surface = t.surface_z_m;
+  if (tip.z() < surface && shaft_top.z() > surface) entry = tip + (surface - tip.z()) / (shaft_top - tip).z() * (shaft_top - tip);
+  link(d, shaft_top, entry, 0.0012f, steel);
 
   // the phantom: translucent wax, the skin's sides, the skin's surface dimpled under the needle
   const float wax = top - skin;
@@ -346,6 +353,7 @@ void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) con
     d.add(Primitive::kCylinder, pose_matrix(at, none, Vec3f(0.0016f, 0.0016f, 0.0004f)),
           Colour(0.45f, 0.12f, 0.12f, 1.0f), false);
   }
+  if ((entry - tip).norm() > 1e-5) link(d, entry, tip, 0.0012f, Colour(0.15f, 0.2f, 0.45f, 0.9f));
   // the master's commanded tip (green) and the admittance's reference (blue)
   d.add(Primitive::kSphere, pose_matrix(to_f(s.bodies[5].position), none, Vec3f::Constant(0.003f)),
         Colour(0.2f, 0.85f, 0.3f, 0.6f), false);

@@ -15,6 +15,8 @@
 
 #include "app/experiment_command.hpp"
 #include "app/scene_config.hpp"
+#include "app/session.hpp"
+#include "scenes/needle.hpp"
 
 namespace falconry::app {
 namespace {
@@ -147,6 +149,60 @@ TEST(NeedleExperiment, EveryKindOfMasterDrivesTheSlave) {
     EXPECT_GT(r.insertions[0].peak_N, 1.3) << device;
     EXPECT_EQ(r.faults, 0) << device;
     fs::remove_all(o.config.out);
+  }
+}
+
+TEST(NeedleSession, TheStylusFeelsATorqueWhenTheInsertedNeedleIsPushedSidewaysOrTwisted) {
+  // on the emulated 5-DOF stylus, through its wrench mapping to the two Falcons
+  for (int twist = 0; twist < 2; ++twist) {
+    SessionOptions so;
+    so.clock = "simulated";
+    so.request_realtime = false;
+    so.config.out = temp("session");
+    so.duration = std::chrono::seconds(11);
+    so.keep_every = 1;
+    so.script_for = [twist](scenes::Scene& scene) -> PoseTrajectory {
+      auto& needle = dynamic_cast<scenes::NeedleScene&>(scene);
+      auto t0 = std::make_shared<double>(-1.0);
+      return [&needle, t0, twist](double t) {
+        if (!needle.homed()) return HandPose();
+        if (*t0 < 0) *t0 = t;
+        const double u = t - *t0;
+        // down 35 mm at 6 mm/s, hold, then from 8 s the push or the twist
+        Vec3 tip = needle.needle_home_m() - Vec3(0, 0, std::min(0.035, 0.006 * std::max(0.0, u - 0.5)));
+        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+        if (u > 8.0 && !twist) tip.y() += std::min(0.003, 0.006 * (u - 8.0));
+        if (u > 8.0 && twist) q = Eigen::Quaterniond(Eigen::AngleAxisd(std::min(0.06, 0.1 * (u - 8.0)), Vec3::UnitX()));
+        return HandPose(needle.hand_for_target(tip), q);
+      };
+    };
+    Session session(so);
+    std::string error;
+    ASSERT_TRUE(session.open("needle", "emulated-dual-falcon", error)) << error;
+    ASSERT_TRUE(session.run_to_end(error)) << error;
+    const auto& rows = session.kept();
+    ASSERT_GT(rows.size(), 10000u);
+    double before = 0, after = 0, depth = 0;
+    int n_before = 0, n_after = 0;
+    for (const engine::HapticSnapshot& s : rows) {
+      if (s.t_s > 7.0 && s.t_s < 8.0) {
+        before += s.torque_Nm.x();
+        ++n_before;
+        depth = std::max(depth, s.scene_value);
+      }
+      if (s.t_s > 10.0) {
+        after += s.torque_Nm.x();
+        ++n_after;
+      }
+      EXPECT_EQ(s.faults & engine::kFaultSlave, 0u);
+    }
+    before /= std::max(1, n_before);
+    after /= std::max(1, n_after);
+    EXPECT_GT(depth, 0.015) << "the needle is in the wax";
+    // rendered by the stylus (the snapshot's torque is what the device put out)
+    if (twist) EXPECT_LT(after - before, -1e-3) << "twisted about +x: the hand is turned back";
+    else EXPECT_GT(after - before, 1e-3) << "pushed +y: the shaft's resistance above the tip turns the stylus about +x";
+    fs::remove_all(so.config.out);
   }
 }
 
