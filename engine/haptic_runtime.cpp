@@ -21,6 +21,7 @@ void HapticRuntime::start(Recorder* recorder) {
   if (thread_.joinable()) thread_.join();  // a run that ended by itself
   recorder_.store(recorder);
   loop_.rearm();
+  seen_valid_ = false;
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] {
     if (options_.request_realtime) realtime_ = request_realtime();
@@ -82,7 +83,11 @@ bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
   s.motor_commands = o.motor_commands;
   s.period_error_us = 1e-3 * double((period - loop_.period()).count());
   s.compute_us = 1e-3 * double((clock_.now() - t.now).count());
-  const std::uint32_t faults = (sample.valid ? 0u : kFaultKinematics) | (device_.connected() ? 0u : kFaultDisconnected) |
+  // a device that has not yet reported a position in its first few ticks is
+  // starting, not faulty (its output is zero all the same)
+  seen_valid_ = seen_valid_ || sample.valid;
+  const bool kinematics_fault = !sample.valid && (seen_valid_ || t.index >= kStartTicks);
+  const std::uint32_t faults = (kinematics_fault ? kFaultKinematics : 0u) | (device_.connected() ? 0u : kFaultDisconnected) |
                                (guard_.fault_latched() ? kFaultNonFiniteWrench : 0u) |
                                (o.saturated ? kFaultSaturated : 0u) |
                                (options_.scene_faults ? options_.scene_faults() : 0u);

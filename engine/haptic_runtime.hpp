@@ -102,6 +102,8 @@ class HapticRuntime {
   Nanos last_start_{0};
   std::uint32_t fault_count_ = 0;
   std::uint32_t last_faults_ = 0;
+  bool seen_valid_ = false;
+  static constexpr std::uint64_t kStartTicks = 5;
 };
 
 }  // namespace falconry::engine

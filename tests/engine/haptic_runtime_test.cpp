@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -163,6 +164,41 @@ TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
   EXPECT_EQ(s.motor_commands[0], 0) << "no force, no Falcon torque";
   EXPECT_EQ(wrist_emulator.current_A(), Vec3::Zero()) << "stopping leaves the wrist at zero";
   EXPECT_EQ(f.emulator.motor_torque_Nm(), Vec3::Zero());
+}
+
+// a device whose positions are valid only on the ticks `valid` says
+class ScriptedValidity final : public HapticDevice {
+ public:
+  explicit ScriptedValidity(std::function<bool(int)> valid) : valid_(std::move(valid)) {}
+  std::string name() const override { return "scripted validity"; }
+  int degrees_of_freedom() const override { return 3; }
+  Status start(Clock&) override { return Status::ok(); }
+  void stop() override {}
+  void read(Nanos) override { sample_.valid = valid_(reads_++); }
+  void write(const Vec3& f, const Vec3&) override { output_.force_N = f; }
+  const DeviceSample& sample() const override { return sample_; }
+  const DeviceOutput& output() const override { return output_; }
+  bool connected() const override { return true; }
+
+ private:
+  std::function<bool(int)> valid_;
+  int reads_ = 0;
+  DeviceSample sample_;
+  DeviceOutput output_;
+};
+
+TEST(HapticRuntime, NoPositionInTheFirstTicksIsStartingButALostPositionIsAFault) {
+  for (int lose = 0; lose < 2; ++lose) {
+    SimulatedClock clock;
+    // valid from tick 2; with `lose`, invalid again on ticks 100 to 109
+    ScriptedValidity device([lose](int i) { return i >= 2 && !(lose && i >= 100 && i < 110); });
+    HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) { return Wrench{}; });
+    rt.start();
+    run_until(rt, 0.3);
+    const HapticSnapshot s = rt.latest();
+    rt.stop();
+    EXPECT_EQ(s.fault_count, lose ? 1u : 0u) << (lose ? "the lost position counts once" : "starting is no fault");
+  }
 }
 
 }  // namespace
