@@ -189,17 +189,17 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
       so.script_for = scripted_player;
     }
   }
+  if (needle) {
+    // the scheme from the first tick (the scene starts in it, no blend)
+    const auto scheme =
+        o.scheme == "coupled" ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
+    so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.needle.scheme = scheme; };
+  }
   Session session(so);
   std::string error;
   if (!session.open(o.experiment, device, error)) {
     err << "falconry: " << error << '\n';
     return 2;
-  }
-  if (needle) {
-    // the scheme, before the first tick takes the parameters
-    scenes::ParamValues v = session.published_params();
-    v[0] = o.scheme == "coupled" ? 1.0 : 0.0;
-    session.publish_params(v);
   }
   out << "experiment: " << session.scene()->title() << " on " << session.device_name() << ", " << o.operator_kind
       << " operator" << (needle ? ", " + o.scheme + " scheme" : std::string()) << ", " << seconds << " s of "

@@ -34,7 +34,13 @@ Vec3 plan_tip(const scenes::NeedleScene& scene, const NeedlePlan& p, double t) {
   Vec3 from = scene.needle_home_m();
   t -= p.settle_s;
   if (t < 0.0) return from;
-  for (int i = 0; i < p.penetrations; ++i) {
+  // straight to the insertion under way (a long run makes thousands)
+  const int first = std::min(p.penetrations, static_cast<int>(t / penetration_seconds(p)));
+  if (first > 0) {
+    from = needle_site(scene, p, first - 1) + p.above_m * up;
+    t -= first * penetration_seconds(p);
+  }
+  for (int i = first; i < p.penetrations; ++i) {
     const Vec3 site = needle_site(scene, p, i);
     const Vec3 start = site + p.above_m * up;
     if (t < p.move_s) return from + smoothstep(t / p.move_s) * (start - from);

@@ -132,14 +132,31 @@ Status load_needle(const std::filesystem::path& path, scenes::NeedleConfig& c) {
     return Status::error(path.string() + ": teleoperation.scheme must be \"uncoupled\" or \"coupled\" (got \"" +
                          scheme + "\")");
   v.scheme = scheme == "coupled" ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
-  // the arm must reach the needle's home and the bottom of the phantom below it
+  const double bottom = v.tissue.layers[0].thickness_m + v.tissue.layers[1].thickness_m;
+  if (v.tissue.surface_z_m < bottom - 1e-12)
+    return Status::error(path.string() + ": the phantom's layers (" + std::to_string(bottom) +
+                         " m) are thicker than its top is high (phantom.surface_z_m = " +
+                         std::to_string(v.tissue.surface_z_m) + " m): it would stand below the table");
+  // the arm must reach the needle's home, and the phantom's bottom under its
+  // middle and under the corners of the experiment's grid of sites (24 mm out)
   const scenes::NeedleScene probe(v);
   const Vec3 home = probe.needle_home_m();
-  const double bottom = v.tissue.layers[0].thickness_m + v.tissue.layers[1].thickness_m;
-  if (!probe.joints_for(home) || !probe.joints_for(home - Vec3(0, 0, v.home_above_m + bottom)))
-    return Status::error(path.string() + ": the arm cannot reach the phantom from its base (home " +
-                         std::to_string(home.x()) + ", " + std::to_string(home.y()) + ", " + std::to_string(home.z()) +
-                         " m); move the phantom (phantom.centre_x_m, phantom.surface_z_m) nearer the arm");
+  const Vec3 down(0, 0, v.home_above_m + bottom);
+  const std::pair<const char*, Vec3> targets[] = {
+      {"the needle's home over the phantom", home},
+      {"the phantom's bottom under its middle", home - down},
+      {"the phantom's bottom under a corner site", home - down + Vec3(0.024, 0.024, 0)},
+      {"the phantom's bottom under a corner site", home - down + Vec3(0.024, -0.024, 0)},
+      {"the phantom's bottom under a corner site", home - down + Vec3(-0.024, 0.024, 0)},
+      {"the phantom's bottom under a corner site", home - down + Vec3(-0.024, -0.024, 0)},
+  };
+  for (const auto& [what, at] : targets) {
+    if (probe.joints_for(at)) continue;
+    return Status::error(path.string() + ": the arm cannot reach " + what + " (" + std::to_string(at.x()) + ", " +
+                         std::to_string(at.y()) + ", " + std::to_string(at.z()) +
+                         " m) with the needle pointing down; move the phantom (phantom.centre_x_m, "
+                         "phantom.surface_z_m) nearer the arm");
+  }
   c = v;
   return Status::ok();
 }

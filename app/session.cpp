@@ -55,6 +55,7 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
       return false;
     }
   }
+  if (options_.adjust_settings) options_.adjust_settings(settings);
   auto new_scene = scenes::make_scene(scene, settings);
   if (!new_scene) {
     error = "unknown scene '" + scene + "'; the scenes are:";

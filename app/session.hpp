@@ -37,6 +37,8 @@ struct SessionOptions {
   PoseTrajectory script{};       // emulated operator: scripted (headless) or the mouse (empty)
   // or a script that watches the scene (it runs on the haptic thread, as the scene does)
   std::function<PoseTrajectory(scenes::Scene&)> script_for{};
+  // changes to a scene's settings after its file is read (an experiment's flags)
+  std::function<void(scenes::SceneSettings&)> adjust_settings{};
   Nanos duration = Nanos::max();
   std::size_t keep_every = 0;  // keep every Nth snapshot in memory (headless frames)
 };

@@ -257,7 +257,7 @@ void NeedleScene::annotate(engine::HapticSnapshot& s) const {
     s.figures[static_cast<std::size_t>(2 + i)] = sensor_.force_N[i];
     s.figures[static_cast<std::size_t>(5 + i)] = sensor_.torque_Nm[i];
   }
-  s.figures[8] = static_cast<double>(hole_count_.load(std::memory_order_relaxed));
+  s.figures[8] = static_cast<double>(phantom_.holes().size());
   s.figures[9] = blend_;
   const ArmLinks l = slave_links(config_.arm, q_);
   set_body(s.bodies[0], tool_.position_m, tool_.orientation);

@@ -77,6 +77,8 @@ class NeedleScene final : public Scene {
   const TissueForce& tissue_force() const { return tissue_force_; }
   const engine::Wrench& sensor() const { return sensor_; }
   const Joints6& joints() const { return q_; }
+  const Vec3& master_velocity_m_s() const { return v_m_; }  // slave side, filtered
+  const Vec3& slave_velocity_m_s() const { return v_tool_; }
   const TissuePhantom& phantom() const { return phantom_; }
   const NeedleConfig& config() const { return config_; }
   bool slave_fault() const { return fault_; }

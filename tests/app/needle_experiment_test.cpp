@@ -32,6 +32,7 @@ struct Insertion {
 struct NeedleRun {
   int rows = 0;
   int faults = 0;
+  int coupled_rows = 0;
   double max_displayed_N = 0.0, max_speed_m_s = 0.0, end_displayed_N = 0.0;
   std::vector<Insertion> insertions;
 };
@@ -59,6 +60,7 @@ NeedleRun read_needle_csv(const fs::path& csv) {
   for (const auto& v : rows) {
     ++r.rows;
     r.faults += static_cast<int>(v[col.at("slave_fault")]);
+    r.coupled_rows += v[col.at("scheme")] == 1.0;
     const double shown = std::hypot(v[col.at("displayed_fx_N")], v[col.at("displayed_fy_N")], v[col.at("displayed_fz_N")]);
     r.max_displayed_N = std::max(r.max_displayed_N, shown);
     r.end_displayed_N = shown;
@@ -79,14 +81,24 @@ NeedleRun read_needle_csv(const fs::path& csv) {
       }
     }
   }
-  // after the peak: the least force in the next 2 mm on the way in
-  for (const auto& v : rows) {
-    const int p = static_cast<int>(v[col.at("penetration")]);
-    if (p == 0) continue;
+  // after the peak: the least force in the next 2 mm on the way in (before
+  // the deepest row: on the way out the friction turns round)
+  std::vector<std::size_t> deepest_row(r.insertions.size(), 0);
+  std::vector<double> deepest(r.insertions.size(), -1.0);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int p = static_cast<int>(rows[i][col.at("penetration")]);
+    if (p > 0 && rows[i][col.at("depth_m")] > deepest[static_cast<std::size_t>(p - 1)]) {
+      deepest[static_cast<std::size_t>(p - 1)] = rows[i][col.at("depth_m")];
+      deepest_row[static_cast<std::size_t>(p - 1)] = i;
+    }
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int p = static_cast<int>(rows[i][col.at("penetration")]);
+    if (p == 0 || i > deepest_row[static_cast<std::size_t>(p - 1)]) continue;
     Insertion& in = r.insertions[static_cast<std::size_t>(p - 1)];
-    const double depth = v[col.at("depth_m")];
+    const double depth = rows[i][col.at("depth_m")];
     if (depth > in.peak_depth_m && depth < in.peak_depth_m + 0.002)
-      in.after_N = std::min(in.after_N, v[col.at("sensor_axial_N")]);
+      in.after_N = std::min(in.after_N, rows[i][col.at("sensor_axial_N")]);
   }
   return r;
 }
@@ -103,7 +115,7 @@ TEST(NeedleExperiment, BothSchemesStayStableThrough20SecondsOfInsertionsAtTableO
   for (const char* scheme : {"uncoupled", "coupled"}) {
     ExperimentOptions o = needle(scheme);
     o.scheme = scheme;
-    o.plan.penetrations = 2;  // 2 x 9.3 s and the settling: 20.5 s
+    o.plan.penetrations = 2;  // 2 x 9.0 s and the settling: 20.5 s
     std::ostringstream out, err;
     ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
     const NeedleRun r = read_needle_csv(o.config.out / "needle.csv");
@@ -113,8 +125,10 @@ TEST(NeedleExperiment, BothSchemesStayStableThrough20SecondsOfInsertionsAtTableO
       EXPECT_GT(in.deepest_m, 0.015) << scheme << ": through the skin, well into the wax";
       EXPECT_GT(in.peak_N, 1.3) << scheme << ": the skin holds to its puncture force (1.5 N)";
       EXPECT_LT(in.after_N, 0.7 * in.peak_N) << scheme << ": and the force drops by 30 % or more once through";
+      EXPECT_GT(in.after_N, 0.1) << scheme << ": to the wax's friction and cutting, still resisting";
     }
     EXPECT_EQ(r.faults, 0) << scheme;
+    EXPECT_EQ(r.coupled_rows, std::string(scheme) == "coupled" ? r.rows : 0) << scheme << ": from the first tick";
     EXPECT_LT(r.max_displayed_N, 2.5) << scheme << ": nothing grows";
     EXPECT_LT(r.max_speed_m_s, 0.1) << scheme << ": the slave never lurches (the script moves at 6 and 15 mm/s)";
     EXPECT_LT(r.end_displayed_N, 0.1) << scheme << ": out of the phantom at the end, at rest";
@@ -245,7 +259,9 @@ TEST(SceneConfig, TheShippedNeedleFileIsTheDefaultsAndABadOneChangesNothing) {
   refused("[skin]\npunture_N = 2.0\n", "punture_N");
   refused("[admittance]\nstiffness = [160.0]\n", "array of 2 numbers");
   refused("[teleoperation]\nscheme = \"both\"\n", "teleoperation.scheme");
-  refused("[phantom]\ncentre_x_m = 0.6\nsurface_z_m = 0.005\n", "cannot reach");
+  refused("[phantom]\ncentre_x_m = 0.6\nsurface_z_m = 0.05\n", "cannot reach the needle's home");
+  refused("[phantom]\ncentre_x_m = 0.385\nsurface_z_m = 0.05\n", "cannot reach the phantom's bottom");
+  refused("[phantom]\nsurface_z_m = 0.03\n", "thicker than its top is high");
   fs::remove(p);
 }
 

@@ -87,19 +87,36 @@ TEST(Needle, UncoupledTheMasterDisplaysTheSensorsForceAndTheSlaveYieldsByFOverK)
 }
 
 TEST(Needle, CoupledTheMasterFeelsMinusTheSlavesCouplingForce) {
-  NeedleScene scene(quiet(TeleoperationScheme::kCoupled));
-  double t = 0;
-  double largest = 0.0, worst = 0.0;
-  run(scene, t, 3.0, press(0.015), [&](const engine::Wrench& w) {
-    const engine::CouplingWrench& c = scene.coupling_wrench();
-    worst = std::max(worst, (w.force_N + c.slave_force_N).norm());
+  const NeedleConfig c = quiet(TeleoperationScheme::kCoupled);
+  NeedleScene scene(c);
+  const double Kc = c.coupling.stiffness.force, Bc = c.coupling.damping.force;
+  double t = 0, largest = 0.0, worst = 0.0;
+  const auto at = press(0.015);
+  for (int i = 0; i < 3000; ++i, t += kDt) {
+    // the slave as the tick finds it (its coupling uses the measured tip)
+    const Vec3 x_s = scene.slave_tool().position_m, v_s = scene.slave_velocity_m_s();
+    const Master m = at(t);
+    devices::DeviceSample s;
+    s.valid = true;
+    s.position_m = m.p;
+    s.velocity_m_s = m.v;
+    const engine::Wrench w = scene.tick(s, t, kDt);
+    // seed 000: F_master = K_c x_e + B_c v_e on x_e = x_m - x_s, pulling the two together
+    const Vec3 expected = -(Kc * (scene.master_target().position_m - x_s) + Bc * (scene.master_velocity_m_s() - v_s));
+    worst = std::max(worst, (w.force_N - expected).norm());
+    EXPECT_LT((w.force_N + scene.coupling_wrench().slave_force_N).norm(), 1e-12) << "F_slave = -F_master";
     largest = std::max(largest, w.force_N.norm());
-  });
-  EXPECT_LT(worst, 1e-12) << "F_master = -F_slave, every tick";
+  }
+  EXPECT_LT(worst, 1e-9) << "the hand feels the coupling's spring and damper";
   EXPECT_GT(largest, 0.2) << "and the skin's push reaches the hand through the coupling";
   // the master is below the slave the skin holds back
   EXPECT_LT(scene.coupling_wrench().slave_force_N.z(), 0.0) << "the coupling pulls the slave down, toward the master";
   EXPECT_GT(scene.coupling_wrench().master_force_N.z(), 0.0) << "and the master up, toward the slave";
+  // at rest the admittance's input is the sensor's force plus -F_master: its offset is their sum over K
+  const double offset = scene.admittance().position_m().z() - scene.master_target().position_m.z();
+  const double input = scene.sensor().force_N.z() + scene.coupling_wrench().slave_force_N.z();
+  EXPECT_GT(scene.sensor().force_N.z(), 0.3);
+  EXPECT_NEAR(offset, input / 160.0, 0.02 * std::abs(input) / 160.0 + 2e-5);
 }
 
 TEST(Needle, AnInsertedNeedlePushedSidewaysOrTwistedGivesTheDeviceATorque) {
@@ -139,7 +156,7 @@ TEST(Needle, AnUnreachableTargetHoldsTheArmRaisesAFaultAndTheArmTakesUpTheMaster
   // the master lifted at 10 cm/s to 60 cm: the arm's reach ends well before
   bool faulted = false;
   Joints6 held{};
-  engine::Wrench during;
+  double largest_during = 0.0;
   const double t0 = t;
   run(
       scene, t, 6.5,
@@ -153,12 +170,12 @@ TEST(Needle, AnUnreachableTargetHoldsTheArmRaisesAFaultAndTheArmTakesUpTheMaster
           faulted = true;
           held = scene.joints();
         }
-        if (faulted) during = w;
+        if (scene.slave_fault()) largest_during = std::max(largest_during, w.force_N.norm() + w.torque_Nm.norm());
       });
   ASSERT_TRUE(faulted);
   EXPECT_GT(scene.slave_tool().position_m.z(), 0.3) << "it went as far as it could";
   EXPECT_EQ(scene.faults(), engine::kFaultSlave);
-  EXPECT_EQ(during.force_N.norm(), 0.0) << "a fault: no force on the hand";
+  EXPECT_EQ(largest_during, 0.0) << "a fault: no force on the hand, on any tick of it";
   for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(scene.joints()[i], held[i], 1e-3) << "joint " << i << " holds";
   // the master brought back to where the arm holds: it follows again
   const Vec3 hand = scene.hand_for_target(scene.slave_tool().position_m);
