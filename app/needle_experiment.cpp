@@ -211,9 +211,10 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
         peak_row = i;
       }
     }
-    // after the puncture: the least force in the next 2 mm of insertion
+    // after the puncture: the least force in the next 2 mm on the way in (none
+    // when the peak is the deepest point: an old hole, no skin to give way)
     double after = peak;
-    for (std::size_t i = peak_row; i < spans[p].end && rows[i].scene_value < peak_depth + 0.002; ++i)
+    for (std::size_t i = peak_row; i <= deepest_row && rows[i].scene_value < peak_depth + 0.002; ++i)
       after = std::min(after, resisting(sensor_force(rows[i]), needle_axis(rows[i])));
     char line[160];
     std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18.3f  %12.1f  %18.3f\n", p + 1, peak, 1e3 * peak_depth,

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "devices/falcon_model.hpp"
+#include "devices/rotation_between.hpp"
 
 namespace falconry::devices {
 
@@ -44,7 +45,7 @@ StylusPose stylus_pose(const DualFalconGeometry& g, const Vec3& falcon1_p_m, con
   // seed 000 section 3, with the slope normalised (errata)
   pose.axis = ab / pose.link_length_m;
   pose.handle_m = pose.joint_b_m + g.handle_ratio * ab;
-  pose.orientation = Eigen::Quaterniond::FromTwoVectors(home_axis(g), pose.axis);
+  pose.orientation = rotation_between<double>(home_axis(g), pose.axis);
   return pose;
 }
 

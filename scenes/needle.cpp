@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "devices/rotation_between.hpp"
 #include "engine/workspace_scaling.hpp"
 
 namespace falconry::scenes {
@@ -49,7 +50,7 @@ void link(engine::DrawList& d, const Vec3& a, const Vec3& b, float radius, const
   const Vec3f from = a.cast<float>(), to = b.cast<float>();
   const float length = (to - from).norm();
   if (length < 1e-5f) return;
-  const Eigen::Quaternionf q = Eigen::Quaternionf::FromTwoVectors(Vec3f::UnitZ(), (to - from) / length);
+  const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), (to - from) / length);
   d.add(Primitive::kCylinder, pose_matrix(0.5f * (from + to), q, Vec3f(radius, radius, length)), colour);
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "devices/rotation_between.hpp"
+
 namespace falconry::engine {
 
 Mat4f pose_matrix(const Vec3f& position, const Eigen::Quaternionf& rotation, const Vec3f& scale) {
@@ -26,7 +28,7 @@ void DrawList::arrow(const Vec3f& from, const Vec3f& vector, const Colour& colou
   const float length = vector.norm();
   if (length < 1e-4f) return;
   const Vec3f u = vector / length;
-  const Eigen::Quaternionf q = Eigen::Quaternionf::FromTwoVectors(Vec3f::UnitZ(), u);
+  const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), u);
   const float head = std::min(0.4f * length, 6.0f * r);
   const float shaft = length - head;
   if (shaft > 0.0f) add(Primitive::kCylinder, pose_matrix(from + 0.5f * shaft * u, q, Vec3f(r, r, shaft)), colour);
@@ -52,12 +54,12 @@ void DrawList::torque_arrow(const Vec3f& centre, const Vec3f& torque, float full
     const float a1 = body * static_cast<float>(i + 1) / static_cast<float>(segments);
     const Vec3f p0 = at(a0), p1 = at(a1);
     const Vec3f d = p1 - p0;
-    const Eigen::Quaternionf q = Eigen::Quaternionf::FromTwoVectors(Vec3f::UnitZ(), d.normalized());
+    const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), d.normalized());
     add(Primitive::kCylinder, pose_matrix(0.5f * (p0 + p1), q, Vec3f(r, r, d.norm() * 1.05f)), colour);
   }
   // the head, tangent to the circle where the body ends
   const Vec3f tangent = (-std::sin(body) * e1 + std::cos(body) * e2).normalized();
-  const Eigen::Quaternionf q = Eigen::Quaternionf::FromTwoVectors(Vec3f::UnitZ(), tangent);
+  const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), tangent);
   add(Primitive::kCone, pose_matrix(at(body), q, Vec3f(2.2f * r, 2.2f * r, head_angle * arc_radius_m)), colour);
   arrow(centre, 1.3f * arc_radius_m * axis, colour, 0.5f * r);
 }
