@@ -14,6 +14,7 @@ option(FALCONRY_BUILD_TESTS "Build the unit and integration tests" ON)
 option(FALCONRY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FALCONRY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(FALCONRY_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+set(FALCONRY_NO_SANITIZE "" CACHE STRING "Checks of those sanitizers to leave out, e.g. null,alignment")
 
 include(cmake/falconry.cmake)
 

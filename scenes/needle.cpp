@@ -381,8 +381,7 @@ std::string NeedleScene::overlay(const engine::HapticSnapshot& s) const {
   char line[160];
   if (s.faults & engine::kFaultSlave) {
     std::snprintf(line, sizeof line,
-                  "SLAVE HOLDING: target out of reach. Bring the master back to the arm (green to needle) or press "
-                  "button 1");
+                  "SLAVE HOLDING: target out of reach\nbring the master back to the needle, or press button 1");
     return line;
   }
   const int layer = static_cast<int>(s.figures[1]);
@@ -390,10 +389,11 @@ std::string NeedleScene::overlay(const engine::HapticSnapshot& s) const {
                       : layer == 0       ? "in the skin"
                       : layer == 1       ? "in the wax"
                                          : "above the phantom";
-  std::snprintf(line, sizeof line, "%s   depth %.1f mm   sensor %.2f N   holes %d", where, 1e3 * s.scene_value,
-                std::hypot(s.figures[2], s.figures[3], s.figures[4]), static_cast<int>(s.figures[8]));
   const bool coupled = s.params[kScheme] >= 0.5;
-  return std::string(line) + (coupled ? "   coupled (Fig. 7)" : "   uncoupled (Fig. 6)");
+  std::snprintf(line, sizeof line, "%s   depth %.1f mm\nsensor %.2f N   holes %d   %s", where, 1e3 * s.scene_value,
+                std::hypot(s.figures[2], s.figures[3], s.figures[4]), static_cast<int>(s.figures[8]),
+                coupled ? "coupled" : "uncoupled");
+  return line;
 }
 
 }  // namespace falconry::scenes

@@ -175,6 +175,12 @@ TEST(Needle, AnUnreachableTargetHoldsTheArmRaisesAFaultAndTheArmTakesUpTheMaster
   ASSERT_TRUE(faulted);
   EXPECT_GT(scene.slave_tool().position_m.z(), 0.3) << "it went as far as it could";
   EXPECT_EQ(scene.faults(), engine::kFaultSlave);
+  {
+    engine::HapticSnapshot snap;
+    scene.annotate(snap);
+    snap.faults = scene.faults();
+    EXPECT_NE(scene.overlay(snap).find("SLAVE HOLDING"), std::string::npos) << "the operator is told";
+  }
   EXPECT_EQ(largest_during, 0.0) << "a fault: no force on the hand, on any tick of it";
   for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(scene.joints()[i], held[i], 1e-3) << "joint " << i << " holds";
   // the master brought back to where the arm holds: it follows again
