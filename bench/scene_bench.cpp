@@ -5,7 +5,10 @@
 // Target (DESIGN.md): median <= 20 us.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <vector>
 
 #include "scenes/ball_beam.hpp"
 #include "scenes/needle.hpp"
@@ -14,6 +17,23 @@
 namespace {
 
 using namespace falconry;
+
+// each iteration's own time, for the tail the median hides (DESIGN.md: p99.9 <= 50 us)
+class TickTimes {
+ public:
+  void start() { t0_ = std::chrono::steady_clock::now(); }
+  void stop() { us_.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count()); }
+  void report(benchmark::State& state) {
+    if (us_.empty()) return;
+    std::sort(us_.begin(), us_.end());
+    state.counters["p99.9_us"] = us_[static_cast<std::size_t>(0.999 * static_cast<double>(us_.size() - 1))];
+    state.counters["max_us"] = us_.back();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+  std::vector<double> us_;
+};
 
 devices::DeviceSample swaying(double t) {
   devices::DeviceSample d;
@@ -28,10 +48,15 @@ void BM_BallBeamTick(benchmark::State& state) {
   scenes::BallBeamScene scene;
   scene.attach(static_cast<int>(state.range(0)));
   double t = 0.0;
+  TickTimes times;
   for (auto _ : state) {
     t += 0.001;
-    benchmark::DoNotOptimize(scene.tick(swaying(t), t, 0.001));
+    const devices::DeviceSample d = swaying(t);
+    times.start();
+    benchmark::DoNotOptimize(scene.tick(d, t, 0.001));
+    times.stop();
   }
+  times.report(state);
   state.counters["falls"] = scene.rounds();
 }
 BENCHMARK(BM_BallBeamTick)->Arg(6)->Arg(3)->Unit(benchmark::kMicrosecond);
@@ -54,14 +79,18 @@ void BM_NeedleTick(benchmark::State& state) {
   scenes::NeedleScene scene(c);
   scene.attach(5);
   double t = 0.0;
+  TickTimes times;
   for (auto _ : state) {
     t += 0.001;
     devices::DeviceSample d = swaying(t);
     d.position_m.z() = -0.02 * (1.0 - std::cos(0.5 * t));
     d.position_m.x() *= 0.1;
     d.position_m.y() *= 0.1;
+    times.start();
     benchmark::DoNotOptimize(scene.tick(d, t, 0.001));
+    times.stop();
   }
+  times.report(state);
   state.counters["holes"] = static_cast<double>(scene.phantom().holes().size());
   state.counters["slave_fault"] = scene.slave_fault();
 }
