@@ -14,9 +14,6 @@ Status load_config(const std::filesystem::path& path, Config& config) {
   double ramp_s = to_seconds(next.limits.ramp);
   double cpu = next.haptic_cpu;
   const bool ok =
-      r.only_known({"falcon.firmware", "falcon.serial", "falcon.serial_2", "wrist.serial", "loop.rate_hz", "loop.haptic_cpu", "run.duration_s", "run.out",
-                    "wall.offset_m", "wall.stiffness_N_m", "wall.damping_N_s_m", "safety.max_force_N",
-                    "safety.max_torque_Nm", "safety.ramp_s"}) &&
       r.string("falcon.firmware", firmware) && r.string("falcon.serial", next.serial) &&
       r.string("falcon.serial_2", next.serial_2) && r.string("wrist.serial", next.wrist_serial) &&
       r.number("loop.rate_hz", next.rate_hz, 500.0, 4000.0) && r.number("loop.haptic_cpu", cpu, -1.0, 1023.0) &&
@@ -26,7 +23,7 @@ Status load_config(const std::filesystem::path& path, Config& config) {
       r.number("wall.damping_N_s_m", next.wall.damping_N_s_m, 0.0, 100.0) &&
       r.number("safety.max_force_N", next.limits.max_force_N, 0.0, 20.0) &&
       r.number("safety.max_torque_Nm", next.limits.max_torque_Nm, 0.0, 5.0) &&
-      r.number("safety.ramp_s", ramp_s, 0.0, 10.0);
+      r.number("safety.ramp_s", ramp_s, 0.0, 10.0) && r.only_asked();
   if (!ok) return r.status();
   if (cpu != std::floor(cpu)) return Status::error(path.string() + ": loop.haptic_cpu must be a whole number");
   next.haptic_cpu = static_cast<int>(cpu);
@@ -37,6 +34,13 @@ Status load_config(const std::filesystem::path& path, Config& config) {
   if (!out.empty()) next.out = out;
   next.limits.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
   config = next;
+  return Status::ok();
+}
+
+Status make_output_folder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) return Status::error("cannot create output folder '" + folder.string() + "': " + ec.message());
   return Status::ok();
 }
 

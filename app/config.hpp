@@ -34,4 +34,7 @@ struct Config {
 // Reads `path` over the defaults in `config`.
 Status load_config(const std::filesystem::path& path, Config& config);
 
+// Makes the folder a run writes into (and its parents), or says why it cannot.
+Status make_output_folder(const std::filesystem::path& folder);
+
 }  // namespace falconry::app

@@ -19,11 +19,8 @@ Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& g
     const Vec3 ypr = g.falcons[i].device_R_falcon.eulerAngles(2, 1, 0) * 180.0 / M_PI;
     rpy_deg[i] = Vec3(ypr[2], ypr[1], ypr[0]);
   }
-  bool ok = r.only_known({"handle_ratio", "rigid_length_m", "falcon1.rotation_rpy_deg", "falcon1.centre_m",
-                          "falcon1.extension_m", "falcon2.rotation_rpy_deg", "falcon2.centre_m",
-                          "falcon2.extension_m", "constraint.centre_m", "constraint.radius_m",
-                          "constraint.stiffness_N_m"}) &&
-            r.vec3("constraint.centre_m", c.centre_m, -1.0, 1.0) && r.number("constraint.radius_m", c.radius_m, 0.0, 1.0) &&
+  bool ok = r.vec3("constraint.centre_m", c.centre_m, -1.0, 1.0) &&
+            r.number("constraint.radius_m", c.radius_m, 0.0, 1.0) &&
             r.number("constraint.stiffness_N_m", c.stiffness_N_m, 0.0, 10000.0) &&
             r.number("handle_ratio", g.handle_ratio, 0.0, 1.0) &&
             r.number("rigid_length_m", g.rigid_length_m, 0.01, 1.0);
@@ -38,7 +35,7 @@ Status load_dual_falcon(const std::filesystem::path& path, DualFalconGeometry& g
                                     Eigen::AngleAxisd(rpy_deg[i].x() * deg, Vec3::UnitX()))
                                        .toRotationMatrix();
   }
-  if (!ok) return r.status();
+  if (!ok || !r.only_asked()) return r.status();
   geometry = g;
   if (constraint) *constraint = c;
   return Status::ok();
@@ -48,15 +45,13 @@ Status load_falcon_wrist(const std::filesystem::path& path, WristParams& params)
   TomlReader r(path);
   WristParams p = params;
   const bool ok =
-      r.only_known({"offset_z_m", "motor.gear_ratio", "motor.gear_efficiency", "motor.torque_constant_Nm_A",
-                    "motor.max_current_A", "motor.counts_per_motor_rev", "joints.min_rad", "joints.max_rad", "joints.home_rad"}) &&
       r.number("offset_z_m", p.offset_z_m, -0.5, 0.5) && r.number("motor.gear_ratio", p.gear_ratio, 1.0, 1000.0) &&
       r.number("motor.gear_efficiency", p.gear_efficiency, 0.05, 1.0) &&
       r.number("motor.torque_constant_Nm_A", p.torque_constant_Nm_A, 1e-4, 10.0) &&
       r.number("motor.max_current_A", p.max_current_A, 0.0, 30.0) &&
       r.number("motor.counts_per_motor_rev", p.counts_per_motor_rev, 1.0, 1e7) &&
       r.vec3("joints.min_rad", p.joint_min_rad, -M_PI, M_PI) && r.vec3("joints.max_rad", p.joint_max_rad, -M_PI, M_PI) &&
-      r.vec3("joints.home_rad", p.home_rad, -M_PI, M_PI);
+      r.vec3("joints.home_rad", p.home_rad, -M_PI, M_PI) && r.only_asked();
   if (!ok) return r.status();
   if (!(p.joint_min_rad.array() < p.joint_max_rad.array()).all()) {
     return Status::error("configuration '" + path.string() + "': joints.min_rad must be below joints.max_rad");

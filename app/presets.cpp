@@ -36,12 +36,10 @@ Status load_preset(const std::filesystem::path& path, const scenes::Scene& scene
   if (r.ok() && name != scene.name())
     return Status::error(path.string() + ": the preset is for the scene '" + name + "', not '" + scene.name() +
                          "'; switch scenes first");
-  std::set<std::string> known{"scene", "limits.max_force_N", "limits.max_torque_Nm", "limits.ramp_s"};
   scenes::ParamValues v = values;
   const auto& params = scene.params();
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string key = scene.name() + "." + params[i].key;
-    known.insert(key);
     r.number(key, v[i], params[i].min, params[i].max);
   }
   engine::ForceLimits l = limits;
@@ -49,7 +47,7 @@ Status load_preset(const std::filesystem::path& path, const scenes::Scene& scene
   r.number("limits.max_force_N", l.max_force_N, 0.0, kMaxForceBound);
   r.number("limits.max_torque_Nm", l.max_torque_Nm, 0.0, kMaxTorqueBound);
   r.number("limits.ramp_s", ramp_s, 0.0, 10.0);
-  r.only_known(known);
+  r.only_asked();
   if (!r.ok()) return r.status();
   l.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
   values = v;

@@ -32,11 +32,7 @@ Status load_ball_beam(const std::filesystem::path& path, scenes::BallBeamConfig&
   r.number("feel.centring_Nm_s_rad", v.centring_Nm_s_rad, 0.0, 0.02);
   std::string mode = v.mode == 1 ? "analytic" : "contact";
   r.string("feel.mode", mode);
-  r.only_known({"ball.radius_m", "ball.mass_kg", "ball.friction", "ball.rolling_friction", "ball.restitution",
-                "plate.half_size_m", "plate.half_thickness_m", "plate.height_m", "plate.max_tilt_rad", "plate.mass_kg",
-                "coupling.stiffness_Nm_rad", "coupling.damping_Nm_s_rad",
-                "room.half_size_m", "room.wall_height_m", "device.rotation_k", "device.lever_m", "feel.torque_gain",
-                "feel.centring_Nm_rad", "feel.centring_Nm_s_rad", "feel.mode"});
+  r.only_asked();
   if (!r.ok()) return r.status();
   if (mode != "contact" && mode != "analytic")
     return Status::error(path.string() + ": feel.mode must be \"contact\" or \"analytic\" (got \"" + mode + "\")");
@@ -49,11 +45,8 @@ Status load_ball_beam(const std::filesystem::path& path, scenes::BallBeamConfig&
 
 namespace {
 
-void read_layer(TomlReader& r, const std::string& name, scenes::TissueLayer& l, std::set<std::string>& known) {
-  auto number = [&](const char* key, double& v, double min, double max) {
-    known.insert(name + "." + key);
-    r.number(name + "." + key, v, min, max);
-  };
+void read_layer(TomlReader& r, const std::string& name, scenes::TissueLayer& l) {
+  auto number = [&](const char* key, double& v, double min, double max) { r.number(name + "." + key, v, min, max); };
   number("thickness_m", l.thickness_m, 0.0005, 0.2);
   number("k1_N_m", l.k1_N_m, 0.0, 1e5);
   number("k2_N_m2", l.k2_N_m2, 0.0, 1e8);
@@ -74,23 +67,14 @@ Status load_needle(const std::filesystem::path& path, scenes::NeedleConfig& c) {
   TomlReader r(path);
   if (!r.ok()) return r.status();
   scenes::NeedleConfig v = c;
-  std::set<std::string> known{"phantom.surface_z_m", "phantom.centre_x_m", "phantom.centre_y_m",
-                              "phantom.half_size_m", "phantom.hole_radius_m", "phantom.home_above_m",
-                              "teleoperation.scheme", "teleoperation.translation_scale", "teleoperation.rotation_k",
-                              "teleoperation.force_gain", "teleoperation.torque_gain", "teleoperation.switch_s",
-                              "admittance.stiffness", "admittance.damping", "admittance.mass_kg",
-                              "admittance.inertia_kg_m2", "coupling.stiffness", "coupling.damping",
-                              "sensor.noise_N", "sensor.noise_Nm", "sensor.cutoff_Hz", "arm.tool_m",
-                              "arm.servo_time_constant_s", "arm.joint_speed_rad_s", "arm.reengage_m",
-                              "arm.reengage_rad"};
   r.number("phantom.surface_z_m", v.tissue.surface_z_m, 0.005, 0.3);
   r.number("phantom.centre_x_m", v.tissue.centre_m.x(), 0.1, 0.6);
   r.number("phantom.centre_y_m", v.tissue.centre_m.y(), -0.4, 0.4);
   r.number("phantom.half_size_m", v.tissue.half_size_m, 0.01, 0.2);
   r.number("phantom.hole_radius_m", v.tissue.hole_radius_m, 0.0001, 0.01);
   r.number("phantom.home_above_m", v.home_above_m, 0.0, 0.05);
-  read_layer(r, "skin", v.tissue.layers[0], known);
-  read_layer(r, "wax", v.tissue.layers[1], known);
+  read_layer(r, "skin", v.tissue.layers[0]);
+  read_layer(r, "wax", v.tissue.layers[1]);
   std::string scheme = v.scheme == scenes::TeleoperationScheme::kCoupled ? "coupled" : "uncoupled";
   r.string("teleoperation.scheme", scheme);
   r.number("teleoperation.translation_scale", v.translation_scale, 0.2, 4.0);
@@ -99,23 +83,14 @@ Status load_needle(const std::filesystem::path& path, scenes::NeedleConfig& c) {
   r.number("teleoperation.torque_gain", v.torque_gain, 0.0, 3.0);
   r.number("teleoperation.switch_s", v.switch_s, 0.0, 5.0);
   // <force, moment> pairs, as in Table 1
-  Vec3 pair_k(v.admittance.stiffness.force, v.admittance.stiffness.moment, 0.0);
-  Vec3 pair_b(v.admittance.damping.force, v.admittance.damping.moment, 0.0);
-  Vec3 pair_kc(v.coupling.stiffness.force, v.coupling.stiffness.moment, 0.0);
-  Vec3 pair_bc(v.coupling.damping.force, v.coupling.damping.moment, 0.0);
-  auto pair = [&](const std::string& key, Vec3& out, double min, double max) {
+  auto pair = [&](const std::string& key, engine::Gains& out, double min, double max) {
     std::vector<double> values;
-    if (!r.numbers(key, values, 2, min, max)) return;
-    if (!values.empty()) out = Vec3(values[0], values[1], 0.0);
+    if (r.numbers(key, values, 2, min, max) && !values.empty()) out = {values[0], values[1]};
   };
-  pair("admittance.stiffness", pair_k, 0.01, 1000.0);
-  pair("admittance.damping", pair_b, 0.0, 200.0);
-  pair("coupling.stiffness", pair_kc, 0.0, 1000.0);
-  pair("coupling.damping", pair_bc, 0.0, 50.0);
-  v.admittance.stiffness = {pair_k.x(), pair_k.y()};
-  v.admittance.damping = {pair_b.x(), pair_b.y()};
-  v.coupling.stiffness = {pair_kc.x(), pair_kc.y()};
-  v.coupling.damping = {pair_bc.x(), pair_bc.y()};
+  pair("admittance.stiffness", v.admittance.stiffness, 0.01, 1000.0);
+  pair("admittance.damping", v.admittance.damping, 0.0, 200.0);
+  pair("coupling.stiffness", v.coupling.stiffness, 0.0, 1000.0);
+  pair("coupling.damping", v.coupling.damping, 0.0, 50.0);
   r.number("admittance.mass_kg", v.admittance.mass.force, 0.01, 10.0);
   r.number("admittance.inertia_kg_m2", v.admittance.mass.moment, 1e-4, 1.0);
   r.number("sensor.noise_N", v.sensor_noise_N, 0.0, 0.2);
@@ -126,7 +101,7 @@ Status load_needle(const std::filesystem::path& path, scenes::NeedleConfig& c) {
   r.number("arm.joint_speed_rad_s", v.joint_speed_rad_s, 0.1, 10.0);
   r.number("arm.reengage_m", v.reengage_m, 0.0005, 0.05);
   r.number("arm.reengage_rad", v.reengage_rad, 0.01, 1.0);
-  r.only_known(known);
+  r.only_asked();
   if (!r.ok()) return r.status();
   if (scheme != "uncoupled" && scheme != "coupled")
     return Status::error(path.string() + ": teleoperation.scheme must be \"uncoupled\" or \"coupled\" (got \"" +

@@ -24,7 +24,10 @@ bool TomlReader::fail(const std::string& message) {
   return false;
 }
 
-const toml::node* TomlReader::node(const std::string& path) const { return root_.at_path(path).node(); }
+const toml::node* TomlReader::node(const std::string& path) {
+  asked_.insert(path);
+  return root_.at_path(path).node();
+}
 
 bool TomlReader::number(const std::string& path, double& out, double min, double max) {
   if (!ok()) return false;
@@ -79,8 +82,9 @@ bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max
   return true;
 }
 
-bool TomlReader::only_known(const std::set<std::string>& known) {
+bool TomlReader::only_asked() {
   if (!ok()) return false;
+  const std::set<std::string>& known = asked_;
   for (const auto& [key, value] : root_) {
     const std::string name(key.str());
     if (const toml::table* t = value.as_table()) {

@@ -1,6 +1,6 @@
 // Checked reading of a TOML file: every value is looked up by its dotted path,
 // checked for type and range, and the first problem becomes one message that
-// names the file, the key and what is allowed. Unknown keys are errors.
+// names the file, the key and what is allowed. Keys that nothing reads are errors.
 #pragma once
 
 #include <filesystem>
@@ -28,16 +28,18 @@ class TomlReader {
   bool vec3(const std::string& path, Vec3& out, double min, double max);
   // an array of exactly `count` numbers; `out` is left empty when absent
   bool numbers(const std::string& path, std::vector<double>& out, std::size_t count, double min, double max);
-  // every key in the file must be one of these dotted paths
-  bool only_known(const std::set<std::string>& known);
+  // after the reads: every key in the file must be one of the paths read
+  // (so a misspelt key is an error, not a setting silently ignored)
+  bool only_asked();
 
  private:
   bool fail(const std::string& message);
-  const toml::node* node(const std::string& path) const;
+  const toml::node* node(const std::string& path);  // and remembers that it was asked for
 
   std::string file_;
   toml::table root_;
   Status status_;
+  std::set<std::string> asked_;
 };
 
 }  // namespace falconry::app
