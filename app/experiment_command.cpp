@@ -168,10 +168,8 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     err << "falconry: --duration must be more than 0 and at most 300 s for an experiment\n";
     return 2;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(o.config.out, ec);
-  if (ec) {
-    err << "falconry: cannot create output folder '" << o.config.out.string() << "': " << ec.message() << '\n';
+  if (Status s = make_output_folder(o.config.out); !s) {
+    err << "falconry: " << s.message() << '\n';
     return 2;
   }
   SessionOptions so;

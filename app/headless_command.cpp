@@ -33,10 +33,8 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
         << " frames/s; got " << o.frames << ")\n";
     return 2;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(o.config.out, ec);
-  if (ec) {
-    err << "falconry: cannot create output folder '" << o.config.out.string() << "': " << ec.message() << '\n';
+  if (Status s = make_output_folder(o.config.out); !s) {
+    err << "falconry: " << s.message() << '\n';
     return 2;
   }
   std::string error;
@@ -119,7 +117,12 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext();
   const auto csv = o.config.out / (o.scene + "_run.csv");
+  std::error_code ec;
   std::filesystem::rename(o.config.out / "session.csv", csv, ec);
+  if (ec) {
+    err << "falconry: cannot name the run's data " << csv.string() << ": " << ec.message() << '\n';
+    return 2;
+  }
   out << "wrote " << o.frames << " frames to " << (o.config.out / "frame_*.png").string() << " (" << o.frames / seconds
       << " frames/s rendered and written)\n";
   out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';

@@ -99,10 +99,8 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     return 2;
   }
 
-  std::error_code ec;
-  std::filesystem::create_directories(cfg.out, ec);
-  if (ec) {
-    err << "falconry: cannot create output folder '" << cfg.out.string() << "': " << ec.message() << '\n';
+  if (Status s = make_output_folder(cfg.out); !s) {
+    err << "falconry: " << s.message() << '\n';
     return 2;
   }
 

@@ -132,9 +132,11 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
       },
       opts);
   if (options_.keep_every) {
-    std::error_code ec;
-    std::filesystem::create_directories(options_.config.out, ec);
-    Status s;
+    Status s = make_output_folder(options_.config.out);
+    if (!s) {
+      error = s.message();
+      return false;
+    }
     // every kept row, for the whole run (the callers bound its length)
     const double ticks = options_.duration == Nanos::max()
                              ? 200000.0
