@@ -103,25 +103,16 @@ struct Penetration {
 // been out for 50 ms (a needle that grazes the surface stays one insertion)
 std::vector<Penetration> penetrations_of(const std::vector<engine::HapticSnapshot>& rows) {
   std::vector<Penetration> spans;
-  std::size_t out = 0;
-  bool in = false;
+  std::size_t out = 50;  // rows since the tip was last inside
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const bool inside = rows[i].scene_value > 0.0;
-    if (inside && !in) {
-      if (!spans.empty() && out < 50) {
-        in = true;  // back in before it counted as out: the same insertion
-      } else {
-        spans.push_back(Penetration{i, i + 1});
-        in = true;
-      }
-    }
-    if (inside) {
-      spans.back().end = i + 1;
-      out = 0;
-    } else {
-      in = false;
+    if (rows[i].scene_value <= 0.0) {
       ++out;
+      continue;
     }
+    // back in within 50 rows of leaving: the same insertion
+    if (out >= 50) spans.push_back(Penetration{i, i + 1});
+    spans.back().end = i + 1;
+    out = 0;
   }
   return spans;
 }
@@ -133,10 +124,16 @@ Vec3 needle_axis(const engine::HapticSnapshot& s) {
   return q.normalized() * Vec3::UnitX();
 }
 
-Vec3 sensor_force(const engine::HapticSnapshot& s) { return Vec3(s.figures[2], s.figures[3], s.figures[4]); }
+// the forces resisting the insertion (along the needle, toward its holder):
+// the sensor's and the displayed
+struct Resisting {
+  double sensor_N = 0.0, shown_N = 0.0;
+};
 
-// the force resisting the insertion: along the needle, toward its holder
-double resisting(const Vec3& f, const Vec3& axis) { return -f.dot(axis); }
+Resisting resisting(const engine::HapticSnapshot& s) {
+  const Vec3 axis = needle_axis(s);
+  return Resisting{-Vec3(s.figures[2], s.figures[3], s.figures[4]).dot(axis), -s.force_N.dot(axis)};
+}
 
 Vec3 body_position(const engine::SnapshotBody& b) { return Vec3(b.position[0], b.position[1], b.position[2]); }
 
@@ -146,6 +143,8 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
                             std::ostream& out) {
   const std::vector<Penetration> spans = penetrations_of(rows);
   std::vector<int> index(rows.size(), 0);
+  std::vector<Resisting> axial(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) axial[i] = resisting(rows[i]);
   for (std::size_t p = 0; p < spans.size(); ++p)
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) index[i] = static_cast<int>(p + 1);
 
@@ -159,14 +158,13 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
       << std::setprecision(9);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const engine::HapticSnapshot& s = rows[i];
-      const Vec3 axis = needle_axis(s);
       const Vec3 m = body_position(s.bodies[5]), sl = body_position(s.bodies[0]), c = body_position(s.bodies[6]);
       f << s.t_s << ',' << index[i] << ',' << s.scene_value << ',' << s.figures[0] << ',' << s.figures[1];
       for (const Vec3& v : {m, sl, c}) f << ',' << v.x() << ',' << v.y() << ',' << v.z();
       for (std::size_t k = 2; k < 8; ++k) f << ',' << s.figures[k];
-      f << ',' << resisting(sensor_force(s), axis);
+      f << ',' << axial[i].sensor_N;
       f << ',' << s.force_N.x() << ',' << s.force_N.y() << ',' << s.force_N.z() << ',' << s.torque_Nm.x() << ','
-        << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << resisting(s.force_N, axis);
+        << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << axial[i].shown_N;
       f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
         << (s.params[0] >= 0.5 ? "coupled" : "uncoupled") << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
         << '\n';
@@ -190,13 +188,11 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     std::size_t peak_row = spans[p].begin, deepest_row = spans[p].begin;
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) {
       const engine::HapticSnapshot& s = rows[i];
-      const Vec3 axis = needle_axis(s);
-      const double display = resisting(s.force_N, axis);
       a.x.push_back(1e3 * s.scene_value);
-      a.y.push_back(resisting(sensor_force(s), axis));
+      a.y.push_back(axial[i].sensor_N);
       b.x.push_back(1e3 * s.scene_value);
-      b.y.push_back(display);
-      peak_shown = std::max(peak_shown, display);
+      b.y.push_back(axial[i].shown_N);
+      peak_shown = std::max(peak_shown, axial[i].shown_N);
       if (s.scene_value > deepest) {
         deepest = s.scene_value;
         deepest_row = i;
@@ -204,9 +200,8 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     }
     // the skin's peak: the largest force on the way in
     for (std::size_t i = spans[p].begin; i <= deepest_row; ++i) {
-      const double sensor = resisting(sensor_force(rows[i]), needle_axis(rows[i]));
-      if (sensor > peak) {
-        peak = sensor;
+      if (axial[i].sensor_N > peak) {
+        peak = axial[i].sensor_N;
         peak_depth = rows[i].scene_value;
         peak_row = i;
       }
@@ -215,7 +210,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     // when the peak is the deepest point: an old hole, no skin to give way)
     double after = peak;
     for (std::size_t i = peak_row; i <= deepest_row && rows[i].scene_value < peak_depth + 0.002; ++i)
-      after = std::min(after, resisting(sensor_force(rows[i]), needle_axis(rows[i])));
+      after = std::min(after, axial[i].sensor_N);
     char line[160];
     std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18.3f  %12.1f  %18.3f\n", p + 1, peak, 1e3 * peak_depth,
                   after, 1e3 * deepest, peak_shown);
@@ -225,14 +220,14 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   }
   PlotSeries depth{"depth [mm]", {}, {}, kPalette[0]}, force{"sensor, resisting [N]", {}, {}, kPalette[1]},
       display{"displayed, resisting [N]", {}, {}, kPalette[2]};
-  for (const engine::HapticSnapshot& s : rows) {
-    const Vec3 axis = needle_axis(s);
-    depth.x.push_back(s.t_s);
-    depth.y.push_back(1e3 * s.scene_value);
-    force.x.push_back(s.t_s);
-    force.y.push_back(resisting(sensor_force(s), axis));
-    display.x.push_back(s.t_s);
-    display.y.push_back(resisting(s.force_N, axis));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double t = rows[i].t_s;
+    depth.x.push_back(t);
+    depth.y.push_back(1e3 * rows[i].scene_value);
+    force.x.push_back(t);
+    force.y.push_back(axial[i].sensor_N);
+    display.x.push_back(t);
+    display.y.push_back(axial[i].shown_N);
   }
   deep.series = {depth};
   timeline.series = {force, display};

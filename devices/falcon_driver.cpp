@@ -1,8 +1,9 @@
 #include "devices/falcon_driver.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <string>
+
+#include "devices/low_pass.hpp"
 
 namespace falconry::devices {
 
@@ -171,7 +172,7 @@ void FalconDriver::update_pose(Nanos now) {
   state_.position_valid = true;
   if (have_last_pose_ && now > last_pose_time_) {
     const double dt = to_seconds(now - last_pose_time_);
-    const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * options_.velocity_cutoff_hz * dt);
+    const double alpha = low_pass_factor(dt, options_.velocity_cutoff_hz);
     state_.velocity_m_s += alpha * ((state_.position_m - previous) / dt - state_.velocity_m_s);
   } else {
     state_.velocity_m_s.setZero();

@@ -39,7 +39,7 @@ std::vector<SnapshotField> make_fields() {
   add_vec3(f, "hand_tau", "_Nm", &HapticSnapshot::operator_torque_Nm);
   add_vec3(f, "hand_joint", "_Nm", &HapticSnapshot::operator_joint_torque_Nm);
   f.push_back({"scene", [](const HapticSnapshot& s) { return s.scene_value; }});
-  for (std::size_t i = 0; i < HapticSnapshot{}.figures.size(); ++i)
+  for (std::size_t i = 0; i < std::tuple_size_v<decltype(HapticSnapshot::figures)>; ++i)
     f.push_back({"figure" + std::to_string(i), [i](const HapticSnapshot& s) { return s.figures[i]; }});
   f.push_back({"buttons", [](const HapticSnapshot& s) { return double(s.buttons); }});
   f.push_back({"period_error_us", [](const HapticSnapshot& s) { return s.period_error_us; }});

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "devices/low_pass.hpp"
 #include "engine/teleoperation.hpp"
 
 namespace falconry::scenes {
@@ -114,7 +115,7 @@ void BallBeamScene::step_world(double dt) {
   // touches, lifts by microns, touches): a first-order filter keeps that
   // chatter out of the hand. Linear per component: a zero stays zero.
   const Vec3 raw = config_.mode == 1 ? analytic_torque_Nm() : contact_torque_Nm();
-  const double a = dt / (dt + 1.0 / (2.0 * M_PI * kTorqueCutoffHz));
+  const double a = low_pass_factor(dt, kTorqueCutoffHz);
   tau_ball_ += a * (raw - tau_ball_);
 }
 
@@ -165,7 +166,7 @@ engine::Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, d
     target_q_ = clamp_angle(swing_of(engine::quaternion_power(rel, k)), config_.max_tilt_rad);
     hand_tilt = engine::rotation_log(swing_of(rel));
     const Vec3 raw = engine::rotation_log((s.orientation * last_hand_.conjugate()).normalized()) / dt_s;
-    const double a = dt_s / (dt_s + 1.0 / (2.0 * M_PI * kOmegaCutoffHz));
+    const double a = low_pass_factor(dt_s, kOmegaCutoffHz);
     hand_omega_ += a * (raw - hand_omega_);
     omega = horizontal(hand_omega_);
     target_omega_ = k * omega;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "devices/rotation_between.hpp"
+#include "devices/low_pass.hpp"
 #include "engine/workspace_scaling.hpp"
 
 namespace falconry::scenes {
@@ -39,19 +39,9 @@ enum Param : std::size_t {
 constexpr double kRateCutoffHz = 30.0;  // the master's velocity and angular velocity filter
 constexpr int kGrid = 97;                // the skin's surface, vertices per side
 
-double low_pass_factor(double dt, double cutoff_hz) { return dt / (dt + 1.0 / (2.0 * M_PI * cutoff_hz)); }
-
-double angle_between(const Quaterniond& a, const Quaterniond& b) {
-  return engine::rotation_log((a * b.conjugate()).normalized()).norm();
-}
-
-// a cylinder from a to b
+// a rod from a to b
 void link(engine::DrawList& d, const Vec3& a, const Vec3& b, float radius, const Colour& colour) {
-  const Vec3f from = a.cast<float>(), to = b.cast<float>();
-  const float length = (to - from).norm();
-  if (length < 1e-5f) return;
-  const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), (to - from) / length);
-  d.add(Primitive::kCylinder, pose_matrix(0.5f * (from + to), q, Vec3f(radius, radius, length)), colour);
+  d.rod(a.cast<float>(), b.cast<float>(), radius, colour);
 }
 
 Vec3f to_f(const float p[3]) { return Vec3f(p[0], p[1], p[2]); }
@@ -190,7 +180,7 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
   if (fault_) {
     // holding: the arm waits for the master to come back to it
     const bool near = (x_m_.position_m - tool_.position_m).norm() <= config_.reengage_m &&
-                      angle_between(x_m_.orientation, tool_.orientation) <= config_.reengage_rad;
+                      x_m_.orientation.angularDistance(tool_.orientation) <= config_.reengage_rad;
     if (near && slave_inverse(config_.arm, x_m_, q_)) {
       fault_ = false;
       admittance_.reset(tool_.position_m, tool_.orientation);

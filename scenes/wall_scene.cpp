@@ -1,7 +1,5 @@
 #include "scenes/wall_scene.hpp"
 
-#include "devices/rotation_between.hpp"
-
 namespace falconry::scenes {
 
 using engine::Colour;
@@ -74,10 +72,7 @@ void WallScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const
   const Eigen::Quaternionf q(static_cast<float>(s.orientation_wxyz[0]), static_cast<float>(s.orientation_wxyz[1]),
                              static_cast<float>(s.orientation_wxyz[2]), static_cast<float>(s.orientation_wxyz[3]));
   const Vec3f axis = q * -Vec3f::UnitZ();
-  d.add(Primitive::kCylinder,
-        pose_matrix(p + 0.03f * axis, rotation_between<float>(Vec3f::UnitZ(), axis),
-                    Vec3f(0.003f, 0.003f, 0.05f)),
-        Colour(0.25f, 0.25f, 0.28f, 1));
+  d.rod(p + 0.005f * axis, p + 0.055f * axis, 0.003f, Colour(0.25f, 0.25f, 0.28f, 1));
   d.arrow(p, kForceScale * s.force_N.cast<float>(), Colour(0.95f, 0.2f, 0.6f, 1), 0.0015f);
   d.torque_arrow(p, s.torque_Nm.cast<float>(), 0.25f, 0.02f, Colour(0.2f, 0.85f, 0.4f, 1));
 }

@@ -24,6 +24,15 @@ void DrawList::add_surface(const Mesh& mesh, const Mat4f& model, const Colour& c
   surfaces.push_back(&mesh);
 }
 
+void DrawList::rod(const Vec3f& from, const Vec3f& to, float radius, const Colour& colour, bool casts_shadow) {
+  const float length = (to - from).norm();
+  if (length < 1e-5f) return;
+  add(Primitive::kCylinder,
+      pose_matrix(0.5f * (from + to), rotation_between<float>(Vec3f::UnitZ(), to - from),
+                  Vec3f(radius, radius, length)),
+      colour, casts_shadow);
+}
+
 void DrawList::arrow(const Vec3f& from, const Vec3f& vector, const Colour& colour, float r) {
   const float length = vector.norm();
   if (length < 1e-4f) return;
@@ -31,7 +40,7 @@ void DrawList::arrow(const Vec3f& from, const Vec3f& vector, const Colour& colou
   const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), u);
   const float head = std::min(0.4f * length, 6.0f * r);
   const float shaft = length - head;
-  if (shaft > 0.0f) add(Primitive::kCylinder, pose_matrix(from + 0.5f * shaft * u, q, Vec3f(r, r, shaft)), colour);
+  if (shaft > 0.0f) rod(from, from + shaft * u, r, colour);
   add(Primitive::kCone, pose_matrix(from + shaft * u, q, Vec3f(2.2f * r, 2.2f * r, head)), colour);
 }
 
@@ -52,10 +61,9 @@ void DrawList::torque_arrow(const Vec3f& centre, const Vec3f& torque, float full
   for (int i = 0; i < segments; ++i) {
     const float a0 = body * static_cast<float>(i) / static_cast<float>(segments);
     const float a1 = body * static_cast<float>(i + 1) / static_cast<float>(segments);
-    const Vec3f p0 = at(a0), p1 = at(a1);
-    const Vec3f d = p1 - p0;
-    const Eigen::Quaternionf q = rotation_between<float>(Vec3f::UnitZ(), d.normalized());
-    add(Primitive::kCylinder, pose_matrix(0.5f * (p0 + p1), q, Vec3f(r, r, d.norm() * 1.05f)), colour);
+    // each piece 5 % longer than its chord, so the arc has no gaps
+    const Vec3f p0 = at(a0), p1 = at(a1), overlap = 0.025f * (p1 - p0);
+    rod(p0 - overlap, p1 + overlap, r, colour);
   }
   // the head, tangent to the circle where the body ends
   const Vec3f tangent = (-std::sin(body) * e1 + std::cos(body) * e2).normalized();

@@ -55,6 +55,8 @@ struct DrawList {
   // a frame) and replaces its vertices each frame.
   void add_surface(const Mesh& mesh, const Mat4f& model, const Colour& colour, bool casts_shadow = true);
   std::vector<const Mesh*> surfaces;
+  // a cylinder of `radius` from `from` to `to`; nothing when they are closer than 10 um
+  void rod(const Vec3f& from, const Vec3f& to, float radius, const Colour& colour, bool casts_shadow = true);
   // a straight arrow from `from` along `vector`; nothing when it is shorter than 0.1 mm
   void arrow(const Vec3f& from, const Vec3f& vector, const Colour& colour, float shaft_radius_m);
   // a torque: an arc of `arc_radius_m` about the axis, turning the right-hand

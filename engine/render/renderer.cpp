@@ -257,7 +257,10 @@ void Renderer::render(const DrawList& list, const RenderView& view, int width, i
   // each frame (and the whole buffer when the slot's topology changes)
   for (std::size_t i = 0; i < list.surfaces.size(); ++i) {
     const Mesh& mesh = *list.surfaces[i];
-    if (i == r.surfaces.size()) r.surfaces.push_back(add_mesh(mesh, true));
+    if (i == r.surfaces.size()) {
+      r.surfaces.push_back(add_mesh(mesh, true));
+      continue;
+    }
     GpuMesh& m = r.meshes[r.surfaces[i]];
     if (mesh.vertices.size() == m.vertex_count && static_cast<GLsizei>(mesh.indices.size()) == m.index_count) {
       update_mesh(r.surfaces[i], mesh);
