@@ -76,8 +76,6 @@ void PhysicsWorld::add_pivot(int i, const Vec3& world_point) {
 
 void PhysicsWorld::apply_torque(int i, const Vec3& torque_Nm) { impl_->body(i).applyTorque(bt(torque_Nm)); }
 
-void PhysicsWorld::set_damping(int i, double linear, double angular) { impl_->body(i).setDamping(linear, angular); }
-
 int PhysicsWorld::add_box(const Vec3& half, double mass, const BodyPose& pose, BodyKind kind, const Material& m) {
   return impl_->add(std::make_unique<btBoxShape>(bt(half)), mass, pose, kind, m);
 }

@@ -54,8 +54,6 @@ class PhysicsWorld {
   void add_pivot(int body, const Vec3& world_point);
   // a torque on a dynamic body over the next step (cleared after it)
   void apply_torque(int body, const Vec3& torque_Nm);
-  // Bullet's velocity damping, per second (0 none, 1 all)
-  void set_damping(int body, double linear, double angular);
 
   // one step of exactly dt (no substeps: the haptic loop is the clock)
   void step(double dt_s);

@@ -221,8 +221,7 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
   needle.tip_m = tool_.position_m;
   needle.axis = tool_.orientation * Vec3::UnitX();
   needle.velocity_m_s = v_tool_;
-  needle.length_m = config_.arm.tool_m;
-  tissue_force_ = phantom_.update(needle, dt);
+  tissue_force_ = phantom_.update(needle);
   publish_holes();
   Vec3 noise_f, noise_t;
   for (int i = 0; i < 3; ++i) {

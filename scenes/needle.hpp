@@ -68,7 +68,6 @@ class NeedleScene final : public Scene {
   const Eigen::Quaterniond& master_home_orientation() const { return master_home_q_; }
   // where the needle's tip is at the master's home
   Vec3 needle_home_m() const;
-  TeleoperationScheme scheme() const { return scheme_; }
   const ArmPose& master_target() const { return x_m_; }
   const ArmPose& slave_tool() const { return tool_; }
   const engine::AdmittanceController& admittance() const { return admittance_; }

@@ -41,7 +41,7 @@ double TissuePhantom::friction_per_m(const TissueLayer& l, double v) const {
   return l.stick_N_m * v / l.stick_band_m_s;  // stuck: a steep slope up to the stick force
 }
 
-TissueForce TissuePhantom::update(const NeedleTip& n, double) {
+TissueForce TissuePhantom::update(const NeedleTip& n) {
   TissueForce out;
   const double depth = config_.surface_z_m - n.tip_m.z();
   const Vec2 xy(n.tip_m.x(), n.tip_m.y());
@@ -53,12 +53,10 @@ TissueForce TissuePhantom::update(const NeedleTip& n, double) {
     entry_ = Vec3(n.tip_m.x(), n.tip_m.y(), config_.surface_z_m);
     path_ = n.axis.normalized();
     punctured_ = {false, false};
-    deepest_m_ = 0.0;
     hole_ = -1;
     for (std::size_t h = 0; h < holes_.size(); ++h)
       if ((holes_[h].at_m - xy).norm() <= config_.hole_radius_m) hole_ = static_cast<int>(h);
-    through_hole_ = hole_ >= 0;
-    if (through_hole_) punctured_[0] = true;
+    if (hole_ >= 0) punctured_[0] = true;  // through an old puncture: no skin to push
   }
   if (depth <= 0.0) {  // withdrawn: out of the tissue
     inserted_ = false;
@@ -66,7 +64,6 @@ TissueForce TissuePhantom::update(const NeedleTip& n, double) {
   }
   out.in_contact = true;
   out.depth_m = depth;
-  out.through_hole = through_hole_;
   const Vec3 axis = n.axis.normalized();
   const double v = n.velocity_m_s.dot(axis);  // > 0 inserting
   // the shaft inside, along the cut path: depth / cos(angle from the vertical)
@@ -120,7 +117,6 @@ TissueForce TissuePhantom::update(const NeedleTip& n, double) {
     Hole& h = holes_[static_cast<std::size_t>(hole_)];
     h.track_depth_m = std::max(h.track_depth_m, reach);
   }
-  deepest_m_ = std::max(deepest_m_, depth);
   out.force_N = -axial * axis;
 
   // lateral: each piece of inserted shaft back toward the cut path

@@ -64,7 +64,6 @@ struct NeedleTip {
   Vec3 tip_m = Vec3::Zero();
   Vec3 axis = -Vec3::UnitZ();  // unit, along the shaft toward the tip
   Vec3 velocity_m_s = Vec3::Zero();
-  double length_m = 0.1;  // the shaft, tip to holder
 };
 
 struct TissueForce {
@@ -74,7 +73,6 @@ struct TissueForce {
   double dimple_m = 0.0;          // how far the surface is pushed in (before puncture)
   int layer = -1;                 // the tip's layer, -1 outside
   bool in_contact = false;
-  bool through_hole = false;      // entered through an old puncture
 };
 
 struct Hole {
@@ -91,13 +89,9 @@ class TissuePhantom {
   explicit TissuePhantom(const TissueConfig& config = skin_over_wax());
 
   // one tick: the force of the tissue on the needle for its pose and motion
-  TissueForce update(const NeedleTip& needle, double dt_s);
+  TissueForce update(const NeedleTip& needle);
   const std::vector<Hole>& holes() const { return holes_; }
   const TissueConfig& config() const { return config_; }
-  Vec3 entry_m() const { return entry_; }
-  // which layers' surfaces the needle now in has punctured
-  const std::array<bool, 2>& punctured() const { return punctured_; }
-  void forget_holes() { holes_.clear(); }
 
  private:
   double layer_top(int i) const;  // depth of layer i's top below the surface
@@ -107,11 +101,9 @@ class TissuePhantom {
   std::vector<Hole> holes_;
   bool inserted_ = false;  // the needle touches the phantom
   int hole_ = -1;          // the hole it is in, once one exists
-  bool through_hole_ = false;
   Vec3 entry_ = Vec3::Zero();
   Vec3 path_ = -Vec3::UnitZ();  // the direction of the track it cuts
   std::array<bool, 2> punctured_{};
-  double deepest_m_ = 0.0;  // this insertion's deepest tip
 };
 
 }  // namespace falconry::scenes

@@ -25,7 +25,7 @@ std::vector<Sample> insert(TissuePhantom& t, double x, double y, double to_depth
   n.velocity_m_s = Vec3(0, 0, -speed);
   for (double z = 0.005; z > -to_depth; z -= speed * kDt) {
     n.tip_m = Vec3(x, y, z);
-    const TissueForce f = t.update(n, kDt);
+    const TissueForce f = t.update(n);
     if (f.in_contact) out.push_back({f.depth_m, f.force_N.z()});
   }
   return out;
@@ -36,7 +36,7 @@ void withdraw(TissuePhantom& t, double x, double y, double from_depth, double sp
   n.velocity_m_s = Vec3(0, 0, speed);
   for (double z = -from_depth; z < 0.005; z += speed * kDt) {
     n.tip_m = Vec3(x, y, z);
-    (void)t.update(n, kDt);
+    (void)t.update(n);
   }
 }
 
@@ -88,14 +88,14 @@ TEST(Tissue, FrictionTurnsAroundWhenTheNeedleIsPulledBackAndEndsOutside) {
   NeedleTip n;
   n.tip_m = Vec3(0, 0, -0.02);
   n.velocity_m_s = Vec3(0, 0, 0.01);  // pulling out
-  const TissueForce out = t.update(n, kDt);
+  const TissueForce out = t.update(n);
   EXPECT_LT(out.force_N.z(), 0.0) << "the tissue holds the needle in";
   n.velocity_m_s = Vec3::Zero();
-  const TissueForce held = t.update(n, kDt);
+  const TissueForce held = t.update(n);
   EXPECT_NEAR(held.force_N.z(), 0.0, 1e-12) << "held still: the stick band gives nothing";
   n.tip_m = Vec3(0, 0, 0.001);
-  EXPECT_FALSE(t.update(n, kDt).in_contact);
-  EXPECT_EQ(t.update(n, kDt).force_N, Vec3::Zero());
+  EXPECT_FALSE(t.update(n).in_contact);
+  EXPECT_EQ(t.update(n).force_N, Vec3::Zero());
 }
 
 TEST(Tissue, AnInsertedNeedleResistsALateralPushAndATwistWithATorque) {
@@ -103,16 +103,16 @@ TEST(Tissue, AnInsertedNeedleResistsALateralPushAndATwistWithATorque) {
   (void)insert(t, 0.0, 0.0, 0.025);
   NeedleTip n;
   n.tip_m = Vec3(0.002, 0.0, -0.025);  // pushed 2 mm sideways
-  const TissueForce push = t.update(n, kDt);
+  const TissueForce push = t.update(n);
   EXPECT_LT(push.force_N.x(), -0.1) << "pulled back toward its track";
   // about the needle holder, 10 cm up the shaft, the sideways force is a torque
-  const Vec3 holder = n.tip_m - n.length_m * n.axis;
+  const Vec3 holder = n.tip_m - 0.1 * n.axis;
   const Vec3 at_holder = push.torque_Nm + (n.tip_m - holder).cross(push.force_N);
   EXPECT_GT(at_holder.norm(), 0.005);
   // a twist: the tip where it was, the shaft turned 5 degrees about y
   n.tip_m = Vec3(0, 0, -0.025);
   n.axis = Eigen::AngleAxisd(0.0873, Vec3::UnitY()) * -Vec3::UnitZ();
-  const TissueForce twist = t.update(n, kDt);
+  const TissueForce twist = t.update(n);
   EXPECT_GT(std::abs(twist.torque_Nm.y()), 1e-4) << "the shaft is pulled back to its path";
   // its sense opposes the twist
   EXPECT_LT(twist.torque_Nm.y(), 0.0);
