@@ -30,6 +30,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(core)
 add_subdirectory(devices)
 add_subdirectory(engine)
 add_subdirectory(scenes)

@@ -32,7 +32,7 @@ Status load_config(const std::filesystem::path& path, Config& config) {
     next.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
   }
   if (!out.empty()) next.out = out;
-  next.limits.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
+  next.limits.ramp = from_seconds(ramp_s);
   config = next;
   return Status::ok();
 }

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "engine/safety.hpp"
 #include "scenes/virtual_wall.hpp"
 

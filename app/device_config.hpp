@@ -6,7 +6,7 @@
 
 #include "devices/dual_falcon.hpp"
 #include "devices/falcon_wrist.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "engine/workspace_scaling.hpp"
 
 namespace falconry::app {

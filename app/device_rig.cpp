@@ -10,7 +10,7 @@
 #include "devices/wrist_driver.hpp"
 #include "devices/wrist_emulator.hpp"
 #include "devices/wrist_usb_transport.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 
 namespace falconry::app {
 
@@ -116,8 +116,8 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
     status = Status::error("the simulated clock only works with emulated devices");
     return nullptr;
   }
-  if (o.clock == "simulated") rig->clock_ = std::make_unique<engine::SimulatedClock>();
-  else rig->clock_ = std::make_unique<engine::RealTimeClock>(std::chrono::microseconds(o.spin_us));
+  if (o.clock == "simulated") rig->clock_ = std::make_unique<SimulatedClock>();
+  else rig->clock_ = std::make_unique<RealTimeClock>(std::chrono::microseconds(o.spin_us));
   Clock& clock = *rig->clock_;
 
   std::vector<std::uint8_t> image;

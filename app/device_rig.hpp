@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "app/operator_hand.hpp"
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/haptic_device.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "engine/snapshot.hpp"
 
 namespace falconry::app {

@@ -43,9 +43,9 @@ PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene) {
     // with the other's: integrate over the newest time seen, not over calls
     const double dt = aim->last_t < 0.0 ? 0.0 : std::clamp(t - aim->last_t, 0.0, 0.01);
     aim->last_t = std::max(aim->last_t, t);
-    const Vec3 error = engine::rotation_log((tilt * scene.plate_orientation().conjugate()).normalized());
+    const Vec3 error = rotation_log((tilt * scene.plate_orientation().conjugate()).normalized());
     aim->correction = (aim->correction + ki * dt * Vec3(error.x(), error.y(), 0.0)).cwiseMax(-0.4).cwiseMin(0.4);
-    const Eigen::Quaterniond aimed = engine::rotation_exp(aim->correction) * tilt;
+    const Eigen::Quaterniond aimed = rotation_exp(aim->correction) * tilt;
     if (scene.degrees_of_freedom() < 5) return HandPose(scene.grip_for_tilt(aimed), Eigen::Quaterniond::Identity());
     return HandPose(Vec3::Zero(), scene.hand_for_tilt(aimed));
   };
@@ -95,7 +95,7 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
     ball.series[1].y.push_back(1e3 * s.figures[7]);
   }
   panels.push_back(ball);
-  return engine::write_png(path, engine::render_plot(panels, 1200, 1400));
+  return write_png(path, engine::render_plot(panels, 1200, 1400));
 }
 
 Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
@@ -175,7 +175,7 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   SessionOptions so;
   so.config = o.config;
   so.clock = o.operator_kind == "scripted" ? "simulated" : "real";
-  so.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(seconds));
+  so.duration = from_seconds(seconds);
   so.keep_every = 1;
   if (o.operator_kind == "scripted") {
     if (needle) {

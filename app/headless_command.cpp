@@ -54,7 +54,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   }
   so.clock = choice.emulated ? o.clock : "real";
   so.script_for = scripted_player;  // on the ball and beam, one who keeps the ball on the plate
-  so.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(o.frames / o.fps));
+  so.duration = from_seconds(o.frames / o.fps);
   so.keep_every = 1;
   Session session(so);
   if (!session.open(o.scene, o.device, error)) {
@@ -108,7 +108,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     char name[64];
     std::snprintf(name, sizeof name, "frame_%04d.png", k);
-    if (Status st = engine::write_png(o.config.out / name, context->read()); !st) {
+    if (Status st = write_png(o.config.out / name, context->read()); !st) {
       err << "falconry: " << st.message() << '\n';
       return 2;
     }

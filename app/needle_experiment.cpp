@@ -181,7 +181,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   PlotPanel timeline{"force resisting the insertion", "time [s]", "[N]", {}};
   out << "penetration  peak sensor force [N] at depth [mm]  after puncture [N]  deepest [mm]  peak displayed [N]\n";
   for (std::size_t p = 0; p < spans.size(); ++p) {
-    const engine::Rgb colour = kPalette[p % kPalette.size()];
+    const Rgb colour = kPalette[p % kPalette.size()];
     const std::string label = "insertion " + std::to_string(p + 1);
     PlotSeries a{label, {}, {}, colour}, b{label, {}, {}, colour};
     double peak = 0.0, peak_depth = 0.0, deepest = 0.0, peak_shown = 0.0;
@@ -232,7 +232,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   deep.series = {depth};
   timeline.series = {force, display};
   const auto png = folder / "needle_force_depth.png";
-  if (Status s = engine::write_png(png, engine::render_plot({sensed, shown, deep, timeline}, 1200, 1600)); !s) return s;
+  if (Status s = write_png(png, engine::render_plot({sensed, shown, deep, timeline}, 1200, 1600)); !s) return s;
   out << "wrote " << rows.size() << " rows to " << csv.string() << "\nwrote " << png.string() << '\n';
   return Status::ok();
 }

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "app/operator_hand.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "engine/snapshot.hpp"
 
 namespace falconry::scenes {

@@ -37,7 +37,7 @@ Vec3 WristHand::torque_Nm(Nanos t, const Vec3& q, const Vec3& qd) {
     // both orientations in frame F, where the wrist's rotation and Jacobian are
     const Mat3 f_target = devices::wrist_rotation_for(params_, target.orientation.toRotationMatrix());
     const Mat3 f_now = devices::wrist_rotation(q);
-    torque_f += stiffness_Nm_rad * engine::rotation_log(Eigen::Quaterniond(f_target * f_now.transpose()));
+    torque_f += stiffness_Nm_rad * rotation_log(Eigen::Quaterniond(f_target * f_now.transpose()));
   }
   last_torque_Nm_ = devices::mechanism_vector_to_device(torque_f);
   last_joint_torque_Nm_ = j.transpose() * torque_f;

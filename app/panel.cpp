@@ -190,7 +190,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     limits_changed |= gain(st, "max_torque_Nm", "torque limit [N m]", l.max_torque_Nm, seed.max_torque_Nm, 0.0, 2.0);
     limits_changed |= gain(st, "ramp_s", "ramp-in [s]", ramp_s, std::chrono::duration<double>(seed.ramp).count(), 0.0, 10.0);
     if (limits_changed) {
-      l.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
+      l.ramp = from_seconds(ramp_s);
       session.set_limits(l);
     }
     char path[256];

@@ -49,7 +49,7 @@ Status load_preset(const std::filesystem::path& path, const scenes::Scene& scene
   r.number("limits.ramp_s", ramp_s, 0.0, 10.0);
   r.only_asked();
   if (!r.ok()) return r.status();
-  l.ramp = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(ramp_s));
+  l.ramp = from_seconds(ramp_s);
   values = v;
   limits = l;
   return Status::ok();

@@ -11,7 +11,7 @@
 
 #include <filesystem>
 
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "engine/safety.hpp"
 #include "scenes/scene.hpp"
 

@@ -16,7 +16,7 @@
 #include "devices/haptic_device.hpp"
 #include "devices/ftdi_transport.hpp"
 #include "devices/scripted_hand.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 #include "engine/haptic_runtime.hpp"
 #include "engine/plot.hpp"
 #include "engine/recorder.hpp"
@@ -68,7 +68,7 @@ Status write_plot(const std::filesystem::path& path, const std::vector<engine::H
       wall.series[0].y.push_back(NAN);
     }
   }
-  return engine::write_png(path, engine::render_plot({position, force, wall}, 1200, 1200));
+  return write_png(path, engine::render_plot({position, force, wall}, 1200, 1200));
 }
 
 // the CSV's columns
@@ -105,8 +105,8 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
   }
 
   std::unique_ptr<Clock> clock;
-  if (options.clock == "simulated") clock = std::make_unique<engine::SimulatedClock>();
-  else clock = std::make_unique<engine::RealTimeClock>(std::chrono::microseconds(options.spin_us));
+  if (options.clock == "simulated") clock = std::make_unique<SimulatedClock>();
+  else clock = std::make_unique<RealTimeClock>(std::chrono::microseconds(options.spin_us));
 
   FirmwareImage image;
   if (!cfg.firmware.empty() || device == "falcon") {
@@ -177,7 +177,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
   ro.limits = cfg.limits;
   ro.request_realtime = options.clock == "real";
   ro.cpu = options.clock == "real" ? cfg.haptic_cpu : -1;
-  ro.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(cfg.duration_s));
+  ro.duration = from_seconds(cfg.duration_s);
   ro.annotate = [&](engine::HapticSnapshot& s) {
     s.scene_value = penetration_m;
     s.operator_force_N = hand ? hand->last_force_N() : Vec3::Zero();

@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "scenes/ball_beam_config.hpp"
 #include "scenes/needle_config.hpp"
 

@@ -9,8 +9,8 @@
 #include <vector>
 #include <toml++/toml.h>
 
-#include "devices/eigen_types.hpp"
-#include "devices/status.hpp"
+#include "core/eigen_types.hpp"
+#include "core/status.hpp"
 
 namespace falconry::app {
 

@@ -36,8 +36,8 @@ struct Input {
 
 Input& input_of(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
 
-engine::Image read_framebuffer(int w, int h) {
-  engine::Image im;
+Image read_framebuffer(int w, int h) {
+  Image im;
   im.width = w;
   im.height = h;
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
@@ -241,13 +241,13 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
         const auto path = o.config.out / ("screenshot_" + std::to_string(frame) + ".png");
         std::error_code ec;
         std::filesystem::create_directories(o.config.out, ec);
-        const Status st = engine::write_png(path, read_framebuffer(w, h));
+        const Status st = write_png(path, read_framebuffer(w, h));
         panel.message = st ? "wrote " + path.string() : st.message();
       }
       if (!o.screenshot.empty() && last_frame) {
         std::error_code ec;
         if (o.screenshot.has_parent_path()) std::filesystem::create_directories(o.screenshot.parent_path(), ec);
-        if (Status st = engine::write_png(o.screenshot, read_framebuffer(w, h)); !st) err << "falconry: " << st.message() << '\n';
+        if (Status st = write_png(o.screenshot, read_framebuffer(w, h)); !st) err << "falconry: " << st.message() << '\n';
       }
       if (vsync != panel.vsync) {
         vsync = panel.vsync;

@@ -13,7 +13,7 @@
 #include "devices/falcon_emulator.hpp"
 #include "devices/haptic_device.hpp"
 #include "devices/scripted_hand.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 #include "engine/haptic_runtime.hpp"
 #include "engine/render/offscreen.hpp"
 #include "engine/render/renderer.hpp"
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 60.0;
   const int spin_us = argc > 2 ? std::atoi(argv[2]) : 0;
   const int haptic_cpu = argc > 3 ? std::atoi(argv[3]) : -1;
-  engine::RealTimeClock clock{std::chrono::microseconds(spin_us)};
+  RealTimeClock clock{std::chrono::microseconds(spin_us)};
   const FalconModel model;
   FalconEmulator emulator(model, clock);
   ScriptedHand hand(model, homing_stroke_then(exploring_circle()), clock.now());
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   engine::RuntimeOptions options;
   options.request_realtime = true;
   options.cpu = haptic_cpu;
-  options.duration = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(seconds));
+  options.duration = from_seconds(seconds);
   engine::HapticRuntime runtime(
       clock, device,
       [&](const DeviceSample& s, double t, double dt) { return scene.tick(s, t, dt); }, options);

@@ -20,5 +20,5 @@ add_library(falconry_devices STATIC
   wrist_usb_transport.cpp
 )
 target_link_libraries(falconry_devices
-  PUBLIC Eigen3::Eigen falconry_warnings
+  PUBLIC falconry_core
   PRIVATE PkgConfig::LIBFTDI PkgConfig::LIBUSB)

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "devices/falcon_model.hpp"
-#include "devices/rotation_between.hpp"
+#include "core/rotation.hpp"
 
 namespace falconry::devices {
 

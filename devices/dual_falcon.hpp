@@ -10,7 +10,7 @@
 
 #include <Eigen/Geometry>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 #include "devices/falcon_kinematics.hpp"
 
 namespace falconry::devices {

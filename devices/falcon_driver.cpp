@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "devices/low_pass.hpp"
+#include "core/low_pass.hpp"
 
 namespace falconry::devices {
 

@@ -10,7 +10,7 @@
 #include <optional>
 #include <span>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/falcon_firmware.hpp"
 #include "devices/falcon_kinematics.hpp"
 #include "devices/falcon_model.hpp"

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <random>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/falcon_mechanism.hpp"
 #include "devices/falcon_model.hpp"
 #include "devices/falcon_protocol.hpp"

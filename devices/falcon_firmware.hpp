@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "devices/falcon_transport.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 
 namespace falconry::devices {
 

@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 #include "devices/falcon_model.hpp"
 
 namespace falconry::devices {

@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/falcon_kinematics.hpp"
 #include "devices/falcon_model.hpp"
 

@@ -10,7 +10,7 @@
 
 #include <array>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::devices {
 

@@ -10,7 +10,7 @@
 #include <span>
 #include <string>
 
-#include "devices/status.hpp"
+#include "core/status.hpp"
 
 namespace falconry::devices {
 

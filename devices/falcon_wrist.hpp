@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::devices {
 

@@ -14,13 +14,13 @@
 
 #include <Eigen/Geometry>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/composite_mapping.hpp"
 #include "devices/dual_falcon.hpp"
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 #include "devices/falcon_driver.hpp"
 #include "devices/falcon_wrist.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "devices/wrist_driver.hpp"
 
 namespace falconry::devices {

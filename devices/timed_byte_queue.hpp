@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <span>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 
 namespace falconry::devices {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "devices/falcon_transport.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 
 struct libusb_context;
 struct libusb_device_handle;

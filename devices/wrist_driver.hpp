@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <optional>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/falcon_transport.hpp"
 #include "devices/falcon_wrist.hpp"
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "devices/wrist_protocol.hpp"
 
 namespace falconry::devices {

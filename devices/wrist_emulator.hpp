@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <random>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "devices/falcon_transport.hpp"
 #include "devices/falcon_wrist.hpp"
 #include "devices/timed_byte_queue.hpp"

@@ -1,5 +1,4 @@
 add_library(falconry_engine STATIC
-  clock.cpp
   loop_statistics.cpp
   haptic_loop.cpp
   safety.cpp

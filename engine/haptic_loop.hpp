@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 #include "engine/loop_statistics.hpp"
 
 namespace falconry::engine {

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "devices/clock.hpp"
+#include "core/clock.hpp"
 
 namespace falconry::engine {
 

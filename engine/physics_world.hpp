@@ -9,7 +9,7 @@
 
 #include <Eigen/Geometry>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 #include "engine/safety.hpp"
 
 namespace falconry::engine {

@@ -5,7 +5,6 @@
 #include <cstdio>
 
 #include <stb_easy_font.h>
-#include <stb_image_write.h>
 
 namespace falconry::engine {
 
@@ -162,13 +161,6 @@ Image render_plot(const std::vector<PlotPanel>& panels, int width, int height) {
     draw_panel(canvas, panels[i], 0, i * height / n, width, (i + 1) * height / n);
   }
   return canvas.take();
-}
-
-Status write_png(const std::filesystem::path& path, const Image& image) {
-  if (!stbi_write_png(path.string().c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3)) {
-    return Status::error("cannot write '" + path.string() + "'");
-  }
-  return Status::ok();
 }
 
 }  // namespace falconry::engine

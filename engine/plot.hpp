@@ -8,11 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "devices/status.hpp"
+#include "core/image.hpp"
 
 namespace falconry::engine {
-
-using Rgb = std::array<std::uint8_t, 3>;
 
 struct PlotSeries {
   std::string label;
@@ -33,18 +31,6 @@ inline constexpr std::array<Rgb, 6> kPalette = {{
     {0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233},
 }};
 
-// An RGB image, row-major from the top left.
-struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgb;
-  Rgb at(int x, int y) const {
-    const std::size_t i = 3 * (static_cast<std::size_t>(y) * width + x);
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-
 Image render_plot(const std::vector<PlotPanel>& panels, int width, int height);
-Status write_png(const std::filesystem::path& path, const Image& image);
 
 }  // namespace falconry::engine

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "devices/status.hpp"
+#include "core/status.hpp"
 #include "engine/exchange.hpp"
 #include "engine/snapshot.hpp"
 

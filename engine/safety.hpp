@@ -8,8 +8,8 @@
 
 #include <cstdint>
 
-#include "devices/clock.hpp"
-#include "devices/eigen_types.hpp"
+#include "core/clock.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::engine {
 

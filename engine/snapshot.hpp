@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::engine {
 

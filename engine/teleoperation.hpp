@@ -6,7 +6,8 @@
 
 #include <Eigen/Geometry>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
+#include "core/rotation.hpp"
 
 namespace falconry::engine {
 
@@ -53,10 +54,6 @@ class AdmittanceController {
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
   Vec3 w_ = Vec3::Zero();
 };
-
-// The rotation vector of q (axis times angle, the shorter way round).
-Vec3 rotation_log(const Eigen::Quaterniond& q);
-Eigen::Quaterniond rotation_exp(const Vec3& v);
 
 struct CouplingGains {
   Gains stiffness;

@@ -5,17 +5,6 @@
 
 namespace falconry::engine {
 
-Eigen::Quaterniond quaternion_power(const Eigen::Quaterniond& q_in, double k) {
-  Eigen::Quaterniond q = q_in.normalized();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const double s = q.vec().norm();
-  const double half_angle = std::atan2(s, q.w());
-  if (s < 1e-15) return Eigen::Quaterniond::Identity();
-  const Vec3 axis = q.vec() / s;
-  const double h = k * half_angle;
-  return Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * h, axis));
-}
-
 RotationScaling::RotationScaling(RotationScalingParams params, const Eigen::Quaterniond& home)
     : params_(params), home_(home.normalized()), reference_(home.normalized()) {}
 

@@ -9,12 +9,10 @@
 
 #include <Eigen/Geometry>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
+#include "core/rotation.hpp"
 
 namespace falconry::engine {
-
-// q^k along the shorter arc (q and -q are the same rotation).
-Eigen::Quaterniond quaternion_power(const Eigen::Quaterniond& q, double k);
 
 struct RotationScalingParams {
   enum class Law { constant, nonlinear };

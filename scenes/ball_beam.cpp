@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "devices/low_pass.hpp"
+#include "core/low_pass.hpp"
 #include "engine/teleoperation.hpp"
 
 namespace falconry::scenes {
@@ -105,7 +105,7 @@ void BallBeamScene::set_plate(const Quaterniond& tilt) {
 
 void BallBeamScene::step_world(double dt) {
   // the virtual coupling: toward the target orientation and its rate
-  const Vec3 error = engine::rotation_log((target_q_ * plate_q_.conjugate()).normalized());
+  const Vec3 error = rotation_log((target_q_ * plate_q_.conjugate()).normalized());
   const Vec3 coupling = config_.coupling_Nm_rad * error +
                         config_.coupling_Nm_s_rad * (target_omega_ - world_->angular_velocity(plate_));
   world_->apply_torque(plate_, coupling);
@@ -138,11 +138,11 @@ Vec3 BallBeamScene::ball_on_plate_m() const {
 Vec3 BallBeamScene::ball_velocity_m_s() const { return plate_q_.conjugate() * world_->linear_velocity(ball_); }
 
 Quaterniond BallBeamScene::hand_for_tilt(const Quaterniond& tilt) const {
-  return engine::quaternion_power(tilt, 1.0 / config_.rotation_k) * home_;
+  return quaternion_power(tilt, 1.0 / config_.rotation_k) * home_;
 }
 
 Vec3 BallBeamScene::grip_for_tilt(const Quaterniond& tilt) const {
-  const Vec3 r = engine::rotation_log(tilt);
+  const Vec3 r = rotation_log(tilt);
   return Vec3(r.y() * config_.lever_m, -r.x() * config_.lever_m, 0.0);
 }
 
@@ -163,9 +163,9 @@ engine::Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, d
   Vec3 omega = Vec3::Zero();      // and its rate
   if (dof_ >= 5) {
     const Quaterniond rel = (s.orientation * home_.conjugate()).normalized();
-    target_q_ = clamp_angle(swing_of(engine::quaternion_power(rel, k)), config_.max_tilt_rad);
-    hand_tilt = engine::rotation_log(swing_of(rel));
-    const Vec3 raw = engine::rotation_log((s.orientation * last_hand_.conjugate()).normalized()) / dt_s;
+    target_q_ = clamp_angle(swing_of(quaternion_power(rel, k)), config_.max_tilt_rad);
+    hand_tilt = rotation_log(swing_of(rel));
+    const Vec3 raw = rotation_log((s.orientation * last_hand_.conjugate()).normalized()) / dt_s;
     const double a = low_pass_factor(dt_s, kOmegaCutoffHz);
     hand_omega_ += a * (raw - hand_omega_);
     omega = horizontal(hand_omega_);
@@ -175,7 +175,7 @@ engine::Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, d
     // a lever: +y (right) lowers the right edge, +x (toward you) the near edge
     hand_tilt = Vec3(-s.position_m.y() / L, s.position_m.x() / L, 0.0);
     omega = Vec3(-s.velocity_m_s.y() / L, s.velocity_m_s.x() / L, 0.0);
-    target_q_ = clamp_angle(engine::rotation_exp(hand_tilt), config_.max_tilt_rad);
+    target_q_ = clamp_angle(rotation_exp(hand_tilt), config_.max_tilt_rad);
     target_omega_ = omega;
   }
   step_world(dt_s);

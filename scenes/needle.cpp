@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "devices/low_pass.hpp"
+#include "core/low_pass.hpp"
 #include "engine/workspace_scaling.hpp"
 
 namespace falconry::scenes {
@@ -155,7 +155,7 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
 
   // the master, scaled into the slave's space: seed 000 section 4
   x_m_.position_m = anchor_.position_m + config_.translation_scale * (s.position_m - master_home_p_);
-  x_m_.orientation = dof_ >= 5 ? (engine::quaternion_power((s.orientation * master_home_q_.conjugate()).normalized(),
+  x_m_.orientation = dof_ >= 5 ? (quaternion_power((s.orientation * master_home_q_.conjugate()).normalized(),
                                                            config_.rotation_k) *
                                   anchor_.orientation)
                                      .normalized()
@@ -164,7 +164,7 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
   // encoders' velocity noise was a 0.05 N buzz in the hand
   const double a_rate = low_pass_factor(dt, kRateCutoffHz);
   v_m_ += a_rate * (config_.translation_scale * s.velocity_m_s - v_m_);
-  const Vec3 w_raw = engine::rotation_log((x_m_.orientation * last_q_m_.conjugate()).normalized()) / dt;
+  const Vec3 w_raw = rotation_log((x_m_.orientation * last_q_m_.conjugate()).normalized()) / dt;
   w_m_ += a_rate * (w_raw - w_m_);
   last_q_m_ = x_m_.orientation;
 
@@ -214,7 +214,7 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
   const ArmPose before = tool_;
   tool_ = slave_forward(config_.arm, q_);
   v_tool_ = (tool_.position_m - before.position_m) / dt;
-  w_tool_ = engine::rotation_log((tool_.orientation * before.orientation.conjugate()).normalized()) / dt;
+  w_tool_ = rotation_log((tool_.orientation * before.orientation.conjugate()).normalized()) / dt;
 
   // the tissue on the needle, and the sensor at its tip
   NeedleTip needle;

@@ -21,7 +21,7 @@
 
 #include <Eigen/Geometry>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::scenes {
 

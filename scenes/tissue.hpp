@@ -28,7 +28,7 @@
 #include <array>
 #include <vector>
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::scenes {
 

@@ -4,7 +4,7 @@
 // into the wall, so leaving it never feels sticky.
 #pragma once
 
-#include "devices/eigen_types.hpp"
+#include "core/eigen_types.hpp"
 
 namespace falconry::scenes {
 

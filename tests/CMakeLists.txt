@@ -1,5 +1,7 @@
 include(GoogleTest)
 
+falconry_add_test(NAME core_test SOURCES core/clock_test.cpp core/rotation_test.cpp LIBS falconry_core)
+
 falconry_add_test(NAME falcon_kinematics_test SOURCES devices/falcon_kinematics_test.cpp LIBS falconry_devices)
 falconry_add_test(NAME dual_falcon_test SOURCES devices/dual_falcon_test.cpp LIBS falconry_devices)
 falconry_add_test(NAME falcon_wrist_test SOURCES devices/falcon_wrist_test.cpp LIBS falconry_devices)
@@ -10,7 +12,7 @@ falconry_add_test(NAME falcon_protocol_test SOURCES devices/falcon_protocol_test
 falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon_firmware_test.cpp LIBS falconry_engine)
 falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon_driver_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME engine_test
-  SOURCES engine/clock_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/exchange_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
+  SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/exchange_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
   LIBS falconry_engine)
 falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_scenes)

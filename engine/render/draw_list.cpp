@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "devices/rotation_between.hpp"
+#include "core/rotation.hpp"
 
 namespace falconry::engine {
 

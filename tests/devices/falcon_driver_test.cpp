@@ -8,7 +8,7 @@
 
 #include "devices/falcon_emulator.hpp"
 #include "devices/scripted_hand.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 #include "engine/haptic_loop.hpp"
 #include "scenes/virtual_wall.hpp"
 
@@ -24,7 +24,7 @@ std::vector<std::uint8_t> image() { return std::vector<std::uint8_t>(1000, 0x5A)
 class DriverTest : public ::testing::Test {
  protected:
   FalconModel model;
-  engine::SimulatedClock clock;
+  SimulatedClock clock;
   std::unique_ptr<FalconEmulator> emulator;
   std::unique_ptr<ScriptedHand> hand;
   std::unique_ptr<FalconDriver> driver;

@@ -8,7 +8,7 @@
 #include <numeric>
 
 #include "devices/falcon_emulator.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 
 namespace falconry::devices {
 namespace {
@@ -24,7 +24,7 @@ std::vector<std::uint8_t> test_image(std::size_t n = 8500) {
 class FirmwareTest : public ::testing::Test {
  protected:
   FalconModel model;
-  engine::SimulatedClock clock;
+  SimulatedClock clock;
   FalconEmulator emulator{model, clock};
   HandshakeOptions options;
 
@@ -126,7 +126,7 @@ TEST_F(FirmwareTest, FailedControlRequestsNameTheirStep) {
       {ControlRequest::baud_rate, 3, "firmware step 7"},      {ControlRequest::purge, 2, "firmware step 7"},
   };
   for (const Case& c : cases) {
-    engine::SimulatedClock local_clock;
+    SimulatedClock local_clock;
     FalconEmulator device(model, local_clock);
     device.faults().failing_request = c.request;
     device.faults().occurrence = c.occurrence;

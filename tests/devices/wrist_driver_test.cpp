@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "devices/wrist_emulator.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 
 namespace falconry::devices {
 namespace {
@@ -15,7 +15,7 @@ using std::chrono::milliseconds;
 class WristTest : public ::testing::Test {
  protected:
   WristParams params;
-  engine::SimulatedClock clock;
+  SimulatedClock clock;
   WristEmulator emulator{params, clock};
   WristDriver driver{params, emulator};
 
@@ -149,7 +149,7 @@ TEST_F(WristTest, UnplugAndStallAreDisconnectsWithZeroOutput) {
   EXPECT_EQ(driver.state().phase, WristPhase::disconnected);
   EXPECT_EQ(driver.state().current_A, Vec3::Zero());
 
-  engine::SimulatedClock c2;
+  SimulatedClock c2;
   WristEmulator e2(params, c2);
   WristDriver d2(params, e2);
   ASSERT_TRUE(d2.configure());

@@ -10,7 +10,7 @@
 #include "devices/falcon_emulator.hpp"
 #include "devices/scripted_hand.hpp"
 #include "devices/wrist_emulator.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 #include "scenes/virtual_wall.hpp"
 #include "tests/support/emulated_falcon.hpp"
 

@@ -13,7 +13,7 @@
 #include "devices/haptic_device.hpp"
 #include "devices/scripted_hand.hpp"
 #include "devices/wrist_emulator.hpp"
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 #include "engine/exchange.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"

@@ -166,7 +166,7 @@ TEST(BallBeam, AFrameShowsTheBallOnThePlate) {
   s.home_camera(camera);
   const engine::RenderView view = engine::render_view(camera.view(), 640, 480);
   renderer.render(frame, view, 640, 480);
-  const engine::Image im = context->read();
+  const Image im = context->read();
   auto rgb = [&](const Vec3& p) {
     const auto px = engine::project_to_pixel(view.projection * view.view, p.cast<float>(), 640, 480);
     if (!px || px->x() < 0 || px->y() < 0 || px->x() >= 640 || px->y() >= 480) {

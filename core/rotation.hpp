@@ -1,14 +1,27 @@
-// The shortest rotation that turns one direction into another: what Eigen's
-// Quaternion::FromTwoVectors gives, without the JacobiSVD it instantiates for
-// the opposite-directions case (that SVD alone cost every file using it about
-// ten seconds of compile time).
+// Rotation helpers every layer uses: the rotation vector of a quaternion and
+// back (log and exp), a quaternion's power along the shorter arc (seed 000's
+// rotation scaling), and the shortest rotation between two directions.
 #pragma once
 
 #include <cmath>
 
 #include <Eigen/Geometry>
 
+#include "core/eigen_types.hpp"
+
 namespace falconry {
+
+// The rotation vector of q (axis times angle, the shorter way round).
+Vec3 rotation_log(const Eigen::Quaterniond& q);
+Eigen::Quaterniond rotation_exp(const Vec3& v);
+
+// q^k along the shorter arc (q and -q are the same rotation).
+Eigen::Quaterniond quaternion_power(const Eigen::Quaterniond& q, double k);
+
+// The shortest rotation that turns one direction into another: what Eigen's
+// Quaternion::FromTwoVectors gives, without the JacobiSVD it instantiates for
+// the opposite-directions case (that SVD alone cost every file using it about
+// ten seconds of compile time).
 
 template <typename Scalar>
 Eigen::Quaternion<Scalar> rotation_between(const Eigen::Matrix<Scalar, 3, 1>& from,

@@ -1,9 +1,9 @@
-#include "engine/clock.hpp"
+#include "core/clock.hpp"
 
 #include <cerrno>
 #include <ctime>
 
-namespace falconry::engine {
+namespace falconry {
 
 namespace {
 timespec to_timespec(Nanos t) {
@@ -38,4 +38,4 @@ void SimulatedClock::sleep_until(Nanos t) {
   }
 }
 
-}  // namespace falconry::engine
+}  // namespace falconry

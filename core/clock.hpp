@@ -1,11 +1,30 @@
-// The two clocks behind devices/clock.hpp.
+// The time source every device, emulator and loop is given, and its two
+// implementations: a monotonic real-time clock for people and hardware, and a
+// simulated clock whose sleeps advance instantly, so tests are fast and
+// deterministic.
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <cstdint>
 
-#include "devices/clock.hpp"
+namespace falconry {
 
-namespace falconry::engine {
+using Nanos = std::chrono::nanoseconds;
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  // time since the clock's epoch
+  virtual Nanos now() const = 0;
+  // returns at (or, for a real clock, just after) the absolute time t
+  virtual void sleep_until(Nanos t) = 0;
+
+  void sleep_for(Nanos d) { sleep_until(now() + d); }
+};
+
+inline double to_seconds(Nanos t) { return std::chrono::duration<double>(t).count(); }
+inline Nanos from_seconds(double s) { return std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(s)); }
 
 // CLOCK_MONOTONIC with absolute-deadline sleeps (clock_nanosleep TIMER_ABSTIME).
 // With a spin margin it sleeps until `spin` before the deadline and busy-waits
@@ -33,4 +52,4 @@ class SimulatedClock final : public Clock {
   std::atomic<std::int64_t> now_;
 };
 
-}  // namespace falconry::engine
+}  // namespace falconry
