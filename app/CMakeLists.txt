@@ -20,7 +20,6 @@ add_library(falconry_app STATIC
   device_config.cpp
   kin_command.cpp
   run_command.cpp
-  operator_hand.cpp
   device_rig.cpp
   session.cpp
   presets.cpp

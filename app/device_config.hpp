@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "devices/dual_falcon.hpp"
-#include "devices/falcon_wrist.hpp"
+#include "devices/composite/dual_falcon.hpp"
+#include "devices/composite/falcon_wrist.hpp"
 #include "core/status.hpp"
 #include "engine/workspace_scaling.hpp"
 

@@ -3,13 +3,16 @@
 #include <algorithm>
 
 #include "app/device_config.hpp"
-#include "devices/falcon_driver.hpp"
-#include "devices/falcon_emulator.hpp"
-#include "devices/ftdi_transport.hpp"
-#include "devices/scripted_hand.hpp"
-#include "devices/wrist_driver.hpp"
-#include "devices/wrist_emulator.hpp"
-#include "devices/wrist_usb_transport.hpp"
+#include "devices/composite/dual_falcon_device.hpp"
+#include "devices/composite/falcon_wrist_device.hpp"
+#include "devices/falcon/falcon_device.hpp"
+#include "devices/falcon/falcon_driver.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "devices/transport/ftdi_transport.hpp"
+#include "devices/emulation/scripted_hand.hpp"
+#include "devices/wrist/wrist_driver.hpp"
+#include "devices/wrist/wrist_emulator.hpp"
+#include "devices/transport/wrist_usb_transport.hpp"
 #include "core/clock.hpp"
 
 namespace falconry::app {
@@ -90,7 +93,7 @@ struct DeviceRig::Parts {
   std::vector<std::unique_ptr<FalconTransport>> falcon_transports;
   std::vector<std::unique_ptr<ScriptedHand>> grip_hands;
   std::unique_ptr<ByteStream> wrist_stream;
-  std::unique_ptr<WristHand> wrist_hand;
+  std::unique_ptr<devices::WristHand> wrist_hand;
   std::vector<std::unique_ptr<FalconDriver>> falcons;
   std::unique_ptr<WristDriver> wrist;
   WristParams wrist_params;
@@ -150,15 +153,15 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
   }
 
   if (emulated) {
-    rig->hand_ = std::make_unique<OperatorHand>(o.script);
-    OperatorHand* hand = rig->hand_.get();
+    rig->hand_ = std::make_unique<devices::OperatorHand>(o.script);
+    devices::OperatorHand* hand = rig->hand_.get();
     const Nanos start = clock.now();
     const WristParams wp = p.wrist_params;
     for (int i = 0; i < falcon_count; ++i) {
       // each grip's target from the tool pose the hand holds
       HandTrajectory grip = [hand, i, geometry, wp, kind = o.choice.kind](double t) -> Vec3 {
         if (!hand->in_control()) return homing_strokes(t);
-        const HandPose pose = hand->target(t);
+        const devices::HandPose pose = hand->target(t);
         if (kind == DeviceKind::kFalcon) return pose.position_m;
         if (kind == DeviceKind::kFalconWrist)
           return Vec3(pose.position_m - mechanism_vector_to_device(Vec3(0, 0, wp.offset_z_m)));
@@ -181,7 +184,7 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       WristEmulatorOptions wo;
       wo.initial_q_rad = p.wrist_params.home_rad;
       auto wrist = std::make_unique<WristEmulator>(p.wrist_params, clock, wo);
-      p.wrist_hand = std::make_unique<WristHand>(*hand, p.wrist_params, start);
+      p.wrist_hand = std::make_unique<devices::WristHand>(*hand, p.wrist_params, start);
       wrist->set_actor(p.wrist_hand.get());
       p.wrist_stream = std::move(wrist);
     }

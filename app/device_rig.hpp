@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "app/operator_hand.hpp"
+#include "devices/emulation/operator_hand.hpp"
 #include "core/clock.hpp"
 #include "devices/haptic_device.hpp"
 #include "core/status.hpp"
@@ -43,7 +43,7 @@ struct RigOptions {
   std::string serial_2;            // the stylus' second Falcon
   std::string wrist_serial;
   // the emulated operator: a script in headless runs, the mouse otherwise
-  PoseTrajectory script{};
+  devices::PoseTrajectory script{};
 };
 
 class DeviceRig {
@@ -60,7 +60,7 @@ class DeviceRig {
   Clock& clock() { return *clock_; }
   const DeviceChoice& choice() const { return options_.choice; }
   // the emulated operator, or nullptr for a real device
-  OperatorHand* hand() { return hand_.get(); }
+  devices::OperatorHand* hand() { return hand_.get(); }
   // the force the emulated hand pushes with (sum over its grips), device frame
   Vec3 hand_force_N() const;
   // and its torque about the tool point, device frame (haptic thread, from a
@@ -84,7 +84,7 @@ class DeviceRig {
   struct Parts;
   RigOptions options_;
   std::unique_ptr<Clock> clock_;
-  std::unique_ptr<OperatorHand> hand_;
+  std::unique_ptr<devices::OperatorHand> hand_;
   std::unique_ptr<Parts> parts_;
   devices::HapticDevice* device_ = nullptr;
   std::vector<FalconStatus> status_;

@@ -24,7 +24,7 @@ namespace falconry::app {
 // plate's tilt error, as a person leans into a load they feel. Gains chosen
 // for about a second to settle; the inner loop slower (6 to 15 /s): at 30 /s
 // it oscillated against the device's and the plate's lag.
-PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene) {
+devices::PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene) {
   struct Aim {
     Vec3 correction = Vec3::Zero();  // rotation vector added to the wanted tilt
     double last_t = -1.0;
@@ -46,19 +46,19 @@ PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene) {
     const Vec3 error = rotation_log((tilt * scene.plate_orientation().conjugate()).normalized());
     aim->correction = (aim->correction + ki * dt * Vec3(error.x(), error.y(), 0.0)).cwiseMax(-0.4).cwiseMin(0.4);
     const Eigen::Quaterniond aimed = rotation_exp(aim->correction) * tilt;
-    if (scene.degrees_of_freedom() < 5) return HandPose(scene.grip_for_tilt(aimed), Eigen::Quaterniond::Identity());
-    return HandPose(Vec3::Zero(), scene.hand_for_tilt(aimed));
+    if (scene.degrees_of_freedom() < 5) return devices::HandPose(scene.grip_for_tilt(aimed), Eigen::Quaterniond::Identity());
+    return devices::HandPose(Vec3::Zero(), scene.hand_for_tilt(aimed));
   };
 }
 
-PoseTrajectory scripted_player(scenes::Scene& scene) {
+devices::PoseTrajectory scripted_player(scenes::Scene& scene) {
   if (auto* game = dynamic_cast<scenes::BallBeamScene*>(&scene)) return ball_beam_player(*game);
   if (auto* needle = dynamic_cast<scenes::NeedleScene*>(&scene)) {
     NeedlePlan plan;
     plan.penetrations = 1000;  // as many as the run has time for
     return needle_player(*needle, plan);
   }
-  return scripted_pose;
+  return devices::scripted_pose;
 }
 
 namespace {

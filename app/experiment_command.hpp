@@ -11,7 +11,7 @@
 
 #include "app/config.hpp"
 #include "app/needle_experiment.hpp"
-#include "app/operator_hand.hpp"
+#include "devices/emulation/operator_hand.hpp"
 
 namespace falconry::scenes {
 class BallBeamScene;
@@ -32,10 +32,10 @@ struct ExperimentOptions {
 };
 
 // the scripted player of the ball-and-beam game (it runs on the haptic thread)
-PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene);
+devices::PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene);
 // for a session: the ball-and-beam player or the needle's on those scenes
-// (insertions without end), the wandering scripted_pose on any other
-PoseTrajectory scripted_player(scenes::Scene& scene);
+// (insertions without end), the wandering devices::scripted_pose on any other
+devices::PoseTrajectory scripted_player(scenes::Scene& scene);
 
 int run_experiment(const ExperimentOptions& options, std::ostream& out, std::ostream& err);
 

@@ -6,7 +6,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "devices/falcon_kinematics.hpp"
+#include "devices/falcon/falcon_kinematics.hpp"
 
 namespace falconry::app {
 

@@ -6,9 +6,9 @@
 #include <iosfwd>
 #include <string>
 
-#include "devices/dual_falcon.hpp"
-#include "devices/falcon_model.hpp"
-#include "devices/falcon_wrist.hpp"
+#include "devices/composite/dual_falcon.hpp"
+#include "devices/falcon/falcon_model.hpp"
+#include "devices/composite/falcon_wrist.hpp"
 
 namespace falconry::app {
 

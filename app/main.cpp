@@ -12,7 +12,7 @@
 #include "app/window_app.hpp"
 #include "scenes/scene.hpp"
 #include "app/run_command.hpp"
-#include "devices/falcon_model.hpp"
+#include "devices/falcon/falcon_model.hpp"
 
 namespace {
 

@@ -79,17 +79,17 @@ Vec3 needle_site(const scenes::NeedleScene& scene, const NeedlePlan& p, int i) {
   return site;
 }
 
-PoseTrajectory needle_player(scenes::NeedleScene& scene, const NeedlePlan& plan) {
+devices::PoseTrajectory needle_player(scenes::NeedleScene& scene, const NeedlePlan& plan) {
   struct Start {
     double t0 = -1.0;
   };
   auto start = std::make_shared<Start>();
   return [&scene, plan, start](double t) {
     // still at the device's centre until the scene has taken its home
-    if (!scene.homed()) return HandPose();
+    if (!scene.homed()) return devices::HandPose();
     if (start->t0 < 0.0) start->t0 = t;
     const Vec3 tip = plan_tip(scene, plan, t - start->t0);
-    return HandPose(scene.hand_for_target(tip), scene.master_home_orientation());
+    return devices::HandPose(scene.hand_for_target(tip), scene.master_home_orientation());
   };
 }
 

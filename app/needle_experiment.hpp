@@ -9,7 +9,7 @@
 #include <iosfwd>
 #include <vector>
 
-#include "app/operator_hand.hpp"
+#include "devices/emulation/operator_hand.hpp"
 #include "core/status.hpp"
 #include "engine/snapshot.hpp"
 
@@ -39,7 +39,7 @@ double needle_plan_seconds(const NeedlePlan& plan);
 // the site of insertion i, on the skin (slave side, world)
 Vec3 needle_site(const scenes::NeedleScene& scene, const NeedlePlan& plan, int i);
 // the scripted operator (it runs on the haptic thread, as the scene does)
-PoseTrajectory needle_player(scenes::NeedleScene& scene, const NeedlePlan& plan);
+devices::PoseTrajectory needle_player(scenes::NeedleScene& scene, const NeedlePlan& plan);
 
 // the rows' CSV and the force-against-depth picture
 Status write_needle_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,

@@ -11,11 +11,11 @@
 #include <ostream>
 #include <vector>
 
-#include "devices/falcon_driver.hpp"
-#include "devices/falcon_emulator.hpp"
-#include "devices/haptic_device.hpp"
-#include "devices/ftdi_transport.hpp"
-#include "devices/scripted_hand.hpp"
+#include "devices/falcon/falcon_driver.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "devices/falcon/falcon_device.hpp"
+#include "devices/transport/ftdi_transport.hpp"
+#include "devices/emulation/scripted_hand.hpp"
 #include "core/clock.hpp"
 #include "engine/haptic_runtime.hpp"
 #include "engine/plot.hpp"

@@ -34,9 +34,9 @@ struct SessionOptions {
   std::string clock = "real";
   int spin_us = 0;
   bool request_realtime = true;  // SCHED_FIFO for the haptic thread (real clock)
-  PoseTrajectory script{};       // emulated operator: scripted (headless) or the mouse (empty)
+  devices::PoseTrajectory script{};       // emulated operator: scripted (headless) or the mouse (empty)
   // or a script that watches the scene (it runs on the haptic thread, as the scene does)
-  std::function<PoseTrajectory(scenes::Scene&)> script_for{};
+  std::function<devices::PoseTrajectory(scenes::Scene&)> script_for{};
   // changes to a scene's settings after its file is read (an experiment's flags)
   std::function<void(scenes::SceneSettings&)> adjust_settings{};
   Nanos duration = Nanos::max();
@@ -107,7 +107,7 @@ class Session {
   mutable std::mutex message_mutex_;  // UI and starter thread only, never the haptic thread
   std::string message_;
   // haptic-thread side of the parameter exchange
-  engine::ParameterInbox<scenes::ParamValues> inbox_{scenes::ParamValues{}};
+  ParameterInbox<scenes::ParamValues> inbox_{scenes::ParamValues{}};
   scenes::ParamValues live_{};
   std::uint64_t applied_ = 0;
   scenes::ParamValues published_{};

@@ -136,7 +136,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     engine::WalkCamera walk;
     bool walking = false;
     if (session.scene()) session.scene()->home_camera(orbit);
-    HandPose target;
+    devices::HandPose target;
     double last_x = 0, last_y = 0;
     glfwGetCursorPos(window, &last_x, &last_y);
     bool vsync = true;
@@ -181,7 +181,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
       const Mat4f view = walking ? walk.view() : orbit.view();
       const Vec3f right = view.block<1, 3>(0, 0).transpose(), up = view.block<1, 3>(1, 0).transpose(),
                   back = view.block<1, 3>(2, 0).transpose();
-      OperatorHand* hand = session.rig() ? session.rig()->hand() : nullptr;
+      devices::OperatorHand* hand = session.rig() ? session.rig()->hand() : nullptr;
       if (!io.WantCaptureMouse) {
         const bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS;
         const bool ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "devices/composite_mapping.hpp"
+#include "devices/composite/composite_mapping.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <memory>
 
-#include "engine/exchange.hpp"
+#include "core/exchange.hpp"
 #include "engine/loop_statistics.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "devices/falcon_kinematics.hpp"
-#include "devices/falcon_protocol.hpp"
+#include "devices/falcon/falcon_kinematics.hpp"
+#include "devices/falcon/falcon_protocol.hpp"
 
 namespace {
 

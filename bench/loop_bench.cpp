@@ -10,9 +10,11 @@
 #include <cstdlib>
 #include <thread>
 
-#include "devices/falcon_emulator.hpp"
-#include "devices/haptic_device.hpp"
-#include "devices/scripted_hand.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "devices/composite/dual_falcon_device.hpp"
+#include "devices/composite/falcon_wrist_device.hpp"
+#include "devices/falcon/falcon_device.hpp"
+#include "devices/emulation/scripted_hand.hpp"
 #include "core/clock.hpp"
 #include "engine/haptic_runtime.hpp"
 #include "engine/render/offscreen.hpp"

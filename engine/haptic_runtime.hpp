@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "devices/haptic_device.hpp"
-#include "engine/exchange.hpp"
+#include "core/exchange.hpp"
 #include "engine/haptic_loop.hpp"
 #include "engine/recorder.hpp"
 #include "engine/safety.hpp"

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/status.hpp"
-#include "engine/exchange.hpp"
+#include "core/exchange.hpp"
 #include "engine/snapshot.hpp"
 
 namespace falconry::engine {

@@ -1,18 +1,18 @@
 include(GoogleTest)
 
-falconry_add_test(NAME core_test SOURCES core/clock_test.cpp core/rotation_test.cpp LIBS falconry_core)
+falconry_add_test(NAME core_test SOURCES core/clock_test.cpp core/rotation_test.cpp core/exchange_test.cpp LIBS falconry_core Threads::Threads)
 
-falconry_add_test(NAME falcon_kinematics_test SOURCES devices/falcon_kinematics_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME dual_falcon_test SOURCES devices/dual_falcon_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME falcon_wrist_test SOURCES devices/falcon_wrist_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME composite_mapping_test SOURCES devices/composite_mapping_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME wrist_protocol_test SOURCES devices/wrist_protocol_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME wrist_driver_test SOURCES devices/wrist_driver_test.cpp LIBS falconry_engine)
-falconry_add_test(NAME falcon_protocol_test SOURCES devices/falcon_protocol_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon_firmware_test.cpp LIBS falconry_engine)
-falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon_driver_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME device_math_test
+  SOURCES devices/falcon/falcon_kinematics_test.cpp devices/falcon/falcon_protocol_test.cpp
+          devices/wrist/wrist_protocol_test.cpp devices/wrist/wrist_kinematics_test.cpp
+          devices/composite/dual_falcon_test.cpp devices/composite/falcon_wrist_test.cpp
+          devices/composite/composite_mapping_test.cpp
+  LIBS falconry_device_math)
+falconry_add_test(NAME wrist_driver_test SOURCES devices/wrist/wrist_driver_test.cpp LIBS falconry_devices)
+falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon/falcon_firmware_test.cpp LIBS falconry_devices)
+falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon/falcon_driver_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME engine_test
-  SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/exchange_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
+  SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
   LIBS falconry_engine)
 falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_scenes)
@@ -23,12 +23,14 @@ falconry_add_test(NAME app_test
 target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 if(FALCONRY_FUZZ)
-  # the code under test is compiled into the target so it carries the coverage instrumentation
-  add_executable(falcon_parser_fuzz fuzz/falcon_parser_fuzz.cpp ${PROJECT_SOURCE_DIR}/devices/falcon_protocol.cpp)
-  target_compile_options(falcon_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(falcon_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(falcon_parser_fuzz PRIVATE falconry_warnings)
-  add_test(NAME falcon_parser_fuzz COMMAND falcon_parser_fuzz -max_total_time=20 -seed=1)
+  # falconry_device_math is compiled with the fuzzers' coverage instrumentation (devices/CMakeLists.txt)
+  foreach(fuzzer falcon_parser_fuzz wrist_parser_fuzz)
+    add_executable(${fuzzer} fuzz/${fuzzer}.cpp)
+    target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${fuzzer} PRIVATE falconry_device_math)
+    add_test(NAME ${fuzzer} COMMAND ${fuzzer} -max_total_time=20 -seed=1)
+  endforeach()
 endif()
 falconry_add_test(NAME render_test SOURCES render/render_test.cpp render/mesh_test.cpp LIBS falconry_render)
 falconry_add_test(NAME session_test SOURCES app/session_test.cpp LIBS falconry_app)

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "devices/falcon_kinematics.hpp"
+#include "devices/falcon/falcon_kinematics.hpp"
 
 namespace falconry::app {
 namespace {

@@ -175,11 +175,11 @@ TEST(NeedleSession, TheStylusFeelsATorqueWhenTheInsertedNeedleIsPushedSidewaysOr
     so.config.out = temp("session");
     so.duration = std::chrono::seconds(11);
     so.keep_every = 1;
-    so.script_for = [twist](scenes::Scene& scene) -> PoseTrajectory {
+    so.script_for = [twist](scenes::Scene& scene) -> devices::PoseTrajectory {
       auto& needle = dynamic_cast<scenes::NeedleScene&>(scene);
       auto t0 = std::make_shared<double>(-1.0);
       return [&needle, t0, twist](double t) {
-        if (!needle.homed()) return HandPose();
+        if (!needle.homed()) return devices::HandPose();
         if (*t0 < 0) *t0 = t;
         const double u = t - *t0;
         // down 35 mm at 6 mm/s, hold, then from 8 s the push or the twist
@@ -187,7 +187,7 @@ TEST(NeedleSession, TheStylusFeelsATorqueWhenTheInsertedNeedleIsPushedSidewaysOr
         Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
         if (u > 8.0 && !twist) tip.y() += std::min(0.003, 0.006 * (u - 8.0));
         if (u > 8.0 && twist) q = Eigen::Quaterniond(Eigen::AngleAxisd(std::min(0.06, 0.1 * (u - 8.0)), Vec3::UnitX()));
-        return HandPose(needle.hand_for_target(tip), q);
+        return devices::HandPose(needle.hand_for_target(tip), q);
       };
     };
     Session session(so);

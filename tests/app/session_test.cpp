@@ -77,10 +77,10 @@ TEST(Session, TheMouseTargetMovesTheEmulatedFalcon) {
   std::string error;
   ASSERT_TRUE(session.open("wall", "emulated", error)) << error;
   ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << session.message();
-  OperatorHand* hand = session.rig()->hand();
+  devices::OperatorHand* hand = session.rig()->hand();
   ASSERT_NE(hand, nullptr);
   EXPECT_TRUE(hand->in_control());
-  hand->set_target(HandPose(Vec3(0.01, 0.03, -0.02), Eigen::Quaterniond::Identity()));
+  hand->set_target(devices::HandPose(Vec3(0.01, 0.03, -0.02), Eigen::Quaterniond::Identity()));
   const engine::HapticSnapshot s = run_for(session, 1.5);
   EXPECT_NEAR(s.tool_position_m.y(), 0.03, 0.004);
   EXPECT_NEAR(s.tool_position_m.z(), -0.02, 0.006) << "a little sag under the grip's weight";
@@ -94,7 +94,7 @@ TEST(Session, TheMouseRotatesTheStylusAndTheWrist) {
     std::string error;
     ASSERT_TRUE(session.open("wall", device, error)) << error;
     ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << device << ": " << session.message();
-    session.rig()->hand()->set_target(HandPose(Vec3::Zero(), turn));
+    session.rig()->hand()->set_target(devices::HandPose(Vec3::Zero(), turn));
     const engine::HapticSnapshot s = run_for(session, 2.0);
     const Eigen::Quaterniond q(s.orientation_wxyz[0], s.orientation_wxyz[1], s.orientation_wxyz[2],
                                s.orientation_wxyz[3]);
@@ -112,7 +112,7 @@ TEST(Session, SwitchingDevicesStopsTheOldOneAtZeroForce) {
   std::string error;
   ASSERT_TRUE(session.open("wall", "emulated", error)) << error;
   ASSERT_EQ(session.wait_started(), SessionPhase::kRunning);
-  session.rig()->hand()->set_target(HandPose(Vec3(-0.04, 0, 0), Eigen::Quaterniond::Identity()));  // into the wall
+  session.rig()->hand()->set_target(devices::HandPose(Vec3(-0.04, 0, 0), Eigen::Quaterniond::Identity()));  // into the wall
   const engine::HapticSnapshot pushing = run_for(session, 1.5);
   EXPECT_GT(pushing.force_N.x(), 1.0) << "the wall pushes back";
   // a wrong name changes nothing: the old device runs on

@@ -1,5 +1,9 @@
 #include "engine/haptic_runtime.hpp"
 
+#include "devices/composite/dual_falcon_device.hpp"
+#include "devices/composite/falcon_wrist_device.hpp"
+#include "devices/falcon/falcon_device.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,9 +11,9 @@
 #include <memory>
 #include <thread>
 
-#include "devices/falcon_emulator.hpp"
-#include "devices/scripted_hand.hpp"
-#include "devices/wrist_emulator.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "devices/emulation/scripted_hand.hpp"
+#include "devices/wrist/wrist_emulator.hpp"
 #include "core/clock.hpp"
 #include "scenes/virtual_wall.hpp"
 #include "tests/support/emulated_falcon.hpp"

@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <new>
 
-#include "devices/falcon_emulator.hpp"
-#include "devices/haptic_device.hpp"
-#include "devices/scripted_hand.hpp"
-#include "devices/wrist_emulator.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "devices/composite/dual_falcon_device.hpp"
+#include "devices/composite/falcon_wrist_device.hpp"
+#include "devices/falcon/falcon_device.hpp"
+#include "devices/emulation/scripted_hand.hpp"
+#include "devices/wrist/wrist_emulator.hpp"
 #include "core/clock.hpp"
-#include "engine/exchange.hpp"
+#include "core/exchange.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
 #include "scenes/virtual_wall.hpp"

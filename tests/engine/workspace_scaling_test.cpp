@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "devices/dual_falcon.hpp"
-#include "devices/falcon_model.hpp"
+#include "devices/composite/dual_falcon.hpp"
+#include "devices/falcon/falcon_model.hpp"
 
 namespace falconry::engine {
 namespace {

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <span>
 
-#include "devices/falcon_protocol.hpp"
+#include "devices/falcon/falcon_protocol.hpp"
 
 using namespace falconry::devices;
 

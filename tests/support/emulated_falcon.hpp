@@ -4,9 +4,9 @@
 #include <cmath>
 #include <utility>
 
-#include "devices/falcon_driver.hpp"
-#include "devices/falcon_emulator.hpp"
-#include "devices/scripted_hand.hpp"
+#include "devices/falcon/falcon_driver.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "devices/emulation/scripted_hand.hpp"
 
 namespace falconry::testing {
 

@@ -1,0 +1,65 @@
+#include "devices/composite/dual_falcon_device.hpp"
+
+namespace falconry::devices {
+
+DualFalconDevice::DualFalconDevice(std::array<FalconDriver*, 2> drivers, const DualFalconGeometry& geometry,
+                                   std::vector<std::uint8_t> firmware, PerFalconForce per_falcon_force)
+    : drivers_(drivers),
+      geometry_(geometry),
+      mapping_(drivers[0]->model(), geometry),
+      firmware_(std::move(firmware)),
+      per_falcon_force_(std::move(per_falcon_force)) {}
+
+Status DualFalconDevice::start(Clock& clock) {
+  Status s = start_falcon(*drivers_[0], firmware_, clock, "Falcon 1 of the stylus");
+  if (s) s = start_falcon(*drivers_[1], firmware_, clock, "Falcon 2 of the stylus");
+  return s;
+}
+
+void DualFalconDevice::stop() {
+  for (FalconDriver* d : drivers_) d->deactivate();
+}
+
+bool DualFalconDevice::connected() const {
+  return drivers_[0]->state().connected() && drivers_[1]->state().connected();
+}
+
+void DualFalconDevice::read(Nanos now) {
+  for (FalconDriver* d : drivers_) d->read(now);
+  const FalconState& a = drivers_[0]->state();
+  const FalconState& b = drivers_[1]->state();
+  sample_.valid = a.position_valid && b.position_valid;
+  sample_.buttons = static_cast<std::uint8_t>(a.buttons | b.buttons);
+  if (!sample_.valid) return;
+  // the drivers have solved their FKs: the mapping takes it from there
+  mapping_.set_falcons({a.position_m, b.position_m}, {a.dx_dtheta, b.dx_dtheta});
+  const StylusPose& pose = mapping_.pose();
+  sample_.falcon_position_m = {a.position_m, b.position_m};
+  sample_.position_m = pose.handle_m;
+  const Vec3 va = geometry_.falcons[0].device_R_falcon * a.velocity_m_s;
+  const Vec3 vb = geometry_.falcons[1].device_R_falcon * b.velocity_m_s;
+  sample_.velocity_m_s = vb + geometry_.handle_ratio * (va - vb);
+  sample_.orientation = pose.orientation;
+}
+
+void DualFalconDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
+  std::array<Vec3, 2> extra{Vec3::Zero(), Vec3::Zero()};
+  if (per_falcon_force_ && sample_.valid) {
+    for (int i = 0; i < 2; ++i) extra[i] = per_falcon_force_(sample_.falcon_position_m[i]);
+  }
+  // an invalid pose renders nothing
+  const Vec3 F = sample_.valid ? force_N : Vec3::Zero();
+  const Vec3 tau = sample_.valid ? torque_Nm : Vec3::Zero();
+  const DualMotorCommands& c = mapping_.render(F, tau, extra);
+  // one scale for both Falcons keeps the wrench's direction; each driver then
+  // renders its scaled share without saturating on its own
+  for (int i = 0; i < 2; ++i) {
+    drivers_[i]->write(c.scale * mapping_.falcon_forces_N()[i]);
+    copy_falcon_output(drivers_[i]->state(), output_, i);
+  }
+  output_.saturated = c.scale < 1.0;
+  output_.force_N = c.scale * F;
+  output_.torque_Nm = c.scale * (tau - mapping_.wrench().unrendered_roll_Nm * mapping_.pose().axis);
+}
+
+}  // namespace falconry::devices

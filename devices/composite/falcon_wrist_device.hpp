@@ -1,0 +1,37 @@
+// The 6-DOF Falcon with the spherical wrist of seed 001 as a HapticDevice.
+#pragma once
+
+#include <vector>
+
+#include "devices/composite/falcon_wrist.hpp"
+#include "devices/falcon/falcon_device.hpp"
+#include "devices/wrist/wrist_driver.hpp"
+
+namespace falconry::devices {
+
+// The 6-DOF Falcon with the spherical wrist of seed 001.
+class FalconWristDevice final : public HapticDevice {
+ public:
+  FalconWristDevice(FalconDriver& falcon, WristDriver& wrist, const WristParams& params,
+                    std::vector<std::uint8_t> firmware);
+  std::string name() const override { return "Falcon + wrist (6-DOF)"; }
+  int degrees_of_freedom() const override { return 6; }
+  Status start(Clock& clock) override;
+  void stop() override;
+  void read(Nanos now) override;
+  void write(const Vec3& force_N, const Vec3& torque_Nm) override;
+  const DeviceSample& sample() const override { return sample_; }
+  const DeviceOutput& output() const override { return output_; }
+  bool connected() const override { return falcon_.state().connected() && wrist_.state().connected(); }
+
+ private:
+  FalconDriver& falcon_;
+  WristDriver& wrist_;
+  WristParams params_;
+  std::vector<std::uint8_t> firmware_;
+  Mat3 jacobian_w_ = Mat3::Zero();
+  DeviceSample sample_;
+  DeviceOutput output_;
+};
+
+}  // namespace falconry::devices

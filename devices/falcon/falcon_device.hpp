@@ -1,0 +1,41 @@
+// One Falcon as a HapticDevice: position in, force out (3-DOF), and what the
+// composite devices built of Falcons share: starting a Falcon and copying its
+// output into the device's.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "devices/falcon/falcon_driver.hpp"
+#include "devices/haptic_device.hpp"
+
+namespace falconry::devices {
+
+// firmware, homing, activation; `which` names the Falcon in a failure's message
+Status start_falcon(FalconDriver& driver, std::span<const std::uint8_t> firmware, Clock& clock, const char* which);
+// a Falcon's joint torques and motor commands into slot 0 or 1 of a device's output
+void copy_falcon_output(const FalconState& state, DeviceOutput& out, int slot);
+
+// One Falcon: force only.
+class FalconDevice final : public HapticDevice {
+ public:
+  FalconDevice(FalconDriver& driver, std::vector<std::uint8_t> firmware);
+  std::string name() const override { return "Falcon"; }
+  int degrees_of_freedom() const override { return 3; }
+  Status start(Clock& clock) override;
+  void stop() override { driver_.deactivate(); }
+  void read(Nanos now) override;
+  void write(const Vec3& force_N, const Vec3& torque_Nm) override;
+  const DeviceSample& sample() const override { return sample_; }
+  const DeviceOutput& output() const override { return output_; }
+  bool connected() const override { return driver_.state().connected(); }
+
+ private:
+  FalconDriver& driver_;
+  std::vector<std::uint8_t> firmware_;
+  DeviceSample sample_;
+  DeviceOutput output_;
+};
+
+}  // namespace falconry::devices

@@ -1,0 +1,63 @@
+#include "devices/composite/composite_mapping.hpp"
+
+#include <gtest/gtest.h>
+
+namespace falconry::devices {
+namespace {
+
+const FalconModel& model() {
+  static const FalconModel m;
+  return m;
+}
+
+Vec3 angles_at(const Vec3& device_p) {
+  FalconIk ik;
+  EXPECT_EQ(inverse_kinematics(model(), device_to_mechanism(model(), device_p), ik), IkStatus::ok);
+  return ik.theta_rad;
+}
+
+TEST(DualFalconMapping, TickMatchesTheFormulasStepByStep) {
+  const DualFalconGeometry g = seed_dual_falcon_geometry();
+  DualFalconMapping m(model(), g);
+  const Vec3 p1(0.01, -0.005, 0.02), p2(-0.01, 0.0, -0.01);
+  ASSERT_TRUE(m.update({angles_at(p1), angles_at(p2)}));
+  EXPECT_LT((m.falcon_positions_m()[0] - p1).norm(), 1e-9);
+  const StylusPose expected = stylus_pose(g, p1, p2);
+  EXPECT_LT((m.pose().handle_m - expected.handle_m).norm(), 1e-9);
+  const Vec3 F(1, 2, -1), tau(0.05, -0.02, 0.03);
+  const std::array<Vec3, 2> extra = {Vec3(-0.5, 0, 0), Vec3::Zero()};
+  const DualMotorCommands& c = m.render(F, tau, extra);
+  const StylusWrench w = distribute_wrench(g, expected, F, tau);
+  std::array<Mat3, 2> J;
+  for (int i = 0; i < 2; ++i) {
+    FalconIk ik;
+    ASSERT_EQ(inverse_kinematics(model(), device_to_mechanism(model(), i == 0 ? p1 : p2), ik), IkStatus::ok);
+    ASSERT_TRUE(forward_jacobian(ik, J[i]));
+  }
+  const DualMotorCommands direct =
+      dual_motor_commands(J, {w.falcon_forces_N[0] + extra[0], w.falcon_forces_N[1] + extra[1]});
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.falcons[i].counts[k], direct.falcons[i].counts[k], 1);
+  }
+}
+
+TEST(DualFalconMapping, AFailedSolveKeepsNoStalePose) {
+  DualFalconMapping m(model(), seed_dual_falcon_geometry());
+  EXPECT_FALSE(m.update({Vec3(3.0, -3.0, 0.0), angles_at(Vec3::Zero())}));
+}
+
+TEST(FalconWristMapping, ForceGoesToTheFalconTorqueToTheWrist) {
+  FalconWristMapping m(model(), WristParams{});
+  ASSERT_TRUE(m.update(angles_at(Vec3::Zero()), Vec3(0.2, 0.3, -0.1)));
+  EXPECT_NEAR(m.tool_position_m().z(), model().workspace_centre_m().z() + WristParams{}.offset_z_m, 1e-9);
+  m.render(Vec3::Zero(), Vec3(0.02, 0.0, 0.01));
+  EXPECT_EQ(m.falcon_commands().counts, (std::array<std::int16_t, 3>{})) << "a pure torque moves no Falcon motor";
+  EXPECT_EQ(m.wrist_currents_A().current_A[0], 0.0) << "no y torque, no current in joint 4";
+  EXPECT_NE(m.wrist_currents_A().current_A[1], 0.0);
+  m.render(Vec3(0, 0, 2.0), Vec3::Zero());
+  EXPECT_EQ(m.wrist_currents_A().current_A, Vec3::Zero()) << "a pure force drives no wrist motor";
+  EXPECT_NE(m.falcon_commands().counts, (std::array<std::int16_t, 3>{}));
+}
+
+}  // namespace
+}  // namespace falconry::devices
