@@ -163,15 +163,8 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
         if (!hand->in_control()) return homing_strokes(t);
         const devices::HandPose pose = hand->target(t);
         if (kind == DeviceKind::kFalcon) return pose.position_m;
-        if (kind == DeviceKind::kFalconWrist)
-          return Vec3(pose.position_m - mechanism_vector_to_device(Vec3(0, 0, wp.offset_z_m)));
-        // the stylus: joint A or B along the rotated home axis, back through the mount
-        const Vec3 u = pose.orientation * home_axis(geometry);
-        const double l = geometry.rigid_length_m, lambda = geometry.handle_ratio;
-        const Vec3 joint = i == 0 ? Vec3(pose.position_m + (1.0 - lambda) * l * u)
-                                  : Vec3(pose.position_m - lambda * l * u);
-        const FalconMount& m = geometry.falcons[static_cast<std::size_t>(i)];
-        return Vec3(m.device_R_falcon.transpose() * (joint - m.centre_m) - m.extension_m);
+        if (kind == DeviceKind::kFalconWrist) return falcon_from_tool_m(wp, pose.position_m);
+        return grips_for_pose(geometry, pose.position_m, pose.orientation)[static_cast<std::size_t>(i)];
       };
       auto emulator = std::make_unique<FalconEmulator>(model(), clock);
       p.grip_hands.push_back(std::make_unique<ScriptedHand>(model(), std::move(grip), start));
@@ -248,25 +241,21 @@ Status DeviceRig::start() {
 }
 
 Vec3 DeviceRig::hand_force_N() const {
-  Vec3 f = Vec3::Zero();
-  // each grip's force is in its own Falcon's frame
-  for (std::size_t i = 0; i < parts_->grip_hands.size(); ++i) {
-    const Vec3& fi = parts_->grip_hands[i]->last_force_N();
-    f += options_.choice.kind == DeviceKind::kDualFalcon ? Vec3(parts_->geometry.falcons[i].device_R_falcon * fi) : fi;
-  }
-  return f;
+  if (parts_->grip_hands.empty()) return Vec3::Zero();
+  if (options_.choice.kind != DeviceKind::kDualFalcon) return parts_->grip_hands[0]->last_force_N();
+  // each grip's force is in its own Falcon's frame; the pose does not matter for the sum
+  return grip_forces_at_handle(parts_->geometry, StylusPose{}, stylus_grip_forces()).force_N;
+}
+
+std::array<Vec3, 2> DeviceRig::stylus_grip_forces() const {
+  return {parts_->grip_hands[0]->last_force_N(), parts_->grip_hands[1]->last_force_N()};
 }
 
 Vec3 DeviceRig::hand_torque_Nm(const engine::HapticSnapshot& s) const {
   if (parts_->wrist_hand) return parts_->wrist_hand->last_torque_Nm();
-  if (options_.choice.kind != DeviceKind::kDualFalcon) return Vec3::Zero();
-  Vec3 tau = Vec3::Zero();
-  for (std::size_t i = 0; i < 2 && i < parts_->grip_hands.size(); ++i) {
-    const FalconMount& m = parts_->geometry.falcons[i];
-    const Vec3 joint = joint_point_m(m, s.falcon_position_m[i]);
-    tau += (joint - s.tool_position_m).cross(m.device_R_falcon * parts_->grip_hands[i]->last_force_N());
-  }
-  return tau;
+  if (options_.choice.kind != DeviceKind::kDualFalcon || parts_->grip_hands.size() < 2) return Vec3::Zero();
+  const StylusPose pose = stylus_pose(parts_->geometry, s.falcon_position_m[0], s.falcon_position_m[1]);
+  return grip_forces_at_handle(parts_->geometry, pose, stylus_grip_forces()).torque_Nm;
 }
 
 Vec3 DeviceRig::hand_joint_torque_Nm() const {

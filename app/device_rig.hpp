@@ -81,6 +81,7 @@ class DeviceRig {
 
  private:
   DeviceRig() = default;
+  std::array<Vec3, 2> stylus_grip_forces() const;
   struct Parts;
   RigOptions options_;
   std::unique_ptr<Clock> clock_;

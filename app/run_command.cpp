@@ -188,7 +188,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
       [&](const DeviceSample& s, double, double) {
         const scenes::WallContact c = scenes::wall_force(cfg.wall, s.position_m, s.velocity_m_s);
         penetration_m = c.penetration_m;
-        return engine::Wrench{c.force_N, Vec3::Zero()};
+        return Wrench{c.force_N, Vec3::Zero()};
       },
       ro);
 

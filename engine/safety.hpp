@@ -20,11 +20,6 @@ struct ForceLimits {
   int stall_ticks = 5;  // a period longer than this many nominal periods is a stall
 };
 
-struct Wrench {
-  Vec3 force_N = Vec3::Zero();
-  Vec3 torque_Nm = Vec3::Zero();
-};
-
 class ForceGuard {
  public:
   explicit ForceGuard(ForceLimits limits = {}) : limits_(limits) {}

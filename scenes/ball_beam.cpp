@@ -146,7 +146,7 @@ Vec3 BallBeamScene::grip_for_tilt(const Quaterniond& tilt) const {
   return Vec3(r.y() * config_.lever_m, -r.x() * config_.lever_m, 0.0);
 }
 
-engine::Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt_s) {
+Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt_s) {
   now_s_ = t_s;
   if (!homed_) {
     home_ = s.orientation;
@@ -191,10 +191,10 @@ engine::Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, d
   }
 
   const Vec3 centring = -config_.centring_Nm_rad * hand_tilt - config_.centring_Nm_s_rad * omega;
-  if (dof_ >= 5) return engine::Wrench{Vec3::Zero(), k * config_.torque_gain * tau_ball_ + centring};
+  if (dof_ >= 5) return Wrench{Vec3::Zero(), k * config_.torque_gain * tau_ball_ + centring};
   // the lever's torque as a force at the grip: F . v = tau . omega
   const Vec3 tau = config_.torque_gain * tau_ball_ + centring;
-  return engine::Wrench{Vec3(tau.y() / L, -tau.x() / L, 0.0), Vec3::Zero()};
+  return Wrench{Vec3(tau.y() / L, -tau.x() / L, 0.0), Vec3::Zero()};
 }
 
 void BallBeamScene::annotate(engine::HapticSnapshot& s) const {

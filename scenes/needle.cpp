@@ -142,7 +142,7 @@ void NeedleScene::publish_holes() {
   hole_count_.store(n, std::memory_order_release);
 }
 
-engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
+Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
   if (!homed_) home(s, false);
   // button 1: the clutch. The master's pose now commands the pose the arm holds.
   const bool clutch = (s.buttons & 1) && !(last_buttons_ & 1);
@@ -232,11 +232,11 @@ engine::Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double 
   sensor_.force_N += a * (tissue_force_.force_N + noise_f - sensor_.force_N);
   sensor_.torque_Nm += a * (tissue_force_.torque_Nm + noise_t - sensor_.torque_Nm);
 
-  if (fault_) return engine::Wrench{};  // a fault: no force on the hand
+  if (fault_) return Wrench{};  // a fault: no force on the hand
   // what the master displays: the sensor's wrench (Fig. 6), or F_master (Fig. 7)
   const Vec3 f = (1.0 - blend_) * sensor_.force_N + blend_ * coupling_.master_force_N;
   const Vec3 t = (1.0 - blend_) * sensor_.torque_Nm + blend_ * coupling_.master_torque_Nm;
-  return engine::Wrench{config_.force_gain * f, dof_ >= 5 ? Vec3(config_.torque_gain * t) : Vec3::Zero()};
+  return Wrench{config_.force_gain * f, dof_ >= 5 ? Vec3(config_.torque_gain * t) : Vec3::Zero()};
 }
 
 void NeedleScene::annotate(engine::HapticSnapshot& s) const {

@@ -53,7 +53,7 @@ class NeedleScene final : public Scene {
   std::string title() const override { return "needle insertion"; }
   const std::vector<SceneParam>& params() const override { return params_; }
   void apply(const ParamValues& values) override;
-  engine::Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
+  Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   std::uint32_t faults() const override { return fault_ ? engine::kFaultSlave : 0u; }
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
@@ -74,7 +74,7 @@ class NeedleScene final : public Scene {
   const engine::CouplingWrench& coupling_wrench() const { return coupling_; }  // unblended
   double coupling_blend() const { return blend_; }
   const TissueForce& tissue_force() const { return tissue_force_; }
-  const engine::Wrench& sensor() const { return sensor_; }
+  const Wrench& sensor() const { return sensor_; }
   const Joints6& joints() const { return q_; }
   const Vec3& master_velocity_m_s() const { return v_m_; }  // slave side, filtered
   const Vec3& slave_velocity_m_s() const { return v_tool_; }
@@ -112,7 +112,7 @@ class NeedleScene final : public Scene {
   double blend_ = 0.0;  // the coupling's share, 0..1
   engine::CouplingWrench coupling_;
   TissueForce tissue_force_;
-  engine::Wrench sensor_;
+  Wrench sensor_;
   std::mt19937 noise_rng_{0x5eed};
   std::normal_distribution<double> noise_{0.0, 1.0};
   std::uint8_t last_buttons_ = 0;

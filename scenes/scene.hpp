@@ -43,7 +43,7 @@ class Scene {
   // --- haptic thread ---
   // new gains, between ticks
   virtual void apply(const ParamValues& values) = 0;
-  virtual engine::Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) = 0;
+  virtual Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) = 0;
   // the scene's state that the frame needs, and its live gains
   virtual void annotate(engine::HapticSnapshot& snapshot) const = 0;
   // faults of the scene's own (engine::kFaultSlave), as of its last tick

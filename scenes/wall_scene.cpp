@@ -36,10 +36,10 @@ void WallScene::apply(const ParamValues& v) {
   wall_.offset_m = v[kOffset];
 }
 
-engine::Wrench WallScene::tick(const devices::DeviceSample& s, double, double) {
+Wrench WallScene::tick(const devices::DeviceSample& s, double, double) {
   const WallContact c = wall_force(wall_, s.position_m, s.velocity_m_s);
   penetration_m_ = c.penetration_m;
-  return engine::Wrench{c.force_N, Vec3::Zero()};
+  return Wrench{c.force_N, Vec3::Zero()};
 }
 
 void WallScene::annotate(engine::HapticSnapshot& s) const {

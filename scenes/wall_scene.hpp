@@ -15,7 +15,7 @@ class WallScene final : public Scene {
   std::string title() const override { return "virtual wall"; }
   const std::vector<SceneParam>& params() const override { return params_; }
   void apply(const ParamValues& values) override;
-  engine::Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
+  Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
   void home_camera(engine::OrbitCamera& camera) const override;

@@ -32,17 +32,25 @@ const DualMotorCommands& DualFalconMapping::render(const Vec3& force_N, const Ve
 bool FalconWristMapping::update(const Vec3& falcon_theta_rad, const Vec3& wrist_q_rad) {
   const FkResult fk = forward_kinematics(model_, falcon_theta_rad, fk_);
   if (fk.status != FkStatus::converged) return false;
-  J_falcon_ = fk.dx_dtheta;
-  tool_ = wrist_tool_position_m(wrist_, fk.position_m);
+  set_falcon(fk.position_m, fk.dx_dtheta, wrist_q_rad);
+  return true;
+}
+
+void FalconWristMapping::set_falcon(const Vec3& falcon_mech_m, const Mat3& falcon_dx_dtheta, const Vec3& wrist_q_rad) {
+  J_falcon_ = falcon_dx_dtheta;
+  tool_ = wrist_tool_position_m(wrist_, falcon_mech_m);
+  q_ = wrist_q_rad;
   R_ = wrist_rotation(wrist_q_rad);
   J_wrist_ = wrist_jacobian(wrist_q_rad);
-  return true;
 }
 
 void FalconWristMapping::render(const Vec3& force_N, const Vec3& torque_Nm) {
   // eq. (11): the blocks map separately, force through the Falcon, torque through the wrist
-  falcon_commands_ = motor_commands(joint_torques_Nm(J_falcon_, force_N));
-  currents_ = wrist_currents(wrist_, J_wrist_.transpose() * torque_Nm);
+  const Vec3 falcon = joint_torques_Nm(J_falcon_, force_N);
+  falcon_commands_ = motor_commands(falcon);
+  falcon_torques_ = falcon_commands_.scale * falcon;
+  wrist_torques_ = J_wrist_.transpose() * torque_Nm;
+  currents_ = wrist_currents(wrist_, wrist_torques_);
 }
 
 }  // namespace falconry::devices

@@ -48,13 +48,22 @@ class FalconWristMapping {
  public:
   FalconWristMapping(const FalconModel& model, const WristParams& wrist) : model_(model), wrist_(wrist) {}
 
+  // false when the Falcon's forward kinematics failed (the pose is not updated)
   bool update(const Vec3& falcon_theta_rad, const Vec3& wrist_q_rad);
-  // force and torque in the seed's frame F
+  // the same from a Falcon already solved (a driver that ran its own FK): its
+  // end-effector in F and its forward Jacobian
+  void set_falcon(const Vec3& falcon_mech_m, const Mat3& falcon_dx_dtheta, const Vec3& wrist_q_rad);
+  // force and torque at the tool point, in the seed's frame F
   void render(const Vec3& force_N, const Vec3& torque_Nm);
 
-  const Vec3& tool_position_m() const { return tool_; }
-  const Mat3& rotation() const { return R_; }
+  const Vec3& tool_position_m() const { return tool_; }  // frame F
+  Vec3 tool_position_device_m() const { return mechanism_to_device(model_, tool_); }
+  const Mat3& rotation() const { return R_; }  // frame F
+  // device frame, identity at the wrist's home pose
+  Mat3 orientation() const { return wrist_orientation(wrist_, q_); }
   const MotorCommands& falcon_commands() const { return falcon_commands_; }
+  const Vec3& falcon_torques_Nm() const { return falcon_torques_; }  // after saturation
+  const Vec3& wrist_joint_torques_Nm() const { return wrist_torques_; }  // asked, before the motors' limit
   const WristCurrents& wrist_currents_A() const { return currents_; }
 
  private:
@@ -64,8 +73,11 @@ class FalconWristMapping {
   Mat3 J_falcon_ = Mat3::Zero();
   Mat3 J_wrist_ = Mat3::Zero();
   Mat3 R_ = Mat3::Identity();
+  Vec3 q_ = Vec3::Zero();
   Vec3 tool_ = Vec3::Zero();
   MotorCommands falcon_commands_{};
+  Vec3 falcon_torques_ = Vec3::Zero();
+  Vec3 wrist_torques_ = Vec3::Zero();
   WristCurrents currents_{};
 };
 

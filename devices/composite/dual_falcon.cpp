@@ -49,6 +49,33 @@ StylusPose stylus_pose(const DualFalconGeometry& g, const Vec3& falcon1_p_m, con
   return pose;
 }
 
+std::array<Vec3, 2> grips_for_pose(const DualFalconGeometry& g, const Vec3& handle_m,
+                                   const Eigen::Quaterniond& orientation) {
+  // a = h + (1 - l) L u and b = h - l L u along the turned home axis, then
+  // back through each mount: p = R^T (joint - centre) - extension
+  const Vec3 u = orientation * home_axis(g);
+  const double L = g.rigid_length_m, l = g.handle_ratio;
+  const std::array<Vec3, 2> joints{Vec3(handle_m + (1.0 - l) * L * u), Vec3(handle_m - l * L * u)};
+  std::array<Vec3, 2> grips;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const FalconMount& m = g.falcons[i];
+    grips[i] = m.device_R_falcon.transpose() * (joints[i] - m.centre_m) - m.extension_m;
+  }
+  return grips;
+}
+
+Wrench grip_forces_at_handle(const DualFalconGeometry& g, const StylusPose& pose,
+                             const std::array<Vec3, 2>& falcon_forces_N) {
+  Wrench w;
+  const std::array<Vec3, 2> joints{pose.joint_a_m, pose.joint_b_m};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Vec3 f = g.falcons[i].device_R_falcon * falcon_forces_N[i];
+    w.force_N += f;
+    w.torque_Nm += (joints[i] - pose.handle_m).cross(f);
+  }
+  return w;
+}
+
 StylusWrench distribute_wrench(const DualFalconGeometry& g, const StylusPose& pose, const Vec3& force_N,
                                const Vec3& torque_Nm) {
   // With a - h = (1 - l) L u and b - h = -l L u the torque balance reads

@@ -53,6 +53,12 @@ Vec3 home_axis(const DualFalconGeometry& geometry);
 
 StylusPose stylus_pose(const DualFalconGeometry& geometry, const Vec3& falcon1_p_m, const Vec3& falcon2_p_m);
 
+// The inverse for the rigid stylus: each Falcon's grip (its device frame) that
+// puts the handle at `handle_m` with the stylus turned by `orientation` from
+// its home axis (roll about the stylus changes nothing).
+std::array<Vec3, 2> grips_for_pose(const DualFalconGeometry& geometry, const Vec3& handle_m,
+                                   const Eigen::Quaterniond& orientation);
+
 struct StylusWrench {
   std::array<Vec3, 2> joint_forces_N{};   // at A and B, composite frame
   std::array<Vec3, 2> falcon_forces_N{};  // the same, each in its Falcon's device frame
@@ -64,6 +70,13 @@ struct StylusWrench {
 // force and torque at the handle.
 StylusWrench distribute_wrench(const DualFalconGeometry& geometry, const StylusPose& pose, const Vec3& force_N,
                                const Vec3& torque_Nm);
+
+// What forces on the two grips (each in its Falcon's device frame, as a hand
+// or a sensor in each grip measures them) add up to at the handle: the force
+// and the torque about h, composite frame. The inverse of distribute_wrench
+// for the perpendicular torque and the force.
+Wrench grip_forces_at_handle(const DualFalconGeometry& geometry, const StylusPose& pose,
+                             const std::array<Vec3, 2>& falcon_forces_N);
 
 struct DualMotorCommands {
   std::array<MotorCommands, 2> falcons{};

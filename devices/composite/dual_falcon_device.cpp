@@ -51,11 +51,11 @@ void DualFalconDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
   const Vec3 F = sample_.valid ? force_N : Vec3::Zero();
   const Vec3 tau = sample_.valid ? torque_Nm : Vec3::Zero();
   const DualMotorCommands& c = mapping_.render(F, tau, extra);
-  // one scale for both Falcons keeps the wrench's direction; each driver then
-  // renders its scaled share without saturating on its own
-  for (int i = 0; i < 2; ++i) {
-    drivers_[i]->write(c.scale * mapping_.falcon_forces_N()[i]);
-    copy_falcon_output(drivers_[i]->state(), output_, i);
+  // one scale for both Falcons keeps the wrench's direction: the mapping has
+  // computed each Falcon's commands, the drivers send them
+  for (std::size_t i = 0; i < 2; ++i) {
+    drivers_[i]->write(c.falcons[i], c.torques_Nm[i], c.scale * mapping_.falcon_forces_N()[i]);
+    copy_falcon_output(drivers_[i]->state(), output_, static_cast<int>(i));
   }
   output_.saturated = c.scale < 1.0;
   output_.force_N = c.scale * F;

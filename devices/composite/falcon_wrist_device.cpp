@@ -4,7 +4,7 @@ namespace falconry::devices {
 
 FalconWristDevice::FalconWristDevice(FalconDriver& falcon, WristDriver& wrist, const WristParams& params,
                                      std::vector<std::uint8_t> firmware)
-    : falcon_(falcon), wrist_(wrist), params_(params), firmware_(std::move(firmware)) {}
+    : falcon_(falcon), wrist_(wrist), mapping_(falcon.model(), params), firmware_(std::move(firmware)) {}
 
 Status FalconWristDevice::start(Clock& clock) {
   Status s = start_falcon(falcon_, firmware_, clock, "Falcon of the wrist device");
@@ -26,22 +26,23 @@ void FalconWristDevice::read(Nanos now) {
   sample_.valid = f.position_valid && w.connected();
   sample_.buttons = f.buttons;
   if (!sample_.valid) return;
-  // the wrist centre sits of_z along the mechanism's z, which is the device's x
-  sample_.position_m = f.position_m + mechanism_vector_to_device(Vec3(0, 0, params_.offset_z_m));
+  // the driver has solved the Falcon's FK: the mapping takes it from there
+  mapping_.set_falcon(f.position_mech_m, f.dx_dtheta, w.q_rad);
+  sample_.position_m = mapping_.tool_position_device_m();
   sample_.velocity_m_s = f.velocity_m_s;
   sample_.falcon_position_m[0] = f.position_m;
-  // frame F has the mechanism's axes; identity at the wrist's home pose, as
-  // Force Dimension's devices report identity at rest
-  sample_.orientation = Eigen::Quaterniond(wrist_orientation(params_, w.q_rad));
-  jacobian_w_ = wrist_jacobian(w.q_rad);
+  // identity at the wrist's home pose, as Force Dimension's devices report identity at rest
+  sample_.orientation = Eigen::Quaterniond(mapping_.orientation());
 }
 
 void FalconWristDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
-  // eq. (11): force through the Falcon, torque through the wrist
-  falcon_.write(force_N);
-  const Vec3 joint = sample_.valid ? Vec3(jacobian_w_.transpose() * device_vector_to_mechanism(torque_Nm))
-                                   : Vec3::Zero();
-  wrist_.write(joint);
+  // an invalid pose renders nothing; frame F has the mechanism's axes
+  const Vec3 F = sample_.valid ? force_N : Vec3::Zero();
+  const Vec3 tau = sample_.valid ? torque_Nm : Vec3::Zero();
+  mapping_.render(device_vector_to_mechanism(F), device_vector_to_mechanism(tau));
+  falcon_.write(mapping_.falcon_commands(), mapping_.falcon_torques_Nm(), mapping_.falcon_commands().scale * F);
+  wrist_.write(mapping_.wrist_currents_A());
+  const Vec3& joint = mapping_.wrist_joint_torques_Nm();
   const FalconState& f = falcon_.state();
   const WristState& w = wrist_.state();
   copy_falcon_output(f, output_, 0);
@@ -49,7 +50,7 @@ void FalconWristDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
   output_.force_N = f.force_N;
   // the wrist scales its three joints together, so the rendered torque is the asked one scaled
   const double asked = joint.norm();
-  output_.torque_Nm = asked > 0 ? Vec3((w.torque_Nm.norm() / asked) * torque_Nm) : Vec3(Vec3::Zero());
+  output_.torque_Nm = asked > 0 ? Vec3((w.torque_Nm.norm() / asked) * tau) : Vec3(Vec3::Zero());
   output_.saturated = f.commands.saturated || w.saturated;
 }
 

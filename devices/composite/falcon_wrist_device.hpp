@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "devices/composite/falcon_wrist.hpp"
+#include "devices/composite/composite_mapping.hpp"
 #include "devices/falcon/falcon_device.hpp"
 #include "devices/wrist/wrist_driver.hpp"
 
@@ -27,9 +27,8 @@ class FalconWristDevice final : public HapticDevice {
  private:
   FalconDriver& falcon_;
   WristDriver& wrist_;
-  WristParams params_;
+  FalconWristMapping mapping_;
   std::vector<std::uint8_t> firmware_;
-  Mat3 jacobian_w_ = Mat3::Zero();
   DeviceSample sample_;
   DeviceOutput output_;
 };

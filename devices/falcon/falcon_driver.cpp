@@ -182,17 +182,24 @@ void FalconDriver::update_pose(Nanos now) {
 }
 
 void FalconDriver::write(const Vec3& force_N) {
+  if (!force_N.allFinite()) return write(MotorCommands{}, Vec3::Zero(), Vec3::Zero());
+  const Vec3 torque = joint_torques_Nm(state_.dx_dtheta, device_vector_to_mechanism(force_N));
+  const MotorCommands commands = motor_commands(torque);
+  write(commands, commands.scale * torque, commands.scale * force_N);
+}
+
+void FalconDriver::write(const MotorCommands& commands, const Vec3& torque_Nm, const Vec3& force_N) {
   if (state_.phase == FalconPhase::disconnected) return;
   FalconCommand command;
   command.leds = state_.leds;
   command.homing = homing_;
-  const bool render = state_.phase == FalconPhase::active && state_.position_valid && force_N.allFinite();
+  const bool render = state_.phase == FalconPhase::active && state_.position_valid;
   if (render) {
-    state_.torque_Nm = joint_torques_Nm(state_.dx_dtheta, device_vector_to_mechanism(force_N));
-    state_.commands = motor_commands(state_.torque_Nm);
-    if (state_.commands.saturated) ++state_.saturated_ticks;
-    state_.force_N = force_N * state_.commands.scale;
-    command.motor = state_.commands.counts;
+    state_.torque_Nm = torque_Nm;
+    state_.commands = commands;
+    if (commands.saturated) ++state_.saturated_ticks;
+    state_.force_N = force_N;
+    command.motor = commands.counts;
   } else {
     state_.torque_Nm.setZero();
     state_.commands = MotorCommands{};

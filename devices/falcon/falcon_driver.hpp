@@ -65,8 +65,8 @@ struct FalconState {
   bool position_valid = false;
 
   // last output
-  Vec3 force_N = Vec3::Zero();  // device frame, as rendered after saturation
-  Vec3 torque_Nm = Vec3::Zero();
+  Vec3 force_N = Vec3::Zero();    // device frame, as rendered after saturation
+  Vec3 torque_Nm = Vec3::Zero();  // joint torques, as rendered after saturation
   MotorCommands commands{};
   std::uint8_t leds = 0;
 
@@ -101,8 +101,13 @@ class FalconDriver {
 
   // --- real-time: once per tick, read() then write() ---
   void read(Nanos now);
-  // Renders a device-frame force at the grip; zero unless active and the pose is valid.
+  // Renders a device-frame force at the grip: J^T F to joint torques, to
+  // motor commands (saturated together). Zero unless active and the pose is valid.
   void write(const Vec3& force_N);
+  // Sends commands computed elsewhere (a composite device's mapping, which
+  // saturates its Falcons together): `torque_Nm` the joint torques they
+  // render, `force_N` the device-frame force. Zero unless active and the pose is valid.
+  void write(const MotorCommands& commands, const Vec3& torque_Nm, const Vec3& force_N);
   void set_leds(std::uint8_t leds) { state_.leds = leds; }
 
   const FalconState& state() const { return state_; }

@@ -150,13 +150,21 @@ void WristDriver::read(Nanos now) {
 }
 
 void WristDriver::write(const Vec3& joint_torque_Nm) {
+  drive(joint_torque_Nm.allFinite(), wrist_currents(params_, joint_torque_Nm));
+}
+
+void WristDriver::write(const WristCurrents& currents) {
+  drive(currents.current_A.allFinite() && currents.torque_Nm.allFinite(), currents);
+}
+
+void WristDriver::drive(bool finite, const WristCurrents& currents) {
   if (state_.phase == WristPhase::disconnected) return;
-  const bool drive = state_.phase == WristPhase::active && joint_torque_Nm.allFinite();
-  const WristCurrents c = wrist_currents(params_, drive ? joint_torque_Nm : Vec3::Zero());
+  const bool on = state_.phase == WristPhase::active && finite;
+  const WristCurrents c = on ? currents : WristCurrents{};
   state_.torque_Nm = c.torque_Nm;
   state_.current_A = c.current_A;
   state_.saturated = c.saturated;
-  send(drive, c.current_A);
+  send(on, c.current_A);
 }
 
 void WristDriver::send(bool enable, const Vec3& current_A) {

@@ -61,11 +61,15 @@ class WristDriver {
 
   // --- real-time ---
   void read(Nanos now);
+  // joint torques through the motors' constants to currents (saturated together)
   void write(const Vec3& joint_torque_Nm);
+  // currents computed elsewhere (the Falcon + wrist mapping); zero unless active
+  void write(const WristCurrents& currents);
 
   const WristState& state() const { return state_; }
 
  private:
+  void drive(bool finite, const WristCurrents& currents);
   void send(bool enable, const Vec3& current_A);
   void mark_disconnected();
 

@@ -99,7 +99,7 @@ TEST(BallBeam, TheHandFeelsKTimesTheBallsTorqueAndNothingAboutTheVertical) {
   s.attach(6);
   s.new_ball(Vec3(0.1, 0.0, 0.0));
   double t = 0.0;
-  engine::Wrench w;
+  Wrench w;
   for (int i = 0; i < 300; ++i) w = s.tick(held(Quaterniond::Identity()), t += kDt, kDt);
   const Vec3 tau = s.analytic_torque_Nm();
   ASSERT_GT(tau.norm(), 0.05);

@@ -27,7 +27,7 @@ struct Master {
 
 // ticks the scene for `seconds` with the master moving as `at` says; `each` sees every tick's output
 void run(NeedleScene& scene, double& t, double seconds, const std::function<Master(double)>& at,
-         const std::function<void(const engine::Wrench&)>& each = {}) {
+         const std::function<void(const Wrench&)>& each = {}) {
   for (int i = 0; i < static_cast<int>(std::lround(seconds / kDt)); ++i) {
     const Master m = at(t);
     devices::DeviceSample s;
@@ -35,7 +35,7 @@ void run(NeedleScene& scene, double& t, double seconds, const std::function<Mast
     s.position_m = m.p;
     s.velocity_m_s = m.v;
     s.orientation = m.q;
-    const engine::Wrench w = scene.tick(s, t, kDt);
+    const Wrench w = scene.tick(s, t, kDt);
     if (each) each(w);
     t += kDt;
   }
@@ -73,9 +73,9 @@ TEST(Needle, TheArmHoldsTheNeedleOverThePhantomPointingDown) {
 TEST(Needle, UncoupledTheMasterDisplaysTheSensorsForceAndTheSlaveYieldsByFOverK) {
   NeedleScene scene(quiet());
   double t = 0;
-  engine::Wrench last;
+  Wrench last;
   // 18 mm down: 8 mm past the skin, which the slave's admittance gives way to
-  run(scene, t, 4.0, press(0.018), [&](const engine::Wrench& w) { last = w; });
+  run(scene, t, 4.0, press(0.018), [&](const Wrench& w) { last = w; });
   ASSERT_TRUE(scene.tissue_force().in_contact);
   ASSERT_GT(scene.tissue_force().dimple_m, 0.0) << "the skin is pushed in, not yet punctured";
   const Vec3 f = scene.sensor().force_N;
@@ -100,7 +100,7 @@ TEST(Needle, CoupledTheMasterFeelsMinusTheSlavesCouplingForce) {
     s.valid = true;
     s.position_m = m.p;
     s.velocity_m_s = m.v;
-    const engine::Wrench w = scene.tick(s, t, kDt);
+    const Wrench w = scene.tick(s, t, kDt);
     // seed 000: F_master = K_c x_e + B_c v_e on x_e = x_m - x_s, pulling the two together
     const Vec3 expected = -(Kc * (scene.master_target().position_m - x_s) + Bc * (scene.master_velocity_m_s() - v_s));
     worst = std::max(worst, (w.force_N - expected).norm());
@@ -127,7 +127,7 @@ TEST(Needle, AnInsertedNeedlePushedSidewaysOrTwistedGivesTheDeviceATorque) {
     run(scene, t, 7.0, press(0.035));
     ASSERT_EQ(scene.tissue_force().layer, 1) << "the tip is in the wax";
     ASSERT_GT(scene.tissue_force().depth_m, 0.015);
-    engine::Wrench w;
+    Wrench w;
     run(
         scene, t, 1.0,
         [twist](double) {
@@ -136,7 +136,7 @@ TEST(Needle, AnInsertedNeedlePushedSidewaysOrTwistedGivesTheDeviceATorque) {
           if (twist) m.q = Quaterniond(Eigen::AngleAxisd(0.1, Vec3::UnitX()));
           return m;
         },
-        [&](const engine::Wrench& x) { w = x; });
+        [&](const Wrench& x) { w = x; });
     if (twist) {
       // the needle turned about +x (k = 2: 0.2 rad) about its tip; the shaft in the wax resists it
       EXPECT_LT(w.torque_Nm.x(), -1e-3) << "twist: the torque turns it back";
@@ -165,7 +165,7 @@ TEST(Needle, AnUnreachableTargetHoldsTheArmRaisesAFaultAndTheArmTakesUpTheMaster
         m.p = Vec3(0, 0, std::min(0.6, 0.1 * (now - t0)));
         return m;
       },
-      [&](const engine::Wrench& w) {
+      [&](const Wrench& w) {
         if (!faulted && scene.slave_fault()) {
           faulted = true;
           held = scene.joints();
@@ -228,7 +228,7 @@ TEST(Needle, SwitchingSchemeWhileRunningBlendsWithoutAStep) {
     scene.apply(v);
     double step = 0.0;
     Vec3 last = Vec3::Zero();
-    run(scene, t, 0.6, press(0.01), [&](const engine::Wrench& w) {
+    run(scene, t, 0.6, press(0.01), [&](const Wrench& w) {
       step = std::max(step, (w.force_N - last).norm());
       last = w.force_N;
     });
@@ -246,7 +246,7 @@ TEST(Needle, TheSensorIsNoisyButFiltered) {
   NeedleScene scene(c);
   double t = 0, sum = 0, sum2 = 0;
   int n = 0;
-  run(scene, t, 2.0, [](double) { return Master{}; }, [&](const engine::Wrench&) {
+  run(scene, t, 2.0, [](double) { return Master{}; }, [&](const Wrench&) {
     const double f = scene.sensor().force_N.x();
     sum += f;
     sum2 += f * f;

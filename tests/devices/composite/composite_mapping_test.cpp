@@ -59,5 +59,26 @@ TEST(FalconWristMapping, ForceGoesToTheFalconTorqueToTheWrist) {
   EXPECT_NE(m.falcon_commands().counts, (std::array<std::int16_t, 3>{}));
 }
 
+TEST(FalconWristMapping, AFalconSolvedByItsDriverGivesTheSameToolAndCommands) {
+  const WristParams params;
+  FalconWristMapping solving(model(), params), given(model(), params);
+  const Vec3 grip(0.01, -0.02, 0.015), q(0.1, 0.8, -0.2);
+  ASSERT_TRUE(solving.update(angles_at(grip), q));
+  FalconIk ik;
+  ASSERT_EQ(inverse_kinematics(model(), device_to_mechanism(model(), grip), ik), IkStatus::ok);
+  Mat3 J;
+  ASSERT_TRUE(forward_jacobian(ik, J));
+  given.set_falcon(device_to_mechanism(model(), grip), J, q);
+  EXPECT_LT((given.tool_position_m() - solving.tool_position_m()).norm(), 1e-9);
+  EXPECT_LT((given.tool_position_device_m() - tool_from_falcon_m(params, grip)).norm(), 1e-12);
+  EXPECT_LT((given.orientation() - wrist_orientation(params, q)).norm(), 1e-15);
+  const Vec3 F(1.0, -0.5, 2.0), tau(0.03, 0.01, -0.02);
+  solving.render(F, tau);
+  given.render(F, tau);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(given.falcon_commands().counts[k], solving.falcon_commands().counts[k], 1);
+  EXPECT_LT((given.falcon_torques_Nm() - J.transpose() * F).norm(), 1e-12) << "unsaturated: J^T F";
+  EXPECT_LT((given.wrist_currents_A().torque_Nm - wrist_jacobian(q).transpose() * tau).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace falconry::devices

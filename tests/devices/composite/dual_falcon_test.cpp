@@ -49,6 +49,37 @@ TEST(DualFalcon, PoseFollowsTheJoints) {
   EXPECT_NEAR(aa.angle(), std::atan2(0.01, 0.1652), 1e-12);
 }
 
+TEST(DualFalcon, GripsForAPoseAreTheInverseOfThePose) {
+  std::mt19937 rng(3);
+  for (double lambda : {0.5, 0.3}) {
+    DualFalconGeometry g = seed_dual_falcon_geometry();
+    g.handle_ratio = lambda;
+    for (int n = 0; n < 200; ++n) {
+      const Vec3 handle = random_vec(rng, 0.02);
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, random_vec(rng, 1.0).normalized()));
+      const std::array<Vec3, 2> grips = grips_for_pose(g, handle, q);
+      const StylusPose pose = stylus_pose(g, grips[0], grips[1]);
+      EXPECT_LT((pose.handle_m - handle).norm(), 1e-12);
+      EXPECT_LT((pose.axis - q * home_axis(g)).norm(), 1e-12);
+      EXPECT_NEAR(pose.length_drift_m, 0.0, 1e-12) << "a rigid stylus";
+    }
+  }
+}
+
+TEST(DualFalcon, GripForcesAddUpToTheWrenchTheyWereDistributedFrom) {
+  std::mt19937 rng(8);
+  const DualFalconGeometry g = seed_dual_falcon_geometry();
+  for (int n = 0; n < 200; ++n) {
+    const StylusPose pose = stylus_pose(g, random_vec(rng, 0.03), random_vec(rng, 0.03));
+    const Vec3 F = random_vec(rng, 5.0), tau = random_vec(rng, 0.5);
+    const StylusWrench w = distribute_wrench(g, pose, F, tau);
+    const Wrench back = grip_forces_at_handle(g, pose, w.falcon_forces_N);
+    EXPECT_LT((back.force_N - F).norm(), 1e-12);
+    EXPECT_LT((back.torque_Nm - (tau - w.unrendered_roll_Nm * pose.axis)).norm(), 1e-12)
+        << "the torque less its roll about the stylus, which no grip force makes";
+  }
+}
+
 TEST(DualFalcon, DistributionBalancesForceAndPerpendicularTorqueWithMinimumNorm) {
   std::mt19937 rng(42);
   for (double lambda : {0.5, 0.3, 0.8}) {
