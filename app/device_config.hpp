@@ -7,7 +7,7 @@
 #include "devices/composite/dual_falcon.hpp"
 #include "devices/composite/falcon_wrist.hpp"
 #include "core/status.hpp"
-#include "engine/workspace_scaling.hpp"
+#include "engine/virtual_fixture.hpp"
 
 namespace falconry::app {
 

@@ -42,6 +42,8 @@ const Named kDevices[] = {
 
 // a sweep along x through every axis' index, repeated until the hand takes over
 Vec3 homing_strokes(double t) { return Vec3(0.045 * std::sin(M_PI * t), 0.0, 0.0); }
+// the hand moves from the strokes to its target over this long, not in a jump
+constexpr double kTakeOver_s = 0.5;
 
 }  // namespace
 
@@ -91,6 +93,7 @@ std::string device_name(const DeviceChoice& c) {
 // Owns the parts; members are destroyed in reverse order: device, drivers, transports.
 struct DeviceRig::Parts {
   std::vector<std::unique_ptr<FalconTransport>> falcon_transports;
+  std::vector<const FalconEmulator*> emulators;  // the transports, when emulated
   std::vector<std::unique_ptr<ScriptedHand>> grip_hands;
   std::unique_ptr<ByteStream> wrist_stream;
   std::unique_ptr<devices::WristHand> wrist_hand;
@@ -131,8 +134,10 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       return nullptr;
     }
     image = file.bytes;
+    rig->image_source_ = file.source;
   } else {
     image = stand_in_image();
+    rig->image_source_ = "a stand-in for the emulator";
   }
 
   const int falcon_count = o.choice.kind == DeviceKind::kDualFalcon ? 2 : 1;
@@ -159,16 +164,23 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
     const WristParams wp = p.wrist_params;
     for (int i = 0; i < falcon_count; ++i) {
       // each grip's target from the tool pose the hand holds
-      HandTrajectory grip = [hand, i, geometry, wp, kind = o.choice.kind](double t) -> Vec3 {
+      auto since = std::make_shared<double>(-1.0);  // when the hand took over
+      HandTrajectory grip = [hand, i, geometry, wp, kind = o.choice.kind, since](double t) -> Vec3 {
         if (!hand->in_control()) return homing_strokes(t);
+        if (*since < 0.0) *since = t;
         const devices::HandPose pose = hand->target(t);
-        if (kind == DeviceKind::kFalcon) return pose.position_m;
-        if (kind == DeviceKind::kFalconWrist) return falcon_from_tool_m(wp, pose.position_m);
-        return grips_for_pose(geometry, pose.position_m, pose.orientation)[static_cast<std::size_t>(i)];
+        Vec3 aim;
+        if (kind == DeviceKind::kFalcon) aim = pose.position_m;
+        else if (kind == DeviceKind::kFalconWrist) aim = falcon_from_tool_m(wp, pose.position_m);
+        else aim = grips_for_pose(geometry, pose.position_m, pose.orientation)[static_cast<std::size_t>(i)];
+        // from where the strokes left the grip
+        const double w = std::clamp((t - *since) / kTakeOver_s, 0.0, 1.0);
+        return (1.0 - w) * homing_strokes(*since) + w * aim;
       };
       auto emulator = std::make_unique<FalconEmulator>(model(), clock);
       p.grip_hands.push_back(std::make_unique<ScriptedHand>(model(), std::move(grip), start));
       emulator->set_actor(p.grip_hands.back().get());
+      p.emulators.push_back(emulator.get());
       p.falcon_transports.push_back(std::move(emulator));
     }
     if (o.choice.kind == DeviceKind::kFalconWrist) {
@@ -181,6 +193,11 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       wrist->set_actor(p.wrist_hand.get());
       p.wrist_stream = std::move(wrist);
     }
+    std::vector<const ScriptedHand*> grips;
+    for (const auto& g : p.grip_hands) grips.push_back(g.get());
+    rig->probe_ = std::make_unique<EmulatedHands>(std::move(grips),
+                                                  o.choice.kind == DeviceKind::kDualFalcon ? &p.geometry : nullptr,
+                                                  p.wrist_hand.get());
   } else {
     const std::string serials[2] = {o.serial, o.serial_2};
     for (int i = 0; i < falcon_count; ++i) {
@@ -211,8 +228,8 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       break;
     case DeviceKind::kDualFalcon:
       p.device = std::make_unique<DualFalconDevice>(
-          std::array<FalconDriver*, 2>{p.falcons[0].get(), p.falcons[1].get()}, geometry, image,
-          [constraint](const Vec3& falcon_p) { return constraint.force_N(falcon_p); });
+          std::array<FalconDriver*, 2>{p.falcons[0].get(), p.falcons[1].get()}, geometry, image);
+      rig->constraint_ = std::make_unique<engine::StylusSphericalConstraint>(geometry, constraint);
       break;
     case DeviceKind::kFalconWrist:
       p.wrist = std::make_unique<WristDriver>(p.wrist_params, *p.wrist_stream);
@@ -224,8 +241,9 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
   return rig;
 }
 
-Status DeviceRig::start() {
-  Status s = device_->start(*clock_);
+Status DeviceRig::start(const devices::StartProgress& progress) {
+  if (progress) progress("firmware image: " + image_source_);
+  Status s = device_->start(*clock_, progress);
   status_.clear();
   for (std::size_t i = 0; i < parts_->falcons.size(); ++i) {
     const FalconState& st = parts_->falcons[i]->state();
@@ -240,26 +258,32 @@ Status DeviceRig::start() {
   return s;
 }
 
-Vec3 DeviceRig::hand_force_N() const {
-  if (parts_->grip_hands.empty()) return Vec3::Zero();
-  if (options_.choice.kind != DeviceKind::kDualFalcon) return parts_->grip_hands[0]->last_force_N();
-  // each grip's force is in its own Falcon's frame; the pose does not matter for the sum
-  return grip_forces_at_handle(parts_->geometry, StylusPose{}, stylus_grip_forces()).force_N;
+std::vector<const engine::VirtualFixture*> DeviceRig::fixtures() const {
+  if (!constraint_) return {};
+  return {constraint_.get()};
 }
 
-std::array<Vec3, 2> DeviceRig::stylus_grip_forces() const {
-  return {parts_->grip_hands[0]->last_force_N(), parts_->grip_hands[1]->last_force_N()};
-}
-
-Vec3 DeviceRig::hand_torque_Nm(const engine::HapticSnapshot& s) const {
-  if (parts_->wrist_hand) return parts_->wrist_hand->last_torque_Nm();
-  if (options_.choice.kind != DeviceKind::kDualFalcon || parts_->grip_hands.size() < 2) return Vec3::Zero();
-  const StylusPose pose = stylus_pose(parts_->geometry, s.falcon_position_m[0], s.falcon_position_m[1]);
-  return grip_forces_at_handle(parts_->geometry, pose, stylus_grip_forces()).torque_Nm;
-}
-
-Vec3 DeviceRig::hand_joint_torque_Nm() const {
-  return parts_->wrist_hand ? parts_->wrist_hand->last_joint_torque_Nm() : Vec3(Vec3::Zero());
+std::string DeviceRig::report() const {
+  std::string r;
+  for (std::size_t i = 0; i < parts_->falcons.size(); ++i) {
+    const FalconState& st = parts_->falcons[i]->state();
+    r += parts_->falcon_transports[i]->describe() + ": " + std::to_string(st.reports) + " reports, " +
+         std::to_string(st.fk_failures) + " kinematics faults, " + std::to_string(st.saturated_ticks) +
+         " saturated ticks, " + std::to_string(st.discarded_bytes) + " garbage bytes skipped, " +
+         std::to_string(st.transport_errors) + " transfer errors" + (st.connected() ? "" : ", disconnected");
+    if (i < parts_->emulators.size())
+      r += "; the emulator received " + std::to_string(parts_->emulators[i]->commands_received()) + " commands";
+    r += '\n';
+  }
+  if (parts_->wrist) {
+    const WristState& w = parts_->wrist->state();
+    r += parts_->wrist_stream->describe() + ": " + std::to_string(w.states) + " states, " +
+         std::to_string(w.states_lost) + " lost, " + std::to_string(w.commands_lost) + " commands lost, " +
+         std::to_string(w.crc_errors) + " CRC errors, " + std::to_string(w.transport_errors) + " transfer errors" +
+         (w.faults ? ", fault bits " + std::to_string(w.faults) : std::string()) +
+         (w.connected() ? "" : ", disconnected") + '\n';
+  }
+  return r;
 }
 
 std::string DeviceRig::describe() const { return device_->name() + (options_.choice.emulated ? ", emulated" : ""); }

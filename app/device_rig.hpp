@@ -13,7 +13,9 @@
 #include "core/clock.hpp"
 #include "devices/haptic_device.hpp"
 #include "core/status.hpp"
+#include "devices/emulation/hand_probe.hpp"
 #include "engine/snapshot.hpp"
+#include "engine/virtual_fixture.hpp"
 
 namespace falconry::app {
 
@@ -54,20 +56,17 @@ class DeviceRig {
 
   // firmware, homing, activation (blocking; seconds). The operator hand of an
   // emulated device strokes through homing, then takes over.
-  Status start();
+  Status start(const devices::StartProgress& progress = {});
 
   devices::HapticDevice& device() { return *device_; }
   Clock& clock() { return *clock_; }
   const DeviceChoice& choice() const { return options_.choice; }
   // the emulated operator, or nullptr for a real device
   devices::OperatorHand* hand() { return hand_.get(); }
-  // the force the emulated hand pushes with (sum over its grips), device frame
-  Vec3 hand_force_N() const;
-  // and its torque about the tool point, device frame (haptic thread, from a
-  // snapshot's Falcon positions for the stylus)
-  Vec3 hand_torque_Nm(const engine::HapticSnapshot& s) const;
-  // the emulated wrist's joint torques from the hand (zero without a wrist)
-  Vec3 hand_joint_torque_Nm() const;
+  // what the emulated hand pushes with, for the record (nullptr for a real device)
+  const devices::HandProbe* hand_probe() const { return probe_.get(); }
+  // the device's virtual fixtures (the stylus' spherical constraint), for the runtime
+  std::vector<const engine::VirtualFixture*> fixtures() const;
   // per Falcon, as start() left it (the haptic thread owns the drivers after):
   // firmware running and which axes homed, for the panel
   struct FalconStatus {
@@ -78,17 +77,22 @@ class DeviceRig {
   };
   const std::vector<FalconStatus>& falcons() const { return status_; }
   std::string describe() const;
+  // each Falcon's and the wrist's counters, a line each (after the loop: the
+  // haptic thread owns the drivers while it runs)
+  std::string report() const;
 
  private:
   DeviceRig() = default;
-  std::array<Vec3, 2> stylus_grip_forces() const;
   struct Parts;
   RigOptions options_;
   std::unique_ptr<Clock> clock_;
   std::unique_ptr<devices::OperatorHand> hand_;
+  std::unique_ptr<devices::HandProbe> probe_;
+  std::unique_ptr<engine::VirtualFixture> constraint_;
   std::unique_ptr<Parts> parts_;
   devices::HapticDevice* device_ = nullptr;
   std::vector<FalconStatus> status_;
+  std::string image_source_;
 };
 
 // The emulator needs no Novint image; it echoes whatever it is sent. A

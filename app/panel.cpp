@@ -103,6 +103,7 @@ std::string fault_text(std::uint32_t f) {
   if (f & engine::kFaultLoopStall) s += " loop-stall";
   if (f & engine::kFaultSaturated) s += " saturated";
   if (f & engine::kFaultSlave) s += " slave-out-of-reach(holding)";
+  if (f & engine::kFaultDevice) s += " device-error";
   return s.empty() ? " none" : s;
 }
 

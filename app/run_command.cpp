@@ -1,38 +1,19 @@
 #include "app/run_command.hpp"
 
-#include "app/device_rig.hpp"
-
-#include <atomic>
 #include <cmath>
-#include <csignal>
-#include <fstream>
-#include <memory>
-#include <thread>
 #include <ostream>
 #include <vector>
 
-#include "devices/falcon/falcon_driver.hpp"
-#include "devices/emulation/falcon_emulator.hpp"
-#include "devices/falcon/falcon_device.hpp"
+#include "app/session.hpp"
+#include "devices/falcon/falcon_firmware.hpp"
 #include "devices/transport/ftdi_transport.hpp"
-#include "devices/emulation/scripted_hand.hpp"
-#include "core/clock.hpp"
-#include "engine/haptic_runtime.hpp"
 #include "engine/plot.hpp"
-#include "engine/recorder.hpp"
-#include "scenes/virtual_wall.hpp"
 
 namespace falconry::app {
 
 using namespace falconry::devices;
 
 namespace {
-
-std::atomic<engine::HapticRuntime*> g_running{nullptr};
-
-extern "C" void on_interrupt(int) {
-  if (auto* runtime = g_running.load()) runtime->request_stop();
-}
 
 // Position, force and the wall's force law of the run, one panel each.
 Status write_plot(const std::filesystem::path& path, const std::vector<engine::HapticSnapshot>& rows) {
@@ -81,14 +62,11 @@ const std::vector<std::string> kRunFields = {
 
 int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) {
   const Config& cfg = options.config;
-  const FalconModel model;
-
   std::string device = options.device;
   if (device == "auto") {
     std::string usb_error;
-    const auto found = list_falcons(usb_error);
-    device = found.empty() ? "emulated" : "falcon";
-    if (found.empty()) out << "no Falcon connected: running the emulated Falcon\n";
+    device = list_falcons(usb_error).empty() ? "emulated" : "falcon";
+    if (device == "emulated") out << "no Falcon connected: running the emulated Falcon\n";
   }
   if (device != "emulated" && device != "falcon") {
     err << "falconry: --device must be auto, emulated or falcon (got '" << device << "')\n";
@@ -98,135 +76,48 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     err << "falconry: --clock simulated only works with the emulated Falcon\n";
     return 2;
   }
-
   if (Status s = make_output_folder(cfg.out); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
 
-  std::unique_ptr<Clock> clock;
-  if (options.clock == "simulated") clock = std::make_unique<SimulatedClock>();
-  else clock = std::make_unique<RealTimeClock>(std::chrono::microseconds(options.spin_us));
-
-  FirmwareImage image;
-  if (!cfg.firmware.empty() || device == "falcon") {
-    if (Status s = read_firmware_file(cfg.firmware, image); !s) {
-      err << "falconry: " << s.message() << '\n';
-      return 2;
-    }
-  } else {
-    image.bytes = stand_in_image();
-    image.source = "stand-in image for the emulator";
-  }
-
-  std::unique_ptr<FalconTransport> transport;
-  std::unique_ptr<ScriptedHand> hand;
-  FalconEmulator* emulator = nullptr;
-  if (device == "emulated") {
-    auto emu = std::make_unique<FalconEmulator>(model, *clock);
-    hand = std::make_unique<ScriptedHand>(model, homing_stroke_then(exploring_circle()), clock->now());
-    emu->set_actor(hand.get());
-    emulator = emu.get();
-    transport = std::move(emu);
-  } else {
-    Status s;
-    transport = FtdiTransport::open(cfg.serial, s);
-    if (!transport) {
-      err << "falconry: " << s.message() << '\n';
-      return 2;
-    }
-  }
-
-  FalconDriver driver(model, *transport);
-  out << "firmware: " << transport->describe() << " <- " << image.source << '\n' << std::flush;
-  if (Status s = driver.load_firmware(image.bytes); !s) {
-    err << "falconry: " << s.message() << '\n';
+  // the wall scene on one Falcon; every row to disk, about 10 000 of them kept for the plot
+  SessionOptions so;
+  so.config = cfg;
+  so.clock = options.clock;
+  so.spin_us = options.spin_us;
+  so.script = devices::scripted_pose;
+  so.duration = from_seconds(cfg.duration_s);
+  so.record_csv = cfg.out / "falcon_run.csv";
+  so.record_fields = kRunFields;
+  so.keep_every = std::max<std::size_t>(1, static_cast<std::size_t>(cfg.duration_s * cfg.rate_hz) / 10000);
+  so.progress = [&out](const std::string& line) { out << line << '\n' << std::flush; };
+  Session session(so);
+  std::string error;
+  if (!session.open("wall", device, error)) {
+    err << "falconry: " << error << '\n';
     return 2;
   }
-  out << "homing: pull the grip all the way out toward you, then push it all the way in\n" << std::flush;
-  int last_homed = -1;
-  Status homed = driver.home(*clock, HomingOptions{}, [&](const HomingProgress& p) {
-    const int n = int(p.homed[0]) + int(p.homed[1]) + int(p.homed[2]);
-    if (n != last_homed) out << "homing: " << n << " of 3 axes homed\n" << std::flush;
-    last_homed = n;
-  });
-  if (!homed) {
-    err << "falconry: " << homed.message() << '\n';
-    return 2;
-  }
-  if (Status s = driver.activate(); !s) {
-    err << "falconry: " << s.message() << '\n';
-    return 2;
-  }
-
-  const auto csv = cfg.out / "falcon_run.csv";
-  const auto expected = static_cast<std::size_t>(cfg.duration_s * cfg.rate_hz) + 2;
-  Status recording;
-  // every row to disk; about 10 000 of them kept for the plot
-  engine::Recorder recorder(csv, kRunFields, recording, std::max<std::size_t>(1, expected / 10000));
-  if (!recording) {
-    err << "falconry: " << recording.message() << '\n';
-    return 2;
-  }
-
-  // the scene: a virtual wall; its penetration goes into each snapshot
-  // (written and read on the haptic thread only)
-  double penetration_m = 0.0;
-  engine::RuntimeOptions ro;
-  ro.rate_hz = cfg.rate_hz;
-  ro.limits = cfg.limits;
-  ro.request_realtime = options.clock == "real";
-  ro.cpu = options.clock == "real" ? cfg.haptic_cpu : -1;
-  ro.duration = from_seconds(cfg.duration_s);
-  ro.annotate = [&](engine::HapticSnapshot& s) {
-    s.scene_value = penetration_m;
-    s.operator_force_N = hand ? hand->last_force_N() : Vec3::Zero();
-  };
-  FalconDevice falcon(driver, {});  // brought up above, with the homing prompts
-  engine::HapticRuntime runtime(
-      *clock, falcon,
-      [&](const DeviceSample& s, double, double) {
-        const scenes::WallContact c = scenes::wall_force(cfg.wall, s.position_m, s.velocity_m_s);
-        penetration_m = c.penetration_m;
-        return Wrench{c.force_N, Vec3::Zero()};
-      },
-      ro);
-
-  out << "running: the virtual wall for " << cfg.duration_s << " s at " << cfg.rate_hz << " Hz (Ctrl-C stops)"
-      << std::endl;
-  g_running.store(&runtime);
-  auto previous_handler = std::signal(SIGINT, on_interrupt);
-  runtime.start(&recorder);
+  if (session.wait_started() == SessionPhase::kRunning)
+    out << "running: the virtual wall for " << cfg.duration_s << " s at " << cfg.rate_hz << " Hz (Ctrl-C stops)"
+        << std::endl;
   // the loop ends at the duration, on Ctrl-C, or when the device stops answering
-  while (runtime.running()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  runtime.stop();
-  std::signal(SIGINT, previous_handler);
-  g_running.store(nullptr);
-
-  const FalconState& st = driver.state();
-  if (const auto rt = runtime.realtime()) out << "real-time: " << rt->to_string() << '\n';
-  out << "loop: " << runtime.summary().to_string() << '\n';
-  out << "device: " << st.reports << " reports, " << st.fk_failures << " kinematics faults, " << st.saturated_ticks
-      << " saturated ticks, " << st.discarded_bytes << " garbage bytes skipped, "
-      << runtime.guard().non_finite_count() << " non-finite forces\n";
-  if (emulator) out << "emulator: " << emulator->commands_received() << " commands received\n";
-
-  const Status recorded = recorder.stop();
-  out << "wrote " << recorder.written() << " rows to " << csv.string() << '\n';
+  const bool recorded = session.run_to_end(error);
+  out << session.report();
+  out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
+  if (!recorded) {
+    err << "falconry: " << error << '\n';
+    return 2;
+  }
   const auto png = cfg.out / "falcon_run.png";
-  if (Status s = write_plot(png, recorder.kept()); !s) {
+  if (Status s = write_plot(png, session.kept()); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
   out << "wrote " << png.string() << '\n';
-  if (!recorded) {
-    err << "falconry: " << recorded.message() << '\n';
-    return 2;
-  }
-  if (!st.connected()) {
-    err << "falconry: " << transport->describe()
-        << " stopped answering during the run; its force was set to zero. Check the USB cable and the power "
-           "supply, then start again\n";
+  if (session.ended_disconnected()) {
+    err << "falconry: the Falcon stopped answering during the run; its force was set to zero. Check the USB cable "
+           "and the power supply, then start again\n";
     return 2;
   }
   return 0;

@@ -73,6 +73,7 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   close();
   runtime_.reset();
   keeper_.reset();
+  recording_status_ = Status::ok();
   rig_.reset();
   scene_.reset();
 
@@ -101,11 +102,8 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   scene_name_ = scene;
   device_name_ = app::device_name(choice);
   published_ = scenes::seed_values(*scene_);
-  live_ = published_;
-  scene_->apply(live_);
+  scene_->apply(published_);
   scene_->attach(rig_->device().degrees_of_freedom());
-  inbox_.publish(live_);
-  applied_ = 0;
 
   engine::RuntimeOptions opts;
   opts.rate_hz = options_.config.rate_hz;
@@ -113,36 +111,23 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   opts.request_realtime = options_.request_realtime && options_.clock == "real";
   opts.cpu = options_.clock == "real" ? options_.config.haptic_cpu : -1;
   opts.duration = options_.duration;
-  opts.annotate = [this](engine::HapticSnapshot& s) {
-    scene_->annotate(s);
-    s.params_applied = applied_;
-    s.operator_force_N = rig_->hand_force_N();
-    s.operator_torque_Nm = rig_->hand_torque_Nm(s);
-    s.operator_joint_torque_Nm = rig_->hand_joint_torque_Nm();
-  };
-  opts.scene_faults = [this] { return scene_->faults(); };
-  runtime_ = std::make_unique<engine::HapticRuntime>(
-      rig_->clock(), rig_->device(),
-      [this](const devices::DeviceSample& sample, double t, double dt) {
-        if (inbox_.take(live_)) {
-          scene_->apply(live_);
-          ++applied_;
-        }
-        return scene_->tick(sample, t, dt);
-      },
-      opts);
-  if (options_.keep_every) {
-    Status s = make_output_folder(options_.config.out);
+  opts.fixtures = rig_->fixtures();
+  opts.hand = rig_->hand_probe();
+  runtime_ = std::make_unique<engine::HapticRuntime>(rig_->clock(), rig_->device(), *scene_, opts);
+  if (options_.keep_every || !options_.record_csv.empty()) {
+    const std::filesystem::path csv =
+        options_.record_csv.empty() ? options_.config.out / "session.csv" : options_.record_csv;
+    Status s = make_output_folder(csv.parent_path().empty() ? std::filesystem::path(".") : csv.parent_path());
     if (!s) {
       error = s.message();
       return false;
     }
     // every kept row, for the whole run (the callers bound its length)
-    const double ticks = options_.duration == Nanos::max()
+    const double ticks = options_.duration == Nanos::max() || !options_.keep_every
                              ? 200000.0
-                             : to_seconds(options_.duration) * options_.config.rate_hz / options_.keep_every;
-    keeper_ = std::make_unique<engine::Recorder>(options_.config.out / "session.csv", std::vector<std::string>{}, s,
-                                                 options_.keep_every, static_cast<std::size_t>(ticks) + 16);
+                             : to_seconds(options_.duration) * options_.config.rate_hz / double(options_.keep_every);
+    keeper_ = std::make_unique<engine::Recorder>(csv, options_.record_fields, s, options_.keep_every,
+                                                 static_cast<std::size_t>(ticks) + 16);
     if (!s) {
       error = s.message();
       keeper_.reset();
@@ -159,7 +144,13 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
 }
 
 void Session::bring_up() {
-  const Status s = rig_->start();
+  const Status s = rig_->start([this](const std::string& line) {
+    {
+      std::lock_guard lock(message_mutex_);
+      message_ = line;
+    }
+    if (options_.progress) options_.progress(line);
+  });
   if (!s) {
     {
       std::lock_guard lock(message_mutex_);
@@ -190,18 +181,42 @@ bool Session::run_to_end(std::string& error) {
   install_interrupt_handler();
   while (running() && !interrupted()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   close();
-  if (kept().empty()) {
+  if (!recording_status_) {
+    error = recording_status_.message();
+    return false;
+  }
+  if (keeper_ && keeper_->written() == 0) {
     error = "the run recorded nothing";
     return false;
   }
   return true;
 }
 
+std::string Session::report() const {
+  if (!runtime_) return {};
+  std::string r;
+  if (const auto rt = runtime_->realtime()) r += "real-time: " + rt->to_string() + '\n';
+  r += "loop: " + runtime_->summary().to_string() + '\n';
+  if (rig_) r += rig_->report();
+  const engine::ForceGuard& g = runtime_->guard();
+  r += "safety: " + std::to_string(g.non_finite_count()) + " non-finite wrenches, " +
+       std::to_string(g.limited_count()) + " ticks at a force or torque limit, " + std::to_string(g.stall_count()) +
+       " loop stalls\n";
+  return r;
+}
+
+bool Session::ended_disconnected() const {
+  return runtime_ && runtime_->device_status() == devices::DeviceStatus::disconnected;
+}
+
 void Session::close() {
   if (starter_.joinable()) starter_.join();
   stop_recording();
   if (runtime_) runtime_->stop();  // the device ends at zero force
-  if (keeper_) (void)keeper_->stop();
+  if (keeper_) {
+    const Status s = keeper_->stop();
+    if (!s && recording_status_) recording_status_ = s;
+  }
   if (phase() == SessionPhase::kRunning) phase_.store(SessionPhase::kStopped, std::memory_order_release);
 }
 
@@ -214,7 +229,7 @@ const engine::HapticSnapshot* Session::latest() {
 
 void Session::publish_params(const scenes::ParamValues& values) {
   published_ = values;
-  inbox_.publish(values);
+  if (runtime_) runtime_->publish_params(values);
 }
 
 void Session::set_limits(const engine::ForceLimits& limits) {

@@ -40,7 +40,14 @@ struct SessionOptions {
   // changes to a scene's settings after its file is read (an experiment's flags)
   std::function<void(scenes::SceneSettings&)> adjust_settings{};
   Nanos duration = Nanos::max();
-  std::size_t keep_every = 0;  // keep every Nth snapshot in memory (headless frames)
+  // A recording from the first tick to the last, when either is set: every
+  // row to `record_csv` (default <out>/session.csv), and every Nth kept in
+  // memory (headless frames, the experiments' figures); the callers bound the run.
+  std::filesystem::path record_csv;
+  std::vector<std::string> record_fields;  // its columns (empty: every field)
+  std::size_t keep_every = 0;
+  // what the device's start is doing (firmware, homing), from the thread that starts it
+  devices::StartProgress progress{};
 };
 
 class Session {
@@ -55,11 +62,16 @@ class Session {
   void close();
   // blocks until the device is up and running, or failed
   SessionPhase wait_started();
-  // For runs with a set duration (headless, experiments): waits for the
+  // For runs with a set duration (run, headless, experiments): waits for the
   // device, runs the loop to its end or to Ctrl-C, then closes (zero force,
-  // every row on disk). False and `error` when the device did not come up or
-  // nothing was kept.
+  // every row on disk). False and `error` when the device did not come up,
+  // the recording lost rows, or nothing was recorded.
   bool run_to_end(std::string& error);
+  // after the loop: what happened, for the end of a run (real-time grant,
+  // loop figures, each Falcon's counters, the guard's)
+  std::string report() const;
+  // after the loop: the device stopped answering during the run
+  bool ended_disconnected() const;
 
   SessionPhase phase() const { return phase_.load(std::memory_order_acquire); }
   std::string message() const;  // why it failed, or what it is doing
@@ -82,6 +94,8 @@ class Session {
   void stop_recording();
   bool recording() const { return recorder_ != nullptr; }
   std::uint64_t recorded_rows() const { return recorder_ ? recorder_->written() : 0; }
+  // rows of the whole run's recording (record_csv / keep_every) so far
+  std::uint64_t run_rows() const { return keeper_ ? keeper_->written() : 0; }
 
   // while running: refreshed once a second
   engine::LoopSummary live_summary() { return runtime_ ? runtime_->live_summary() : engine::LoopSummary{}; }
@@ -106,11 +120,8 @@ class Session {
   std::atomic<SessionPhase> phase_{SessionPhase::kIdle};
   mutable std::mutex message_mutex_;  // UI and starter thread only, never the haptic thread
   std::string message_;
-  // haptic-thread side of the parameter exchange
-  ParameterInbox<scenes::ParamValues> inbox_{scenes::ParamValues{}};
-  scenes::ParamValues live_{};
-  std::uint64_t applied_ = 0;
   scenes::ParamValues published_{};
+  Status recording_status_;  // how the run's recording ended
   engine::ForceLimits limits_{};
 };
 

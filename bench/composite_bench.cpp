@@ -32,10 +32,9 @@ void BM_DualFalconTick(benchmark::State& state) {
   }
   DualFalconMapping mapping(model(), seed_dual_falcon_geometry());
   std::size_t i = 0;
-  const std::array<Vec3, 2> extra = {Vec3(0.1, 0, 0), Vec3::Zero()};
   for (auto _ : state) {
     benchmark::DoNotOptimize(mapping.update(angles[i]));
-    const DualMotorCommands& c = mapping.render(Vec3(0.5, -1.0, 2.0), Vec3(0.05, 0.02, 0.01), extra);
+    const DualMotorCommands& c = mapping.render(Vec3(0.5, -1.0, 2.0), Vec3(0.05, 0.02, 0.01));
     benchmark::DoNotOptimize(c);
     i = (i + 1) % angles.size();
   }

@@ -44,9 +44,7 @@ int main(int argc, char** argv) {
   options.request_realtime = true;
   options.cpu = haptic_cpu;
   options.duration = from_seconds(seconds);
-  engine::HapticRuntime runtime(
-      clock, device,
-      [&](const DeviceSample& s, double t, double dt) { return scene.tick(s, t, dt); }, options);
+  engine::HapticRuntime runtime(clock, device, scene, options);
   std::string error;
   // the renderer (and llvmpipe's threads, started with its context) off the haptic CPU
   if (haptic_cpu >= 0 && !engine::avoid_cpu(haptic_cpu, error)) std::fprintf(stderr, "render: %s\n", error.c_str());

@@ -21,6 +21,7 @@ endif()
 add_library(falconry_devices STATIC
   falcon/falcon_firmware.cpp
   falcon/falcon_driver.cpp
+  haptic_device.cpp
   falcon/falcon_device.cpp
   wrist/wrist_driver.cpp
   wrist/wrist_emulator.cpp
@@ -33,6 +34,7 @@ add_library(falconry_devices STATIC
   emulation/falcon_emulator.cpp
   emulation/scripted_hand.cpp
   emulation/operator_hand.cpp
+  emulation/hand_probe.cpp
 )
 target_link_libraries(falconry_devices
   PUBLIC falconry_device_math

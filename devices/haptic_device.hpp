@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -16,6 +17,16 @@
 #include "core/status.hpp"
 
 namespace falconry::devices {
+
+// What a real-time call did, as ros2_control's hardware interface reports it.
+// Ordered: the worse of two is the larger.
+enum class DeviceStatus : std::uint8_t {
+  ok,
+  error,         // a transfer failed or the device reported a fault; it is still there
+  disconnected,  // it is gone (unplugged, or silent past its timeout); its output is zero
+};
+inline DeviceStatus worst(DeviceStatus a, DeviceStatus b) { return a < b ? b : a; }
+const char* to_string(DeviceStatus status);
 
 struct DeviceSample {
   bool valid = false;
@@ -34,20 +45,27 @@ struct DeviceOutput {
   bool saturated = false;
 };
 
+// A line of what a device's start is doing (firmware, homing), for the person
+// who must pull and push the grip; called on the thread that starts it.
+using StartProgress = std::function<void(const std::string& line)>;
+
 class HapticDevice {
  public:
   virtual ~HapticDevice() = default;
   virtual std::string name() const = 0;
   virtual int degrees_of_freedom() const = 0;
-  virtual Status start(Clock& clock) = 0;
+  // firmware, homing, activation of every part (blocking; seconds)
+  virtual Status start(Clock& clock, const StartProgress& progress) = 0;
+  Status start(Clock& clock) { return start(clock, {}); }
   virtual void stop() = 0;
-  // --- real-time ---
-  virtual void read(Nanos now) = 0;
+  // --- real-time: once per tick, read() then write() ---
+  virtual DeviceStatus read(Nanos now) = 0;
   // a wrench at the tool point, device frame; what cannot be rendered is dropped
-  virtual void write(const Vec3& force_N, const Vec3& torque_Nm) = 0;
+  virtual DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) = 0;
   virtual const DeviceSample& sample() const = 0;
   virtual const DeviceOutput& output() const = 0;
-  virtual bool connected() const = 0;
+  // asks every part to clear its latched faults (taken with the next write)
+  virtual void clear_faults() {}
 };
 
 }  // namespace falconry::devices

@@ -4,6 +4,7 @@ add_library(falconry_engine STATIC
   safety.cpp
   plot.cpp
   workspace_scaling.cpp
+  virtual_fixture.cpp
   snapshot.cpp
   recorder.cpp
   teleoperation.cpp

@@ -5,14 +5,14 @@
 
 namespace falconry::engine {
 
-HapticRuntime::HapticRuntime(Clock& clock, devices::HapticDevice& device, SceneTick scene, RuntimeOptions options)
+HapticRuntime::HapticRuntime(Clock& clock, devices::HapticDevice& device, HapticTask& task, RuntimeOptions options)
     : clock_(clock),
       device_(device),
-      scene_(std::move(scene)),
-      options_(options),
-      loop_(clock, LoopOptions{options.rate_hz}),
-      guard_(options.limits),
-      limits_inbox_(options.limits) {}
+      task_(task),
+      options_(std::move(options)),
+      loop_(clock, LoopOptions{options_.rate_hz}),
+      guard_(options_.limits),
+      limits_inbox_(options_.limits) {}
 
 HapticRuntime::~HapticRuntime() { stop(); }
 
@@ -22,6 +22,7 @@ void HapticRuntime::start(Recorder* recorder) {
   recorder_.store(recorder);
   loop_.rearm();
   seen_valid_ = false;
+  device_status_.store(devices::DeviceStatus::ok, std::memory_order_release);
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] {
     if (options_.request_realtime) realtime_ = request_realtime();
@@ -55,18 +56,36 @@ void HapticRuntime::stop() {
 }
 
 bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
+  using devices::DeviceStatus;
   ForceLimits limits;
   if (limits_inbox_.take(limits)) guard_.set_limits(limits, t.now);
-  if (clear_requested_.exchange(false, std::memory_order_acq_rel)) guard_.clear_fault(t.now);
-  device_.read(t.now);
+  if (clear_requested_.exchange(false, std::memory_order_acq_rel)) {
+    guard_.clear_fault(t.now);
+    device_.clear_faults();
+  }
+  if (params_inbox_.take(params_)) {
+    task_.apply(params_);
+    ++params_applied_;
+  }
+  const DeviceStatus read = device_.read(t.now);
   const devices::DeviceSample& sample = device_.sample();
   const double t_s = to_seconds(t.now - t0_);
   Wrench wanted;
-  if (sample.valid) wanted = scene_(sample, t_s, t.dt_s);
+  if (sample.valid) {
+    wanted = task_.tick(sample, t_s, t.dt_s);
+    // the fixtures join before the guard: limited and ramped like the rest
+    for (const VirtualFixture* f : options_.fixtures) {
+      const Wrench w = f->wrench(sample);
+      wanted.force_N += w.force_N;
+      wanted.torque_Nm += w.torque_Nm;
+    }
+  }
   const Nanos period = t.index ? t.now - last_start_ : loop_.period();
   last_start_ = t.now;
-  const Wrench out = guard_.filter(wanted, t.now, period, loop_.period());
-  device_.write(out.force_N, out.torque_Nm);
+  Wrench out = guard_.filter(wanted, t.now, period, loop_.period());
+  if (read != DeviceStatus::ok) out = Wrench{};  // zero force on a device fault
+  const DeviceStatus status = worst(read, device_.write(out.force_N, out.torque_Nm));
+  device_status_.store(status, std::memory_order_release);
   const devices::DeviceOutput& o = device_.output();
 
   HapticSnapshot& s = snapshots_.back();
@@ -87,10 +106,11 @@ bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
   // starting, not faulty (its output is zero all the same)
   seen_valid_ = seen_valid_ || sample.valid;
   const bool kinematics_fault = !sample.valid && (seen_valid_ || t.index >= kStartTicks);
-  const std::uint32_t faults = (kinematics_fault ? kFaultKinematics : 0u) | (device_.connected() ? 0u : kFaultDisconnected) |
+  const std::uint32_t faults = (kinematics_fault ? kFaultKinematics : 0u) |
+                               (status == DeviceStatus::disconnected ? kFaultDisconnected : 0u) |
+                               (status == DeviceStatus::error ? kFaultDevice : 0u) |
                                (guard_.fault_latched() ? kFaultNonFiniteWrench : 0u) |
-                               (o.saturated ? kFaultSaturated : 0u) |
-                               (options_.scene_faults ? options_.scene_faults() : 0u);
+                               (o.saturated ? kFaultSaturated : 0u) | task_.faults();
   // a fault that was not there the tick before is a new one
   if (faults & ~last_faults_ & ~kFaultSaturated) ++fault_count_;
   last_faults_ = faults;
@@ -98,7 +118,14 @@ bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
   s.fault_count = fault_count_;
   s.overruns = loop_.statistics().overruns();
   s.ramp = guard_.ramp_factor(t.now);
-  if (options_.annotate) options_.annotate(s);
+  s.params_applied = params_applied_;
+  task_.annotate(s);
+  if (options_.hand) {
+    const devices::HandReading h = options_.hand->reading(sample);
+    s.operator_force_N = h.force_N;
+    s.operator_torque_Nm = h.torque_Nm;
+    s.operator_joint_torque_Nm = h.joint_torque_Nm;
+  }
   if (Recorder* r = recorder_.load()) r->record(s);
   snapshots_.publish();
   // once a second: 0.05 us, 6 us with a 15 ms tail to walk (engine_bench BM_LoopSummaryOnceASecond)
@@ -107,7 +134,7 @@ bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
     summaries_.publish();
   }
   ticks_done_.fetch_add(1);
-  return device_.connected();
+  return status != DeviceStatus::disconnected;
 }
 
 }  // namespace falconry::engine

@@ -1,32 +1,28 @@
-// The haptic thread: any HapticDevice, a scene that turns the device's pose
-// into a wrench, safety between them, at a fixed rate on its own thread.
-// Each tick: read the device, step the scene, filter, write, publish a
-// snapshot (lock-free), record it (lock-free). Starting and stopping leave
-// every motor at zero: the device is stopped (zero output, deactivated) when
-// the loop ends, however it ends.
+// The haptic thread: any HapticDevice, a task (a scene) that turns the
+// device's pose into a wrench, the virtual fixtures and safety between them,
+// at a fixed rate on its own thread. Each tick: take a new parameter set if
+// one was published, read the device, run the task, add the fixtures, guard,
+// write, publish a snapshot (lock-free), record it (lock-free). Starting and
+// stopping leave every motor at zero: the device is stopped (zero output,
+// deactivated) when the loop ends, however it ends.
 #pragma once
 
 #include <atomic>
-#include <functional>
 #include <optional>
 #include <thread>
+#include <vector>
 
-#include "devices/haptic_device.hpp"
 #include "core/exchange.hpp"
+#include "devices/emulation/hand_probe.hpp"
+#include "devices/haptic_device.hpp"
 #include "engine/haptic_loop.hpp"
+#include "engine/haptic_task.hpp"
 #include "engine/recorder.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
+#include "engine/virtual_fixture.hpp"
 
 namespace falconry::engine {
-
-// The scene's part of a tick: the wrench for the device's pose. `t_s` is the
-// time since the loop started, `dt_s` the nominal period.
-using SceneTick = std::function<Wrench(const devices::DeviceSample& sample, double t_s, double dt_s)>;
-
-// Adds what only the caller knows (the scene's figure, an emulated hand's
-// force) to the tick's snapshot before it is published and recorded.
-using SnapshotAnnotation = std::function<void(HapticSnapshot& snapshot)>;
 
 struct RuntimeOptions {
   double rate_hz = 1000.0;
@@ -34,14 +30,15 @@ struct RuntimeOptions {
   bool request_realtime = false;  // SCHED_FIFO and mlockall for the haptic thread
   int cpu = -1;                   // >= 0: pin the haptic thread to this CPU
   Nanos duration = Nanos::max();  // the loop ends by itself after this much time
-  SnapshotAnnotation annotate{};
-  // faults only the scene can see (kFault* bits), asked after its tick
-  std::function<std::uint32_t()> scene_faults{};
+  // added to the task's wrench before the force guard (they outlive the runtime)
+  std::vector<const VirtualFixture*> fixtures{};
+  // an emulated operator's hand, for the record (it outlives the runtime)
+  const devices::HandProbe* hand = nullptr;
 };
 
 class HapticRuntime {
  public:
-  HapticRuntime(Clock& clock, devices::HapticDevice& device, SceneTick scene, RuntimeOptions options = {});
+  HapticRuntime(Clock& clock, devices::HapticDevice& device, HapticTask& task, RuntimeOptions options = {});
   ~HapticRuntime();  // stops
   HapticRuntime(const HapticRuntime&) = delete;
   HapticRuntime& operator=(const HapticRuntime&) = delete;
@@ -59,6 +56,8 @@ class HapticRuntime {
     snapshots_.update();
     return snapshots_.front();
   }
+  // UI side: a new parameter set for the task, taken at the next tick boundary
+  void publish_params(const ParamValues& values) { params_inbox_.publish(values); }
   // UI side: start or stop recording while running. The recorder must outlive
   // its attachment; detach returns once the haptic thread no longer uses it.
   void attach_recorder(Recorder* recorder) { recorder_.store(recorder); }
@@ -66,7 +65,8 @@ class HapticRuntime {
 
   // UI side: new limits, taken at the next tick boundary
   void set_limits(const ForceLimits& limits) { limits_inbox_.publish(limits); }
-  // UI side: clears a latched fault at the next tick; the force ramps in again
+  // UI side: clears latched faults (the guard's, the device's) at the next
+  // tick; the force ramps in again
   void clear_fault() { clear_requested_.store(true, std::memory_order_release); }
 
   // UI side: the loop's figures so far, refreshed once a second by the haptic thread
@@ -79,22 +79,28 @@ class HapticRuntime {
   LoopSummary summary() const { return loop_.statistics().summary(); }
   std::optional<RealtimeStatus> realtime() const { return realtime_; }
   const ForceGuard& guard() const { return guard_; }
+  // the device's status of the last tick (after stop: how it ended)
+  devices::DeviceStatus device_status() const { return device_status_.load(std::memory_order_acquire); }
 
  private:
   bool tick(const HapticLoop::TickInfo& t);
 
   Clock& clock_;
   devices::HapticDevice& device_;
-  SceneTick scene_;
+  HapticTask& task_;
   RuntimeOptions options_;
   HapticLoop loop_;
   ForceGuard guard_;
   TripleBuffer<HapticSnapshot> snapshots_;
   ParameterInbox<ForceLimits> limits_inbox_;
+  ParameterInbox<ParamValues> params_inbox_{ParamValues{}};
+  ParamValues params_{};
+  std::uint64_t params_applied_ = 0;
   TripleBuffer<LoopSummary> summaries_{LoopSummary{}};
   std::atomic<bool> clear_requested_{false};
   std::atomic<Recorder*> recorder_{nullptr};
   std::atomic<std::uint64_t> ticks_done_{0};
+  std::atomic<devices::DeviceStatus> device_status_{devices::DeviceStatus::ok};
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::optional<RealtimeStatus> realtime_;

@@ -21,6 +21,9 @@ inline constexpr std::uint32_t kFaultLoopStall = 1u << 3;
 inline constexpr std::uint32_t kFaultSaturated = 1u << 4;
 // the scene's own: a slave arm asked for a pose it cannot reach (and holding)
 inline constexpr std::uint32_t kFaultSlave = 1u << 5;
+// the device said error: a transfer failed, or it reports a latched fault of
+// its own (the wrist's watchdog or overcurrent); output is zero while it lasts
+inline constexpr std::uint32_t kFaultDevice = 1u << 6;
 
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 16;

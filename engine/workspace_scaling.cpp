@@ -26,11 +26,4 @@ void RotationScaling::rehome(const Eigen::Quaterniond& q) {
   home_ = q.normalized();
 }
 
-Vec3 SphericalConstraint::force_N(const Vec3& position_m) const {
-  const Vec3 d = position_m - centre_m;
-  const double r = d.norm();
-  if (r <= radius_m || r == 0.0) return Vec3::Zero();
-  return -stiffness_N_m * (r - radius_m) * (d / r);
-}
-
 }  // namespace falconry::engine

@@ -61,15 +61,4 @@ class TranslationScaling {
   Vec3 reference_;
 };
 
-// Seed 000 section 4: a sphere around each Falcon's workspace that pushes the
-// grip back before the mechanism reaches the limits where its joints stick.
-struct SphericalConstraint {
-  Vec3 centre_m = Vec3(-0.210, 0.0, 0.0);  // from the workspace centre, device frame (paper: 210 mm along -X)
-  double radius_m = 0.223;                 // paper
-  double stiffness_N_m = 1000.0;           // paper
-
-  // zero inside; outside, a spring along the normal toward the centre
-  Vec3 force_N(const Vec3& position_m) const;
-};
-
 }  // namespace falconry::engine

@@ -14,6 +14,7 @@
 #include "devices/haptic_device.hpp"
 #include "engine/render/camera.hpp"
 #include "engine/render/draw_list.hpp"
+#include "engine/haptic_task.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
 #include "scenes/ball_beam_config.hpp"
@@ -31,23 +32,16 @@ struct SceneParam {
 };
 
 inline constexpr std::size_t kMaxSceneParams = engine::kSnapshotParams;
-using ParamValues = std::array<double, kMaxSceneParams>;
+using engine::ParamValues;
 
-class Scene {
+// The haptic part is the engine's task (apply, tick, annotate, faults, on
+// the haptic thread); annotate writes the scene's state that the frame
+// needs, and its live gains.
+class Scene : public engine::HapticTask {
  public:
-  virtual ~Scene() = default;
   virtual std::string name() const = 0;  // as on the command line
   virtual std::string title() const = 0;
   virtual const std::vector<SceneParam>& params() const = 0;
-
-  // --- haptic thread ---
-  // new gains, between ticks
-  virtual void apply(const ParamValues& values) = 0;
-  virtual Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) = 0;
-  // the scene's state that the frame needs, and its live gains
-  virtual void annotate(engine::HapticSnapshot& snapshot) const = 0;
-  // faults of the scene's own (engine::kFaultSlave), as of its last tick
-  virtual std::uint32_t faults() const { return 0; }
 
   // --- render thread ---
   virtual void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const = 0;

@@ -14,7 +14,7 @@ falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon/falcon_driver_t
 falconry_add_test(NAME engine_test
   SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
   LIBS falconry_engine)
-falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp engine/virtual_fixture_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME virtual_wall_test SOURCES scenes/virtual_wall_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME app_test

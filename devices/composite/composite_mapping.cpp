@@ -21,10 +21,9 @@ void DualFalconMapping::set_falcons(const std::array<Vec3, 2>& falcon_p_m, const
   pose_ = stylus_pose(geometry_, p_[0], p_[1]);
 }
 
-const DualMotorCommands& DualFalconMapping::render(const Vec3& force_N, const Vec3& torque_Nm,
-                                                   const std::array<Vec3, 2>& extra_N) {
+const DualMotorCommands& DualFalconMapping::render(const Vec3& force_N, const Vec3& torque_Nm) {
   wrench_ = distribute_wrench(geometry_, pose_, force_N, torque_Nm);
-  forces_ = {wrench_.falcon_forces_N[0] + extra_N[0], wrench_.falcon_forces_N[1] + extra_N[1]};
+  forces_ = wrench_.falcon_forces_N;
   commands_ = dual_motor_commands(J_, forces_);
   return commands_;
 }

@@ -22,13 +22,13 @@ class DualFalconMapping {
   // the same from Falcons already solved (drivers that ran their own FK):
   // each grip in its device frame and its forward Jacobian (mechanism frame)
   void set_falcons(const std::array<Vec3, 2>& falcon_p_m, const std::array<Mat3, 2>& dx_dtheta);
-  // extra: forces added per Falcon (its device frame) before saturation, e.g. the spherical constraint
-  const DualMotorCommands& render(const Vec3& force_N, const Vec3& torque_Nm, const std::array<Vec3, 2>& extra_N);
+  // a wrench at the handle, composite frame, to each Falcon's motor commands
+  const DualMotorCommands& render(const Vec3& force_N, const Vec3& torque_Nm);
 
   const StylusPose& pose() const { return pose_; }
   const StylusWrench& wrench() const { return wrench_; }
   const std::array<Vec3, 2>& falcon_positions_m() const { return p_; }
-  // each Falcon's force (its device frame) of the last render, extras included, before saturation
+  // each Falcon's force (its device frame) of the last render, before saturation
   const std::array<Vec3, 2>& falcon_forces_N() const { return forces_; }
 
  private:

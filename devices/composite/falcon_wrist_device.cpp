@@ -6,8 +6,9 @@ FalconWristDevice::FalconWristDevice(FalconDriver& falcon, WristDriver& wrist, c
                                      std::vector<std::uint8_t> firmware)
     : falcon_(falcon), wrist_(wrist), mapping_(falcon.model(), params), firmware_(std::move(firmware)) {}
 
-Status FalconWristDevice::start(Clock& clock) {
-  Status s = start_falcon(falcon_, firmware_, clock, "Falcon of the wrist device");
+Status FalconWristDevice::start(Clock& clock, const StartProgress& progress) {
+  Status s = start_falcon(falcon_, firmware_, clock, "Falcon of the wrist device", progress);
+  if (s && progress) progress("wrist controller: hello");
   if (s) s = wrist_.configure();
   if (s) s = wrist_.activate();
   return s;
@@ -18,14 +19,13 @@ void FalconWristDevice::stop() {
   wrist_.deactivate();
 }
 
-void FalconWristDevice::read(Nanos now) {
-  falcon_.read(now);
-  wrist_.read(now);
+DeviceStatus FalconWristDevice::read(Nanos now) {
+  const DeviceStatus status = worst(falcon_.read(now), wrist_.read(now));
   const FalconState& f = falcon_.state();
   const WristState& w = wrist_.state();
   sample_.valid = f.position_valid && w.connected();
   sample_.buttons = f.buttons;
-  if (!sample_.valid) return;
+  if (!sample_.valid) return status;
   // the driver has solved the Falcon's FK: the mapping takes it from there
   mapping_.set_falcon(f.position_mech_m, f.dx_dtheta, w.q_rad);
   sample_.position_m = mapping_.tool_position_device_m();
@@ -33,15 +33,17 @@ void FalconWristDevice::read(Nanos now) {
   sample_.falcon_position_m[0] = f.position_m;
   // identity at the wrist's home pose, as Force Dimension's devices report identity at rest
   sample_.orientation = Eigen::Quaterniond(mapping_.orientation());
+  return status;
 }
 
-void FalconWristDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
+DeviceStatus FalconWristDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
   // an invalid pose renders nothing; frame F has the mechanism's axes
   const Vec3 F = sample_.valid ? force_N : Vec3::Zero();
   const Vec3 tau = sample_.valid ? torque_Nm : Vec3::Zero();
   mapping_.render(device_vector_to_mechanism(F), device_vector_to_mechanism(tau));
-  falcon_.write(mapping_.falcon_commands(), mapping_.falcon_torques_Nm(), mapping_.falcon_commands().scale * F);
-  wrist_.write(mapping_.wrist_currents_A());
+  const DeviceStatus status =
+      worst(falcon_.write(mapping_.falcon_commands(), mapping_.falcon_torques_Nm(), mapping_.falcon_commands().scale * F),
+            wrist_.write(mapping_.wrist_currents_A()));
   const Vec3& joint = mapping_.wrist_joint_torques_Nm();
   const FalconState& f = falcon_.state();
   const WristState& w = wrist_.state();
@@ -52,6 +54,7 @@ void FalconWristDevice::write(const Vec3& force_N, const Vec3& torque_Nm) {
   const double asked = joint.norm();
   output_.torque_Nm = asked > 0 ? Vec3((w.torque_Nm.norm() / asked) * tau) : Vec3(Vec3::Zero());
   output_.saturated = f.commands.saturated || w.saturated;
+  return status;
 }
 
 }  // namespace falconry::devices

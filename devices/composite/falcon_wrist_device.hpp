@@ -16,13 +16,14 @@ class FalconWristDevice final : public HapticDevice {
                     std::vector<std::uint8_t> firmware);
   std::string name() const override { return "Falcon + wrist (6-DOF)"; }
   int degrees_of_freedom() const override { return 6; }
-  Status start(Clock& clock) override;
+  using HapticDevice::start;
+  Status start(Clock& clock, const StartProgress& progress) override;
   void stop() override;
-  void read(Nanos now) override;
-  void write(const Vec3& force_N, const Vec3& torque_Nm) override;
+  DeviceStatus read(Nanos now) override;
+  DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) override;
   const DeviceSample& sample() const override { return sample_; }
+  void clear_faults() override { wrist_.clear_faults(); }
   const DeviceOutput& output() const override { return output_; }
-  bool connected() const override { return falcon_.state().connected() && wrist_.state().connected(); }
 
  private:
   FalconDriver& falcon_;

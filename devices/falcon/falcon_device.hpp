@@ -12,8 +12,10 @@
 
 namespace falconry::devices {
 
-// firmware, homing, activation; `which` names the Falcon in a failure's message
-Status start_falcon(FalconDriver& driver, std::span<const std::uint8_t> firmware, Clock& clock, const char* which);
+// firmware, homing, activation; `which` names the Falcon in the progress
+// lines and in a failure's message
+Status start_falcon(FalconDriver& driver, std::span<const std::uint8_t> firmware, Clock& clock, const char* which,
+                    const StartProgress& progress);
 // a Falcon's joint torques and motor commands into slot 0 or 1 of a device's output
 void copy_falcon_output(const FalconState& state, DeviceOutput& out, int slot);
 
@@ -23,13 +25,13 @@ class FalconDevice final : public HapticDevice {
   FalconDevice(FalconDriver& driver, std::vector<std::uint8_t> firmware);
   std::string name() const override { return "Falcon"; }
   int degrees_of_freedom() const override { return 3; }
-  Status start(Clock& clock) override;
+  using HapticDevice::start;
+  Status start(Clock& clock, const StartProgress& progress) override;
   void stop() override { driver_.deactivate(); }
-  void read(Nanos now) override;
-  void write(const Vec3& force_N, const Vec3& torque_Nm) override;
+  DeviceStatus read(Nanos now) override;
+  DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) override;
   const DeviceSample& sample() const override { return sample_; }
   const DeviceOutput& output() const override { return output_; }
-  bool connected() const override { return driver_.state().connected(); }
 
  private:
   FalconDriver& driver_;

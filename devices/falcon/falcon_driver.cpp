@@ -119,18 +119,22 @@ void FalconDriver::mark_disconnected() {
   state_.commands = MotorCommands{};
 }
 
-void FalconDriver::read(Nanos now) {
-  if (state_.phase == FalconPhase::disconnected) return;
+DeviceStatus FalconDriver::read(Nanos now) {
+  if (state_.phase == FalconPhase::disconnected) return DeviceStatus::disconnected;
   std::array<std::uint8_t, 256> buf;
   bool fresh = false;
+  bool failed = false;
   FalconReport newest;
   for (int chunk = 0; chunk < 8; ++chunk) {
     const IoResult r = transport_.read(buf, std::chrono::microseconds(0));
     if (r.status == IoStatus::disconnected) {
       mark_disconnected();
-      return;
+      return DeviceStatus::disconnected;
     }
-    if (r.status == IoStatus::error) ++state_.transport_errors;
+    if (r.status == IoStatus::error) {
+      ++state_.transport_errors;
+      failed = true;
+    }
     if (r.bytes == 0) break;
     parser_.feed(std::span(buf).first(r.bytes), [&](const FalconPacket& frame) {
       if (auto report = decode_report(frame)) {
@@ -144,8 +148,11 @@ void FalconDriver::read(Nanos now) {
   if (!fresh) {
     // silence counts from the last report, or from the first read after a pause
     if (!last_heard_) last_heard_ = now;
-    if (now - *last_heard_ > options_.reply_timeout) mark_disconnected();
-    return;
+    if (now - *last_heard_ > options_.reply_timeout) {
+      mark_disconnected();
+      return DeviceStatus::disconnected;
+    }
+    return failed ? DeviceStatus::error : DeviceStatus::ok;
   }
   ++state_.reports;
   state_.last_report_time = now;
@@ -154,6 +161,7 @@ void FalconDriver::read(Nanos now) {
   state_.buttons = newest.buttons;
   state_.homed = newest.homed;
   if (state_.phase == FalconPhase::homed || state_.phase == FalconPhase::active) update_pose(now);
+  return failed ? DeviceStatus::error : DeviceStatus::ok;
 }
 
 void FalconDriver::update_pose(Nanos now) {
@@ -181,15 +189,15 @@ void FalconDriver::update_pose(Nanos now) {
   have_last_pose_ = true;
 }
 
-void FalconDriver::write(const Vec3& force_N) {
+DeviceStatus FalconDriver::write(const Vec3& force_N) {
   if (!force_N.allFinite()) return write(MotorCommands{}, Vec3::Zero(), Vec3::Zero());
   const Vec3 torque = joint_torques_Nm(state_.dx_dtheta, device_vector_to_mechanism(force_N));
   const MotorCommands commands = motor_commands(torque);
-  write(commands, commands.scale * torque, commands.scale * force_N);
+  return write(commands, commands.scale * torque, commands.scale * force_N);
 }
 
-void FalconDriver::write(const MotorCommands& commands, const Vec3& torque_Nm, const Vec3& force_N) {
-  if (state_.phase == FalconPhase::disconnected) return;
+DeviceStatus FalconDriver::write(const MotorCommands& commands, const Vec3& torque_Nm, const Vec3& force_N) {
+  if (state_.phase == FalconPhase::disconnected) return DeviceStatus::disconnected;
   FalconCommand command;
   command.leds = state_.leds;
   command.homing = homing_;
@@ -205,14 +213,19 @@ void FalconDriver::write(const MotorCommands& commands, const Vec3& torque_Nm, c
     state_.commands = MotorCommands{};
     state_.force_N.setZero();
   }
-  send(command);
+  return send(command);
 }
 
-void FalconDriver::send(const FalconCommand& command) {
+DeviceStatus FalconDriver::send(const FalconCommand& command) {
   const FalconPacket packet = encode_command(command);
   const IoResult r = transport_.write(packet);
-  if (r.status == IoStatus::disconnected) mark_disconnected();
-  else if (r.status != IoStatus::ok) ++state_.transport_errors;
+  if (r.status == IoStatus::disconnected) {
+    mark_disconnected();
+    return DeviceStatus::disconnected;
+  }
+  if (r.status == IoStatus::ok) return DeviceStatus::ok;
+  ++state_.transport_errors;
+  return DeviceStatus::error;
 }
 
 }  // namespace falconry::devices

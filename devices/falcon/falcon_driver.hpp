@@ -15,6 +15,7 @@
 #include "devices/falcon/falcon_kinematics.hpp"
 #include "devices/falcon/falcon_model.hpp"
 #include "devices/falcon/falcon_protocol.hpp"
+#include "devices/haptic_device.hpp"
 #include "devices/transport/byte_stream.hpp"
 
 namespace falconry::devices {
@@ -100,21 +101,21 @@ class FalconDriver {
   void deactivate();  // zero force from now on; stays homed
 
   // --- real-time: once per tick, read() then write() ---
-  void read(Nanos now);
+  DeviceStatus read(Nanos now);
   // Renders a device-frame force at the grip: J^T F to joint torques, to
   // motor commands (saturated together). Zero unless active and the pose is valid.
-  void write(const Vec3& force_N);
+  DeviceStatus write(const Vec3& force_N);
   // Sends commands computed elsewhere (a composite device's mapping, which
   // saturates its Falcons together): `torque_Nm` the joint torques they
   // render, `force_N` the device-frame force. Zero unless active and the pose is valid.
-  void write(const MotorCommands& commands, const Vec3& torque_Nm, const Vec3& force_N);
+  DeviceStatus write(const MotorCommands& commands, const Vec3& torque_Nm, const Vec3& force_N);
   void set_leds(std::uint8_t leds) { state_.leds = leds; }
 
   const FalconState& state() const { return state_; }
   const FalconModel& model() const { return model_; }
 
  private:
-  void send(const FalconCommand& command);
+  DeviceStatus send(const FalconCommand& command);
   void mark_disconnected();
   void update_pose(Nanos now);
 

@@ -98,17 +98,21 @@ void WristDriver::deactivate() {
   write(Vec3::Zero());
 }
 
-void WristDriver::read(Nanos now) {
-  if (state_.phase == WristPhase::disconnected) return;
+DeviceStatus WristDriver::read(Nanos now) {
+  if (state_.phase == WristPhase::disconnected) return DeviceStatus::disconnected;
   std::array<std::uint8_t, 256> buf;
+  bool failed = false;
   std::optional<WristStateFrame> newest;
   for (int chunk = 0; chunk < 8; ++chunk) {
     const IoResult r = stream_.read(buf, std::chrono::microseconds(0));
     if (r.status == IoStatus::disconnected) {
       mark_disconnected();
-      return;
+      return DeviceStatus::disconnected;
     }
-    if (r.status == IoStatus::error) ++state_.transport_errors;
+    if (r.status == IoStatus::error) {
+      ++state_.transport_errors;
+      failed = true;
+    }
     if (r.bytes == 0) break;
     parser_.feed(std::span(buf).first(r.bytes), [&](const WristFrame& frame) {
       const auto s = decode_state(frame);
@@ -133,8 +137,11 @@ void WristDriver::read(Nanos now) {
   state_.crc_errors = parser_.crc_errors();
   if (!newest) {
     if (!last_heard_) last_heard_ = now;
-    if (state_.phase == WristPhase::active && now - *last_heard_ > options_.reply_timeout) mark_disconnected();
-    return;
+    if (state_.phase == WristPhase::active && now - *last_heard_ > options_.reply_timeout) {
+      mark_disconnected();
+      return DeviceStatus::disconnected;
+    }
+    return failed || (state_.faults & kWristLatchedFaults) ? DeviceStatus::error : DeviceStatus::ok;
   }
   const Vec3 previous = state_.q_rad;
   for (int i = 0; i < 3; ++i) {
@@ -147,27 +154,28 @@ void WristDriver::read(Nanos now) {
   last_state_time_ = now;
   state_.faults = newest->faults;
   last_heard_ = now;
+  return failed || (state_.faults & kWristLatchedFaults) ? DeviceStatus::error : DeviceStatus::ok;
 }
 
-void WristDriver::write(const Vec3& joint_torque_Nm) {
-  drive(joint_torque_Nm.allFinite(), wrist_currents(params_, joint_torque_Nm));
+DeviceStatus WristDriver::write(const Vec3& joint_torque_Nm) {
+  return drive(joint_torque_Nm.allFinite(), wrist_currents(params_, joint_torque_Nm));
 }
 
-void WristDriver::write(const WristCurrents& currents) {
-  drive(currents.current_A.allFinite() && currents.torque_Nm.allFinite(), currents);
+DeviceStatus WristDriver::write(const WristCurrents& currents) {
+  return drive(currents.current_A.allFinite() && currents.torque_Nm.allFinite(), currents);
 }
 
-void WristDriver::drive(bool finite, const WristCurrents& currents) {
-  if (state_.phase == WristPhase::disconnected) return;
+DeviceStatus WristDriver::drive(bool finite, const WristCurrents& currents) {
+  if (state_.phase == WristPhase::disconnected) return DeviceStatus::disconnected;
   const bool on = state_.phase == WristPhase::active && finite;
   const WristCurrents c = on ? currents : WristCurrents{};
   state_.torque_Nm = c.torque_Nm;
   state_.current_A = c.current_A;
   state_.saturated = c.saturated;
-  send(on, c.current_A);
+  return send(on, c.current_A);
 }
 
-void WristDriver::send(bool enable, const Vec3& current_A) {
+DeviceStatus WristDriver::send(bool enable, const Vec3& current_A) {
   WristCommandFrame cmd;
   cmd.seq = seq_++;
   cmd.enable = enable;
@@ -177,8 +185,13 @@ void WristDriver::send(bool enable, const Vec3& current_A) {
     cmd.current_mA[i] = static_cast<std::int16_t>(std::lround(std::clamp(current_A[i], -30.0, 30.0) * 1000.0));
   }
   const IoResult r = stream_.write(encode(cmd).view());
-  if (r.status == IoStatus::disconnected) mark_disconnected();
-  else if (r.status != IoStatus::ok) ++state_.transport_errors;
+  if (r.status == IoStatus::disconnected) {
+    mark_disconnected();
+    return DeviceStatus::disconnected;
+  }
+  if (r.status == IoStatus::ok) return DeviceStatus::ok;
+  ++state_.transport_errors;
+  return DeviceStatus::error;
 }
 
 }  // namespace falconry::devices

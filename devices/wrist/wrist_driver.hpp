@@ -10,6 +10,7 @@
 #include "devices/transport/byte_stream.hpp"
 #include "devices/wrist/wrist_kinematics.hpp"
 #include "core/status.hpp"
+#include "devices/haptic_device.hpp"
 #include "devices/wrist/wrist_protocol.hpp"
 
 namespace falconry::devices {
@@ -60,17 +61,19 @@ class WristDriver {
   void clear_faults() { clear_requested_ = true; }
 
   // --- real-time ---
-  void read(Nanos now);
+  // error: a transfer failed, or the controller reports a latched fault
+  // (watchdog, overcurrent, encoder: its outputs are off until cleared)
+  DeviceStatus read(Nanos now);
   // joint torques through the motors' constants to currents (saturated together)
-  void write(const Vec3& joint_torque_Nm);
+  DeviceStatus write(const Vec3& joint_torque_Nm);
   // currents computed elsewhere (the Falcon + wrist mapping); zero unless active
-  void write(const WristCurrents& currents);
+  DeviceStatus write(const WristCurrents& currents);
 
   const WristState& state() const { return state_; }
 
  private:
-  void drive(bool finite, const WristCurrents& currents);
-  void send(bool enable, const Vec3& current_A);
+  DeviceStatus drive(bool finite, const WristCurrents& currents);
+  DeviceStatus send(bool enable, const Vec3& current_A);
   void mark_disconnected();
 
   WristParams params_;

@@ -16,6 +16,7 @@
 #include "app/experiment_command.hpp"
 #include "app/scene_config.hpp"
 #include "app/session.hpp"
+#include "engine/virtual_fixture.hpp"
 #include "scenes/needle.hpp"
 
 namespace falconry::app {
@@ -196,16 +197,26 @@ TEST(NeedleSession, TheStylusFeelsATorqueWhenTheInsertedNeedleIsPushedSidewaysOr
     ASSERT_TRUE(session.run_to_end(error)) << error;
     const auto& rows = session.kept();
     ASSERT_GT(rows.size(), 10000u);
+    // what the device renders is the scene's torque and its workspace
+    // constraint's (39 mm down, a grip 10 mm forward meets its sphere): the
+    // scene's is the rendered torque less the constraint's, from the same positions
+    const engine::StylusSphericalConstraint constraint(devices::seed_dual_falcon_geometry(),
+                                                       engine::SphericalConstraint{});
+    auto scene_torque_x = [&](const engine::HapticSnapshot& s) {
+      devices::DeviceSample at;
+      at.falcon_position_m = s.falcon_position_m;
+      return s.torque_Nm.x() - constraint.wrench(at).torque_Nm.x();
+    };
     double before = 0, after = 0, depth = 0;
     int n_before = 0, n_after = 0;
     for (const engine::HapticSnapshot& s : rows) {
       if (s.t_s > 7.0 && s.t_s < 8.0) {
-        before += s.torque_Nm.x();
+        before += scene_torque_x(s);
         ++n_before;
         depth = std::max(depth, s.scene_value);
       }
       if (s.t_s > 10.0) {
-        after += s.torque_Nm.x();
+        after += scene_torque_x(s);
         ++n_after;
       }
       EXPECT_EQ(s.faults & engine::kFaultSlave, 0u);

@@ -17,6 +17,7 @@
 #include "core/clock.hpp"
 #include "scenes/virtual_wall.hpp"
 #include "tests/support/emulated_falcon.hpp"
+#include "tests/support/function_task.hpp"
 
 namespace falconry::engine {
 namespace {
@@ -24,6 +25,7 @@ namespace {
 using namespace falconry::devices;
 
 using falconry::testing::EmulatedFalcon;
+using falconry::testing::FunctionTask;
 
 HandTrajectory hold_after_homing() { return falconry::testing::strokes_then_hold(); }
 
@@ -41,9 +43,10 @@ TEST(HapticRuntime, RendersASceneOnItsOwnThreadAndEndsAtZero) {
   FalconDevice device(f.driver, image());
   ASSERT_TRUE(device.start(clock));
   scenes::VirtualWallParams wall;
-  HapticRuntime rt(clock, device, [&](const DeviceSample& s, double, double) {
+  FunctionTask task([&](const DeviceSample& s, double, double) {
     return Wrench{scenes::wall_force(wall, s.position_m, s.velocity_m_s).force_N, Vec3::Zero()};
   });
+  HapticRuntime rt(clock, device, task);
   Status st;
   Recorder rec(csv("falconry_runtime_wall.csv"), {"t_s", "fx_N"}, st, 1, 100000);
   ASSERT_TRUE(st);
@@ -72,7 +75,8 @@ TEST(HapticRuntime, AStopRightAfterStartIsNeverLost) {
   std::atomic<int> rounds{0};
   std::thread worker([&] {
     for (int i = 0; i < 100; ++i) {
-      HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) { return Wrench{}; });
+      FunctionTask task([](const DeviceSample&, double, double) { return Wrench{}; });
+      HapticRuntime rt(clock, device, task);
       rt.start();
       rt.stop();  // a lost stop hangs here
       if (!device.start(clock)) return;  // the runtime stopped the device; bring it up again
@@ -93,9 +97,10 @@ TEST(HapticRuntime, ANonFiniteWrenchIsZeroInTheSameTick) {
   EmulatedFalcon f(clock, hold_after_homing());
   FalconDevice device(f.driver, image());
   ASSERT_TRUE(device.start(clock));
-  HapticRuntime rt(clock, device, [](const DeviceSample&, double t, double) {
+  FunctionTask task([](const DeviceSample&, double t, double) {
     return Wrench{t < 1.0 ? Vec3(1.0, 0, 0) : Vec3(NAN, 0, 0), Vec3::Zero()};
   });
+  HapticRuntime rt(clock, device, task);
   Status st;
   Recorder rec(csv("falconry_runtime_nan.csv"), {"t_s"}, st, 1, 100000);
   ASSERT_TRUE(st);
@@ -124,9 +129,10 @@ TEST(HapticRuntime, TheStylusRendersATorqueWithBothFalcons) {
   EmulatedFalcon a(clock, hold_after_homing()), b(clock, hold_after_homing());
   DualFalconDevice device({&a.driver, &b.driver}, seed_dual_falcon_geometry(), image());
   ASSERT_TRUE(device.start(clock));
-  HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) {
+  FunctionTask task([](const DeviceSample&, double, double) {
     return Wrench{Vec3::Zero(), Vec3(0.0, 0.15, 0.0)};  // a torque about y: tilt the stylus
   });
+  HapticRuntime rt(clock, device, task);
   rt.start();
   run_until(rt, 8.0);
   const HapticSnapshot s = rt.latest();
@@ -155,9 +161,10 @@ TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
   FalconWristDevice device(f.driver, wrist, params, image());
   ASSERT_TRUE(device.start(clock));
   // a torque about the device's x, which is z of frame F: only joint 5 at the home pose
-  HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) {
+  FunctionTask task([](const DeviceSample&, double, double) {
     return Wrench{Vec3::Zero(), Vec3(0.02, 0.0, 0.0)};
   });
+  HapticRuntime rt(clock, device, task);
   rt.start();
   run_until(rt, 7.0);
   const HapticSnapshot s = rt.latest();
@@ -170,22 +177,39 @@ TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
   EXPECT_EQ(f.emulator.motor_torque_Nm(), Vec3::Zero());
 }
 
-// a device whose positions are valid only on the ticks `valid` says
-class ScriptedValidity final : public HapticDevice {
+// a device whose positions are valid, and whose reads say ok, error or
+// disconnected, on the ticks its scripts say; it renders what it is given
+class ScriptedDevice final : public HapticDevice {
  public:
-  explicit ScriptedValidity(std::function<bool(int)> valid) : valid_(std::move(valid)) {}
-  std::string name() const override { return "scripted validity"; }
-  int degrees_of_freedom() const override { return 3; }
-  Status start(Clock&) override { return Status::ok(); }
-  void stop() override {}
-  void read(Nanos) override { sample_.valid = valid_(reads_++); }
-  void write(const Vec3& f, const Vec3&) override { output_.force_N = f; }
+  explicit ScriptedDevice(std::function<bool(int)> valid,
+                          std::function<DeviceStatus(int)> status = [](int) { return DeviceStatus::ok; })
+      : valid_(std::move(valid)), status_(std::move(status)) {}
+  std::string name() const override { return "scripted device"; }
+  int degrees_of_freedom() const override { return 6; }
+  using HapticDevice::start;
+  Status start(Clock&, const StartProgress&) override { return Status::ok(); }
+  void stop() override { ++stops; }
+  DeviceStatus read(Nanos) override {
+    const int i = reads_++;
+    sample_.valid = valid_(i);
+    return status_(i);
+  }
+  DeviceStatus write(const Vec3& f, const Vec3& t) override {
+    output_.force_N = f;
+    output_.torque_Nm = t;
+    return DeviceStatus::ok;
+  }
   const DeviceSample& sample() const override { return sample_; }
   const DeviceOutput& output() const override { return output_; }
-  bool connected() const override { return true; }
+  void clear_faults() override { ++clears; }
+  int reads() const { return reads_; }
+
+  std::atomic<int> clears{0};
+  int stops = 0;
 
  private:
   std::function<bool(int)> valid_;
+  std::function<DeviceStatus(int)> status_;
   int reads_ = 0;
   DeviceSample sample_;
   DeviceOutput output_;
@@ -195,14 +219,86 @@ TEST(HapticRuntime, NoPositionInTheFirstTicksIsStartingButALostPositionIsAFault)
   for (int lose = 0; lose < 2; ++lose) {
     SimulatedClock clock;
     // valid from tick 2; with `lose`, invalid again on ticks 100 to 109
-    ScriptedValidity device([lose](int i) { return i >= 2 && !(lose && i >= 100 && i < 110); });
-    HapticRuntime rt(clock, device, [](const DeviceSample&, double, double) { return Wrench{}; });
+    ScriptedDevice device([lose](int i) { return i >= 2 && !(lose && i >= 100 && i < 110); });
+    FunctionTask task([](const DeviceSample&, double, double) { return Wrench{}; });
+    HapticRuntime rt(clock, device, task);
     rt.start();
     run_until(rt, 0.3);
     const HapticSnapshot s = rt.latest();
     rt.stop();
     EXPECT_EQ(s.fault_count, lose ? 1u : 0u) << (lose ? "the lost position counts once" : "starting is no fault");
   }
+}
+
+std::vector<HapticSnapshot> run_and_keep(HapticRuntime& rt, double t_s) {
+  Status st;
+  const auto path = csv("falconry_runtime_scripted.csv");
+  Recorder rec(path, {"t_s"}, st, 1, 100000);
+  EXPECT_TRUE(st);
+  rt.start(&rec);
+  run_until(rt, t_s);
+  rt.stop();
+  EXPECT_TRUE(rec.stop());
+  std::filesystem::remove(path);
+  return rec.kept();
+}
+
+TEST(HapticRuntime, ADeviceErrorIsZeroForceAndOneCountedFaultWhileItLasts) {
+  SimulatedClock clock;
+  ScriptedDevice device([](int) { return true; },
+                        [](int i) { return i >= 700 && i < 710 ? DeviceStatus::error : DeviceStatus::ok; });
+  FunctionTask push([](const DeviceSample&, double, double) { return Wrench{Vec3(1.0, 0, 0), Vec3::Zero()}; });
+  HapticRuntime rt(clock, device, push);
+  int during = 0;
+  for (const HapticSnapshot& s : run_and_keep(rt, 1.0)) {
+    if (s.tick >= 700 && s.tick < 710) {
+      ++during;
+      EXPECT_EQ(s.force_N, Vec3::Zero()) << "tick " << s.tick;
+      EXPECT_TRUE(s.faults & kFaultDevice);
+      EXPECT_EQ(s.fault_count, 1u);
+    } else if (s.tick >= 710) {
+      EXPECT_EQ(s.faults & kFaultDevice, 0u);
+      EXPECT_NEAR(s.force_N.x(), 1.0, 1e-12) << "the guard does not latch a device error";
+    }
+  }
+  EXPECT_EQ(during, 10);
+  EXPECT_EQ(rt.device_status(), DeviceStatus::ok);
+}
+
+TEST(HapticRuntime, ADisconnectedDeviceEndsTheLoopAtZeroAndSaysSo) {
+  SimulatedClock clock;
+  ScriptedDevice device([](int) { return true; },
+                        [](int i) { return i >= 300 ? DeviceStatus::disconnected : DeviceStatus::ok; });
+  FunctionTask push([](const DeviceSample&, double, double) { return Wrench{Vec3(1.0, 0, 0), Vec3::Zero()}; });
+  HapticRuntime rt(clock, device, push);
+  rt.start();
+  for (int i = 0; i < 2000 && rt.running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_FALSE(rt.running()) << "the loop ends by itself";
+  rt.stop();
+  EXPECT_EQ(rt.device_status(), DeviceStatus::disconnected);
+  EXPECT_EQ(device.reads(), 301);
+  EXPECT_EQ(device.output().force_N, Vec3::Zero()) << "the last write was zero";
+  EXPECT_EQ(device.stops, 1);
+}
+
+TEST(HapticRuntime, ClearFaultReachesTheDeviceAndPublishedParamsTheTaskBetweenTicks) {
+  SimulatedClock clock;
+  ScriptedDevice device([](int) { return true; });
+  FunctionTask task([](const DeviceSample&, double, double) { return Wrench{}; });
+  HapticRuntime rt(clock, device, task);
+  rt.start();
+  run_until(rt, 0.1);
+  ParamValues v{};
+  v[2] = 42.0;
+  rt.publish_params(v);
+  rt.clear_fault();
+  while (rt.running() && rt.latest().params_applied == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  run_until(rt, rt.latest().t_s + 0.01);
+  rt.stop();
+  EXPECT_EQ(task.applied, 1);
+  EXPECT_EQ(task.last_params[2], 42.0);
+  EXPECT_EQ(rt.latest().params_applied, 1u);
+  EXPECT_EQ(device.clears.load(), 1);
 }
 
 }  // namespace

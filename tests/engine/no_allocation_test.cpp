@@ -91,8 +91,7 @@ TEST(NoAllocation, FalconTick) {
 TEST(NoAllocation, DualFalconTick) {
   SimulatedClock clock;
   EmulatedFalcon a(clock, strokes()), b(clock, strokes());
-  DualFalconDevice device({&a.driver, &b.driver}, seed_dual_falcon_geometry(), test_firmware(),
-                          [](const Vec3& p) { return Vec3(-100.0 * p); });
+  DualFalconDevice device({&a.driver, &b.driver}, seed_dual_falcon_geometry(), test_firmware());
   ASSERT_TRUE(device.start(clock));
   EXPECT_EQ(allocations_in_ticks(clock, clock, device, 5000), 0);
   EXPECT_TRUE(device.sample().valid);

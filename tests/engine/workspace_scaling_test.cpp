@@ -87,46 +87,5 @@ TEST(TranslationScaling, ScalesAndRehomesWithoutAJump) {
   EXPECT_TRUE(t.scale(Vec3(0.02, 0.01, 0)).isApprox(before + Vec3(0.03, 0, 0)));
 }
 
-TEST(SphericalConstraint, ZeroInsideAThousandNewtonsPerMetreOutside) {
-  const SphericalConstraint c;
-  EXPECT_EQ(c.force_N(Vec3::Zero()), Vec3::Zero()) << "the workspace centre is inside";
-  EXPECT_EQ(c.force_N(Vec3(0.012, 0, 0)), Vec3::Zero()) << "13 mm toward the user is the surface";
-  std::mt19937 rng(4);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (int i = 0; i < 100; ++i) {
-    const Vec3 dir = Vec3(n(rng), n(rng), n(rng)).normalized();
-    const double depth = 0.001 * (1 + i % 10);
-    const Vec3 f = c.force_N(c.centre_m + (c.radius_m + depth) * dir);
-    EXPECT_NEAR(f.norm(), 1000.0 * depth, 1e-9);
-    EXPECT_LT((f.normalized() + dir).norm(), 1e-12) << "along the normal, toward the centre";
-    EXPECT_EQ(c.force_N(c.centre_m + (c.radius_m - depth) * dir), Vec3::Zero());
-  }
-}
-
-// The constraint force joins each Falcon's share of the wrench before the
-// motor commands saturate, so saturation scales the sum.
-TEST(SphericalConstraint, IsAddedBeforeSaturation) {
-  using namespace falconry::devices;
-  const FalconModel model;
-  const DualFalconGeometry g = seed_dual_falcon_geometry();
-  const SphericalConstraint c;
-  const std::array<Vec3, 2> p = {Vec3(0.04, 0, 0), Vec3(0.0, 0.0, 0.0)};  // Falcon 1 pulled 27 mm past the surface
-  const StylusPose pose = stylus_pose(g, p[0], p[1]);
-  const StylusWrench w = distribute_wrench(g, pose, Vec3(0, 0, -1.0), Vec3::Zero());
-  std::array<Mat3, 2> J;
-  std::array<Vec3, 2> total;
-  for (int i = 0; i < 2; ++i) {
-    FalconIk ik;
-    ASSERT_EQ(inverse_kinematics(model, device_to_mechanism(model, p[i]), ik), IkStatus::ok);
-    ASSERT_TRUE(forward_jacobian(ik, J[i]));
-    total[i] = w.falcon_forces_N[i] + c.force_N(p[i]);
-  }
-  EXPECT_NEAR(c.force_N(p[0]).norm(), 27.0, 1e-9);
-  const DualMotorCommands cmd = dual_motor_commands(J, total);
-  EXPECT_LT(cmd.scale, 1.0) << "the 27 N end stop saturates Falcon 1";
-  const Vec3 tau1 = joint_torques_Nm(J[0], device_vector_to_mechanism(total[0]));
-  EXPECT_LT((cmd.torques_Nm[0] - cmd.scale * tau1).norm(), 1e-12);
-}
-
 }  // namespace
 }  // namespace falconry::engine

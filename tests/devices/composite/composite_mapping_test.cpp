@@ -25,8 +25,7 @@ TEST(DualFalconMapping, TickMatchesTheFormulasStepByStep) {
   const StylusPose expected = stylus_pose(g, p1, p2);
   EXPECT_LT((m.pose().handle_m - expected.handle_m).norm(), 1e-9);
   const Vec3 F(1, 2, -1), tau(0.05, -0.02, 0.03);
-  const std::array<Vec3, 2> extra = {Vec3(-0.5, 0, 0), Vec3::Zero()};
-  const DualMotorCommands& c = m.render(F, tau, extra);
+  const DualMotorCommands& c = m.render(F, tau);
   const StylusWrench w = distribute_wrench(g, expected, F, tau);
   std::array<Mat3, 2> J;
   for (int i = 0; i < 2; ++i) {
@@ -34,8 +33,7 @@ TEST(DualFalconMapping, TickMatchesTheFormulasStepByStep) {
     ASSERT_EQ(inverse_kinematics(model(), device_to_mechanism(model(), i == 0 ? p1 : p2), ik), IkStatus::ok);
     ASSERT_TRUE(forward_jacobian(ik, J[i]));
   }
-  const DualMotorCommands direct =
-      dual_motor_commands(J, {w.falcon_forces_N[0] + extra[0], w.falcon_forces_N[1] + extra[1]});
+  const DualMotorCommands direct = dual_motor_commands(J, w.falcon_forces_N);
   for (int i = 0; i < 2; ++i) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.falcons[i].counts[k], direct.falcons[i].counts[k], 1);
   }

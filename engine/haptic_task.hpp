@@ -1,0 +1,34 @@
+// What the haptic thread runs between reading the device and writing it: a
+// scene, or anything else that turns the device's pose into a wrench. The
+// runtime calls it from the haptic thread only; everything here is real-time
+// (no allocation, no locks, no logging).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "core/eigen_types.hpp"
+#include "devices/haptic_device.hpp"
+#include "engine/snapshot.hpp"
+
+namespace falconry::engine {
+
+// A task's live parameters (its gains), as one set: published whole by the UI
+// and taken by the haptic thread between ticks, so no tick sees half an edit.
+using ParamValues = std::array<double, kSnapshotParams>;
+
+class HapticTask {
+ public:
+  virtual ~HapticTask() = default;
+  // a new parameter set, between ticks
+  virtual void apply(const ParamValues& values) = 0;
+  // the wrench at the tool point (device frame) for the device's pose; `t_s`
+  // is the time since the loop started, `dt_s` the nominal period
+  virtual Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) = 0;
+  // the task's state into the tick's snapshot, before it is published and recorded
+  virtual void annotate(HapticSnapshot& snapshot) const = 0;
+  // faults only the task can see (kFault* bits), as of its last tick
+  virtual std::uint32_t faults() const { return 0; }
+};
+
+}  // namespace falconry::engine
