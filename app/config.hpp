@@ -9,7 +9,7 @@
 
 #include "core/status.hpp"
 #include "engine/safety.hpp"
-#include "scenes/virtual_wall.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 
 namespace falconry::app {
 

@@ -12,8 +12,8 @@
 #include "app/session.hpp"
 #include "engine/plot.hpp"
 #include "engine/teleoperation.hpp"
-#include "scenes/ball_beam.hpp"
-#include "scenes/needle.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
+#include "scenes/needle/needle.hpp"
 
 namespace falconry::app {
 

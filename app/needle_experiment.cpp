@@ -9,7 +9,7 @@
 #include <ostream>
 
 #include "engine/plot.hpp"
-#include "scenes/needle.hpp"
+#include "scenes/needle/needle.hpp"
 
 namespace falconry::app {
 

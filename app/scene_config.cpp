@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "app/toml_reader.hpp"
-#include "scenes/needle.hpp"
+#include "scenes/needle/needle.hpp"
 
 namespace falconry::app {
 

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "core/status.hpp"
-#include "scenes/ball_beam_config.hpp"
-#include "scenes/needle_config.hpp"
+#include "scenes/ball_beam/ball_beam_config.hpp"
+#include "scenes/needle/needle_config.hpp"
 
 namespace falconry::app {
 

@@ -19,7 +19,7 @@
 #include "engine/haptic_runtime.hpp"
 #include "engine/render/offscreen.hpp"
 #include "engine/render/renderer.hpp"
-#include "scenes/wall_scene.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 using namespace falconry;
 using namespace falconry::devices;

@@ -10,9 +10,9 @@
 #include <cmath>
 #include <vector>
 
-#include "scenes/ball_beam.hpp"
-#include "scenes/needle.hpp"
-#include "scenes/wall_scene.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
+#include "scenes/needle/needle.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
 #include "scenes/scene.hpp"
 
-#include "scenes/ball_beam.hpp"
-#include "scenes/needle.hpp"
-#include "scenes/wall_scene.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
+#include "scenes/needle/needle.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 namespace falconry::scenes {
 

@@ -17,9 +17,9 @@
 #include "engine/haptic_task.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
-#include "scenes/ball_beam_config.hpp"
-#include "scenes/needle_config.hpp"
-#include "scenes/virtual_wall.hpp"
+#include "scenes/ball_beam/ball_beam_config.hpp"
+#include "scenes/needle/needle_config.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 
 namespace falconry::scenes {
 

@@ -16,7 +16,7 @@ falconry_add_test(NAME engine_test
   LIBS falconry_engine)
 falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp engine/virtual_fixture_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME virtual_wall_test SOURCES scenes/virtual_wall_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME virtual_wall_test SOURCES scenes/wall/virtual_wall_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME app_test
   SOURCES app/kin_command_test.cpp app/config_test.cpp app/device_config_test.cpp app/cli_test.cpp
   LIBS falconry_app nlohmann_json::nlohmann_json)
@@ -41,8 +41,8 @@ target_compile_definitions(window_test PRIVATE FALCONRY_BINARY="$<TARGET_FILE:fa
 add_test(NAME XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce COMMAND window_test)
 set_tests_properties(XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
   PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
-falconry_add_test(NAME ball_beam_test SOURCES scenes/ball_beam_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME tissue_test SOURCES scenes/tissue_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME slave_arm_test SOURCES scenes/slave_arm_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME needle_test SOURCES scenes/needle_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME ball_beam_test SOURCES scenes/ball_beam/ball_beam_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME tissue_test SOURCES scenes/needle/tissue_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME slave_arm_test SOURCES scenes/needle/slave_arm_test.cpp LIBS falconry_scenes)
+falconry_add_test(NAME needle_test SOURCES scenes/needle/needle_test.cpp LIBS falconry_scenes)
 falconry_add_test(NAME needle_experiment_test SOURCES app/needle_experiment_test.cpp LIBS falconry_app)

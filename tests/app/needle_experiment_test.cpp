@@ -17,7 +17,7 @@
 #include "app/scene_config.hpp"
 #include "app/session.hpp"
 #include "engine/virtual_fixture.hpp"
-#include "scenes/needle.hpp"
+#include "scenes/needle/needle.hpp"
 
 namespace falconry::app {
 namespace {

@@ -16,8 +16,8 @@
 #include "app/presets.hpp"
 #include "app/scene_config.hpp"
 #include "app/session.hpp"
-#include "scenes/ball_beam.hpp"
-#include "scenes/wall_scene.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 namespace falconry::app {
 namespace {

@@ -15,7 +15,7 @@
 #include "devices/emulation/scripted_hand.hpp"
 #include "devices/wrist/wrist_emulator.hpp"
 #include "core/clock.hpp"
-#include "scenes/virtual_wall.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 #include "tests/support/emulated_falcon.hpp"
 #include "tests/support/function_task.hpp"
 

@@ -19,7 +19,7 @@
 #include "core/exchange.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
-#include "scenes/virtual_wall.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 #include "tests/support/emulated_falcon.hpp"
 
 // GCC pairs the replaced operators with the built-in ones when it inlines and

@@ -10,7 +10,7 @@
 #include "devices/emulation/scripted_hand.hpp"
 #include "core/clock.hpp"
 #include "engine/haptic_loop.hpp"
-#include "scenes/virtual_wall.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 
 namespace falconry::devices {
 namespace {

@@ -1,4 +1,4 @@
-#include "scenes/needle.hpp"
+#include "scenes/needle/needle.hpp"
 
 #include <algorithm>
 #include <cmath>

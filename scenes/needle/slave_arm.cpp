@@ -1,4 +1,4 @@
-#include "scenes/slave_arm.hpp"
+#include "scenes/needle/slave_arm.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "engine/render/mesh.hpp"
-#include "scenes/needle.hpp"
+#include "scenes/needle/needle.hpp"
 
 namespace falconry::scenes {
 namespace {

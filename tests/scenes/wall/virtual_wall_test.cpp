@@ -1,4 +1,4 @@
-#include "scenes/virtual_wall.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "scenes/tissue.hpp"
+#include "scenes/needle/tissue.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 
 #include "engine/render/offscreen.hpp"
 #include "engine/render/renderer.hpp"
-#include "scenes/ball_beam.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
 
 namespace falconry::scenes {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "scenes/tissue.hpp"
+#include "scenes/needle/tissue.hpp"
 
 namespace falconry::scenes {
 namespace {

@@ -41,7 +41,7 @@
 #include <random>
 
 #include "engine/render/mesh.hpp"
-#include "scenes/needle_config.hpp"
+#include "scenes/needle/needle_config.hpp"
 #include "scenes/scene.hpp"
 
 namespace falconry::scenes {

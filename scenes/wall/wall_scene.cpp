@@ -1,4 +1,4 @@
-#include "scenes/wall_scene.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 namespace falconry::scenes {
 

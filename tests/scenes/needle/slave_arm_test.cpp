@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "scenes/slave_arm.hpp"
+#include "scenes/needle/slave_arm.hpp"
 
 namespace falconry::scenes {
 namespace {

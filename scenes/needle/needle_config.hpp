@@ -3,8 +3,8 @@
 #pragma once
 
 #include "engine/teleoperation.hpp"
-#include "scenes/slave_arm.hpp"
-#include "scenes/tissue.hpp"
+#include "scenes/needle/slave_arm.hpp"
+#include "scenes/needle/tissue.hpp"
 
 namespace falconry::scenes {
 

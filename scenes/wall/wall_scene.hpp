@@ -4,7 +4,7 @@
 #pragma once
 
 #include "scenes/scene.hpp"
-#include "scenes/virtual_wall.hpp"
+#include "scenes/wall/virtual_wall.hpp"
 
 namespace falconry::scenes {
 

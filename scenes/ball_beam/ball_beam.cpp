@@ -1,4 +1,4 @@
-#include "scenes/ball_beam.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
 
 #include <algorithm>
 #include <cmath>

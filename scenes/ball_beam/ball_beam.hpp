@@ -38,7 +38,7 @@
 
 #include "engine/physics_world.hpp"
 #include "engine/workspace_scaling.hpp"
-#include "scenes/ball_beam_config.hpp"
+#include "scenes/ball_beam/ball_beam_config.hpp"
 #include "scenes/scene.hpp"
 
 namespace falconry::scenes {
