@@ -23,7 +23,8 @@ add_library(falconry_app STATIC
   device_rig.cpp
   session.cpp
   presets.cpp
-  scene_config.cpp
+  scene_params.cpp
+  params_command.cpp
   experiment_command.cpp
   needle_experiment.cpp
   panel.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "app/toml_reader.hpp"
+#include "scenes/registry.hpp"
 
 namespace falconry::app {
 
@@ -11,20 +12,28 @@ Status load_config(const std::filesystem::path& path, Config& config) {
   // read into a copy: a file that fails half-way changes nothing
   Config next = config;
   std::string firmware, out;
-  double ramp_s = to_seconds(next.limits.ramp);
   double cpu = next.haptic_cpu;
   const bool ok =
       r.string("falcon.firmware", firmware) && r.string("falcon.serial", next.serial) &&
       r.string("falcon.serial_2", next.serial_2) && r.string("wrist.serial", next.wrist_serial) &&
       r.number("loop.rate_hz", next.rate_hz, 500.0, 4000.0) && r.number("loop.haptic_cpu", cpu, -1.0, 1023.0) &&
       r.number("run.duration_s", next.duration_s, 0.001, 86400.0) && r.string("run.out", out) &&
-      r.number("wall.offset_m", next.wall.offset_m, -0.1, 0.1) &&
-      r.number("wall.stiffness_N_m", next.wall.stiffness_N_m, 0.0, 10000.0) &&
-      r.number("wall.damping_N_s_m", next.wall.damping_N_s_m, 0.0, 100.0) &&
-      r.number("safety.max_force_N", next.limits.max_force_N, 0.0, 20.0) &&
-      r.number("safety.max_torque_Nm", next.limits.max_torque_Nm, 0.0, 5.0) &&
-      r.number("safety.ramp_s", ramp_s, 0.0, 10.0) && r.only_asked();
+      true;
   if (!ok) return r.status();
+  const auto& limits = engine::force_limit_params();
+  for (const auto& [i, v] : read_params(r, "safety.", param_specs(limits), false)) limits[i].set(next.limits, v);
+  if (!r.ok()) return r.status();
+  // each scene's table, checked against its parameters and with its own file
+  next.scene_overrides.clear();
+  for (const scenes::SceneKind& kind : scenes::scene_kinds()) {
+    if (!r.has_table(kind.name)) continue;
+    const auto settings = kind.defaults();
+    const ParamReadings read = read_params(r, kind.name + ".", settings->specs(), false);
+    if (!r.ok()) return r.status();
+    next.scene_overrides[kind.name] = read;
+    if (Status s = load_scene_settings(kind, next, *settings); !s) return Status::error(path.string() + ": " + s.message());
+  }
+  if (!r.only_asked()) return r.status();
   if (cpu != std::floor(cpu)) return Status::error(path.string() + ": loop.haptic_cpu must be a whole number");
   next.haptic_cpu = static_cast<int>(cpu);
   if (!firmware.empty()) {
@@ -32,8 +41,21 @@ Status load_config(const std::filesystem::path& path, Config& config) {
     next.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
   }
   if (!out.empty()) next.out = out;
-  next.limits.ramp = from_seconds(ramp_s);
   config = next;
+  return Status::ok();
+}
+
+Status load_scene_settings(const scenes::SceneKind& kind, const Config& config, scenes::SceneSettings& settings) {
+  std::unique_ptr<scenes::SceneSettings> next = settings.clone();
+  if (!kind.file.empty()) {
+    if (Status s = load_scene_file(scene_file(kind), *next); !s) return s;
+  }
+  if (const auto it = config.scene_overrides.find(kind.name); it != config.scene_overrides.end()) {
+    for (const auto& [i, v] : it->second) next->set(i, v);
+    if (const std::string why = next->check(); !why.empty())
+      return Status::error("the configuration's [" + kind.name + "] table: " + why);
+  }
+  for (std::size_t i = 0; i < next->specs().size(); ++i) settings.set(i, next->get(i));
   return Status::ok();
 }
 

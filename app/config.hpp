@@ -5,11 +5,12 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 
+#include "app/scene_params.hpp"
 #include "core/status.hpp"
 #include "engine/safety.hpp"
-#include "scenes/wall/virtual_wall.hpp"
 
 namespace falconry::app {
 
@@ -25,11 +26,16 @@ struct Config {
   // [run]
   double duration_s = 10.0;
   std::filesystem::path out = "falconry-out";
-  // [wall]
-  scenes::VirtualWallParams wall{};
   // [safety]
   engine::ForceLimits limits{};
+  // [<scene>] tables: a scene's parameters over its own file ([wall]
+  // stiffness_N_m, [ball-beam.feel] torque_gain), by scene name
+  std::map<std::string, ParamReadings> scene_overrides;
 };
+
+// A scene's settings as a run starts it: the defaults, its shipped file, the
+// configuration's [<scene>] table, then the cross-checks.
+Status load_scene_settings(const scenes::SceneKind& kind, const Config& config, scenes::SceneSettings& settings);
 
 // Reads `path` over the defaults in `config`.
 Status load_config(const std::filesystem::path& path, Config& config);

@@ -17,50 +17,6 @@
 
 namespace falconry::app {
 
-// A player who keeps the ball centred. Outer loop: a PD law on the ball's
-// place on the plate gives the acceleration wanted, hence the tilt that gives
-// it on a rolling ball (a = 5/7 g sin tilt). Inner loop: the displayed torque
-// pushes the hand, so the hand's aim is corrected by the integral of the
-// plate's tilt error, as a person leans into a load they feel. Gains chosen
-// for about a second to settle; the inner loop slower (6 to 15 /s): at 30 /s
-// it oscillated against the device's and the plate's lag.
-devices::PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene) {
-  struct Aim {
-    Vec3 correction = Vec3::Zero();  // rotation vector added to the wanted tilt
-    double last_t = -1.0;
-  };
-  auto aim = std::make_shared<Aim>();
-  return [&scene, aim](double t) {
-    const Vec3 p = scene.ball_on_plate_m(), v = scene.ball_velocity_m_s();
-    const double kp = 1.6, kd = 2.5, roll = 5.0 / 7.0 * 9.81;
-    // the wrist's hand (1.5 N m/rad) gives more under the torque it feels than
-    // the stylus' two grips (about 3.4 N m/rad): it leans in faster
-    const double ki = scene.degrees_of_freedom() == 6 ? 15.0 : 6.0;
-    const Vec3 a = -kp * p - kd * v;
-    const double ty = std::clamp(a.x() / roll, -0.3, 0.3), tx = std::clamp(-a.y() / roll, -0.3, 0.3);
-    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(tx, Vec3::UnitX()) * Eigen::AngleAxisd(ty, Vec3::UnitY()));
-    // each emulator calls this from its own substeps, a little out of step
-    // with the other's: integrate over the newest time seen, not over calls
-    const double dt = aim->last_t < 0.0 ? 0.0 : std::clamp(t - aim->last_t, 0.0, 0.01);
-    aim->last_t = std::max(aim->last_t, t);
-    const Vec3 error = rotation_log((tilt * scene.plate_orientation().conjugate()).normalized());
-    aim->correction = (aim->correction + ki * dt * Vec3(error.x(), error.y(), 0.0)).cwiseMax(-0.4).cwiseMin(0.4);
-    const Eigen::Quaterniond aimed = rotation_exp(aim->correction) * tilt;
-    if (scene.degrees_of_freedom() < 5) return devices::HandPose(scene.grip_for_tilt(aimed), Eigen::Quaterniond::Identity());
-    return devices::HandPose(Vec3::Zero(), scene.hand_for_tilt(aimed));
-  };
-}
-
-devices::PoseTrajectory scripted_player(scenes::Scene& scene) {
-  if (auto* game = dynamic_cast<scenes::BallBeamScene*>(&scene)) return ball_beam_player(*game);
-  if (auto* needle = dynamic_cast<scenes::NeedleScene*>(&scene)) {
-    NeedlePlan plan;
-    plan.penetrations = 1000;  // as many as the run has time for
-    return needle_player(*needle, plan);
-  }
-  return devices::scripted_pose;
-}
-
 namespace {
 
 Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector<engine::HapticSnapshot>& rows,
@@ -89,10 +45,11 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
       panels[j].series[1].x.push_back(s.t_s);
       panels[j].series[1].y.push_back(1e3 * (wrist ? s.operator_joint_torque_Nm[static_cast<int>(j)] : s.operator_torque_Nm[static_cast<int>(j)]));
     }
+    const auto on = engine::read_view_member(s, &scenes::BallBeamView::ball_on_plate_m);
     ball.series[0].x.push_back(s.t_s);
-    ball.series[0].y.push_back(1e3 * s.figures[6]);
+    ball.series[0].y.push_back(1e3 * on[0]);
     ball.series[1].x.push_back(s.t_s);
-    ball.series[1].y.push_back(1e3 * s.figures[7]);
+    ball.series[1].y.push_back(1e3 * on[1]);
   }
   panels.push_back(ball);
   return write_png(path, engine::render_plot(panels, 1200, 1400));
@@ -108,21 +65,22 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
          "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,balance_s,falls\n"
       << std::setprecision(9);
     for (const engine::HapticSnapshot& s : rows) {
-      f << s.t_s << ',' << s.bodies[1].position[0] << ',' << s.bodies[1].position[1] << ',' << s.bodies[1].position[2]
-        << ',' << s.figures[6] << ',' << s.figures[7] << ',' << s.figures[3] << ',' << s.figures[4] << ','
-        << s.figures[5] << ',' << s.torque_Nm.x() << ',' << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',';
+      const scenes::BallBeamView v = engine::read_view<scenes::BallBeamView>(s);
+      f << s.t_s << ',' << v.ball_m[0] << ',' << v.ball_m[1] << ',' << v.ball_m[2] << ',' << v.ball_on_plate_m[0] << ','
+        << v.ball_on_plate_m[1] << ',' << v.tau_ball_Nm[0] << ',' << v.tau_ball_Nm[1] << ',' << v.tau_ball_Nm[2] << ','
+        << s.torque_Nm.x() << ',' << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',';
       for (std::size_t j = 3; j < 6; ++j) f << (wrist ? s.joint_torque_Nm[j] : 0.0) << ',';
       f << s.operator_torque_Nm.x() << ',' << s.operator_torque_Nm.y() << ',' << s.operator_torque_Nm.z() << ','
         << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
-        << s.operator_joint_torque_Nm.z() << ',' << s.scene_value << ',' << s.figures[0] << '\n';
+        << s.operator_joint_torque_Nm.z() << ',' << v.balance_s << ',' << v.falls << '\n';
     }
     if (!f) return Status::error("writing " + csv.string() + " failed (disk full?)");
   }
   const auto png = folder / "ball_beam_torques.png";
   if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;
-  const engine::HapticSnapshot& last = rows.back();
-  out << "result: " << static_cast<int>(last.figures[0]) << " falls; this round " << last.scene_value
-      << " s; best finished round " << last.figures[1] << " s\n";
+  const scenes::BallBeamView last = engine::read_view<scenes::BallBeamView>(rows.back());
+  out << "result: " << last.falls << " falls; this round " << last.balance_s << " s; best finished round "
+      << last.best_s << " s\n";
   out << "wrote " << rows.size() << " rows to " << csv.string() << "\nwrote " << png.string() << '\n';
   return Status::ok();
 }
@@ -179,19 +137,19 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   so.keep_every = 1;
   if (o.operator_kind == "scripted") {
     if (needle) {
-      const NeedlePlan plan = o.plan;
+      const scenes::NeedlePlan plan = o.plan;
+      // the session opened the needle scene: it is a NeedleScene
       so.script_for = [plan](scenes::Scene& scene) {
-        return needle_player(dynamic_cast<scenes::NeedleScene&>(scene), plan);
+        return scenes::needle_player(static_cast<scenes::NeedleScene&>(scene), plan);
       };
     } else {
-      so.script_for = scripted_player;
+      so.scripted = true;
     }
   }
   if (needle) {
     // the scheme from the first tick (the scene starts in it, no blend)
-    const auto scheme =
-        o.scheme == "coupled" ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
-    so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.needle.scheme = scheme; };
+    const double scheme = o.scheme == "coupled" ? 1.0 : 0.0;
+    so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.set(*s.find("teleoperation.scheme"), scheme); };
   }
   Session session(so);
   std::string error;

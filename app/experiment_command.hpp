@@ -11,12 +11,7 @@
 
 #include "app/config.hpp"
 #include "app/needle_experiment.hpp"
-#include "devices/emulation/operator_hand.hpp"
-
-namespace falconry::scenes {
-class BallBeamScene;
-class Scene;
-}
+#include "scenes/needle/needle_player.hpp"
 
 namespace falconry::app {
 
@@ -28,14 +23,8 @@ struct ExperimentOptions {
   double duration_s = 20.0;                // ball-beam; the needle run's length follows from its plan
   // needle
   std::string scheme = "uncoupled";  // uncoupled (seed Fig. 6) | coupled (Fig. 7)
-  NeedlePlan plan{};
+  scenes::NeedlePlan plan{};
 };
-
-// the scripted player of the ball-and-beam game (it runs on the haptic thread)
-devices::PoseTrajectory ball_beam_player(scenes::BallBeamScene& scene);
-// for a session: the ball-and-beam player or the needle's on those scenes
-// (insertions without end), the wandering devices::scripted_pose on any other
-devices::PoseTrajectory scripted_player(scenes::Scene& scene);
 
 int run_experiment(const ExperimentOptions& options, std::ostream& out, std::ostream& err);
 

@@ -53,7 +53,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     return 2;
   }
   so.clock = choice.emulated ? o.clock : "real";
-  so.script_for = scripted_player;  // on the ball and beam, one who keeps the ball on the plate
+  so.scripted = true;  // the scene's own player: on the ball and beam, one who keeps the ball on the plate
   so.duration = from_seconds(o.frames / o.fps);
   so.keep_every = 1;
   Session session(so);

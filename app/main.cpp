@@ -10,7 +10,8 @@
 #include "app/headless_command.hpp"
 #include "app/kin_command.hpp"
 #include "app/window_app.hpp"
-#include "scenes/scene.hpp"
+#include "app/params_command.hpp"
+#include "scenes/registry.hpp"
 #include "app/run_command.hpp"
 #include "devices/falcon/falcon_model.hpp"
 
@@ -81,6 +82,11 @@ int falconry_main(int argc, char** argv) {
   experiment_cmd->add_flag("--same-site", experiment.plan.same_site,
                            "needle: every insertion through the first one's hole (default: a new site each time)");
   auto* devices_cmd = cli.add_subcommand("devices", "list connected Falcons and their firmware state");
+  auto* params_cmd = cli.add_subcommand(
+      "params", "every scene's parameters (keys, bounds, defaults, origins) as Markdown, or a scene's settings file");
+  std::string params_toml;
+  params_cmd->add_option("--toml", params_toml, "print this scene's settings file (its defaults) instead")
+      ->check(CLI::IsMember(scenes::scene_names()));
   auto* kin_cmd = cli.add_subcommand("kin", "kinematics of every device: JSON lines on stdin, JSON lines on stdout");
   std::string dual_path = app::asset_path("devices/dual_falcon.toml").string();
   std::string wrist_path = app::asset_path("devices/falcon_wrist.toml").string();
@@ -107,6 +113,7 @@ int falconry_main(int argc, char** argv) {
     return 0;
   }
   if (devices_cmd->parsed()) return app::run_devices(std::cout, std::cerr);
+  if (params_cmd->parsed()) return app::run_params(params_toml, std::cout, std::cerr);
 
   if (!config_path.empty()) {
     if (Status s = app::load_config(config_path, run.config); !s) {

@@ -15,85 +15,9 @@ namespace falconry::app {
 
 namespace {
 
-constexpr int kGridSide = 5;
+using scenes::NeedleView;
 
-double smoothstep(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * (3.0 - 2.0 * u);
-}
-
-double travel_m(const NeedlePlan& p) { return p.above_m + p.depth_m; }
-
-double penetration_seconds(const NeedlePlan& p) {
-  return p.move_s + travel_m(p) / p.insert_m_s + p.hold_s + travel_m(p) / p.withdraw_m_s;
-}
-
-// the commanded tip at `t` since the plan began
-Vec3 plan_tip(const scenes::NeedleScene& scene, const NeedlePlan& p, double t) {
-  const Vec3 up(0, 0, 1);
-  Vec3 from = scene.needle_home_m();
-  t -= p.settle_s;
-  if (t < 0.0) return from;
-  // straight to the insertion under way (a long run makes thousands)
-  const int first = std::min(p.penetrations, static_cast<int>(t / penetration_seconds(p)));
-  if (first > 0) {
-    from = needle_site(scene, p, first - 1) + p.above_m * up;
-    t -= first * penetration_seconds(p);
-  }
-  for (int i = first; i < p.penetrations; ++i) {
-    const Vec3 site = needle_site(scene, p, i);
-    const Vec3 start = site + p.above_m * up;
-    if (t < p.move_s) return from + smoothstep(t / p.move_s) * (start - from);
-    t -= p.move_s;
-    const double down = travel_m(p) / p.insert_m_s;
-    if (t < down) return start - p.insert_m_s * t * up;
-    t -= down;
-    if (t < p.hold_s) return site - p.depth_m * up;
-    t -= p.hold_s;
-    const double back = travel_m(p) / p.withdraw_m_s;
-    if (t < back) return site - p.depth_m * up + p.withdraw_m_s * t * up;
-    t -= back;
-    from = start;
-  }
-  return from;
-}
-
-}  // namespace
-
-double needle_plan_seconds(const NeedlePlan& p) {
-  return 2.0 * p.settle_s + p.penetrations * penetration_seconds(p);
-}
-
-Vec3 needle_site(const scenes::NeedleScene& scene, const NeedlePlan& p, int i) {
-  const scenes::TissueConfig& t = scene.config().tissue;
-  Vec3 site(t.centre_m.x(), t.centre_m.y(), t.surface_z_m);
-  if (p.same_site) return site;
-  // rows of five along y, the rows along x, each centred on the phantom
-  const int n = std::min(p.penetrations, kGridSide * kGridSide);
-  const int k = i % (kGridSide * kGridSide);
-  const int row = k / kGridSide, col = k % kGridSide;
-  const int rows = (n + kGridSide - 1) / kGridSide;
-  const int in_row = std::min(kGridSide, n - row * kGridSide);
-  site.x() += (row - 0.5 * (rows - 1)) * p.spacing_m;
-  site.y() += (col - 0.5 * (in_row - 1)) * p.spacing_m;
-  return site;
-}
-
-devices::PoseTrajectory needle_player(scenes::NeedleScene& scene, const NeedlePlan& plan) {
-  struct Start {
-    double t0 = -1.0;
-  };
-  auto start = std::make_shared<Start>();
-  return [&scene, plan, start](double t) {
-    // still at the device's centre until the scene has taken its home
-    if (!scene.homed()) return devices::HandPose();
-    if (start->t0 < 0.0) start->t0 = t;
-    const Vec3 tip = plan_tip(scene, plan, t - start->t0);
-    return devices::HandPose(scene.hand_for_target(tip), scene.master_home_orientation());
-  };
-}
-
-namespace {
+double depth_of(const engine::HapticSnapshot& s) { return engine::read_view_member(s, &NeedleView::depth_m); }
 
 struct Penetration {
   std::size_t begin = 0, end = 0;  // rows with the tip in the phantom
@@ -105,7 +29,7 @@ std::vector<Penetration> penetrations_of(const std::vector<engine::HapticSnapsho
   std::vector<Penetration> spans;
   std::size_t out = 50;  // rows since the tip was last inside
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (rows[i].scene_value <= 0.0) {
+    if (depth_of(rows[i]) <= 0.0) {
       ++out;
       continue;
     }
@@ -117,8 +41,8 @@ std::vector<Penetration> penetrations_of(const std::vector<engine::HapticSnapsho
   return spans;
 }
 
-Vec3 needle_axis(const engine::HapticSnapshot& s) {
-  const auto& b = s.bodies[0];
+Vec3 needle_axis(const NeedleView& v) {
+  const auto& b = v.tip;
   const Eigen::Quaterniond q(b.orientation_wxyz[0], b.orientation_wxyz[1], b.orientation_wxyz[2],
                              b.orientation_wxyz[3]);
   return q.normalized() * Vec3::UnitX();
@@ -131,11 +55,10 @@ struct Resisting {
 };
 
 Resisting resisting(const engine::HapticSnapshot& s) {
-  const Vec3 axis = needle_axis(s);
-  return Resisting{-Vec3(s.figures[2], s.figures[3], s.figures[4]).dot(axis), -s.force_N.dot(axis)};
+  const NeedleView v = engine::read_view<NeedleView>(s);
+  const Vec3 axis = needle_axis(v);
+  return Resisting{-Eigen::Map<const Vec3>(v.sensor_force_N.data()).dot(axis), -s.force_N.dot(axis)};
 }
-
-Vec3 body_position(const engine::SnapshotBody& b) { return Vec3(b.position[0], b.position[1], b.position[2]); }
 
 }  // namespace
 
@@ -158,15 +81,19 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
       << std::setprecision(9);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const engine::HapticSnapshot& s = rows[i];
-      const Vec3 m = body_position(s.bodies[5]), sl = body_position(s.bodies[0]), c = body_position(s.bodies[6]);
-      f << s.t_s << ',' << index[i] << ',' << s.scene_value << ',' << s.figures[0] << ',' << s.figures[1];
+      const NeedleView view = engine::read_view<NeedleView>(s);
+      const Vec3 m = scenes::body_position(view.master_target), sl = scenes::body_position(view.tip),
+                 c = scenes::body_position(view.reference);
+      f << s.t_s << ',' << index[i] << ',' << view.depth_m << ',' << view.dimple_m << ',' << view.layer;
       for (const Vec3& v : {m, sl, c}) f << ',' << v.x() << ',' << v.y() << ',' << v.z();
-      for (std::size_t k = 2; k < 8; ++k) f << ',' << s.figures[k];
+      for (double v : view.sensor_force_N) f << ',' << v;
+      for (double v : view.sensor_torque_Nm) f << ',' << v;
       f << ',' << axial[i].sensor_N;
       f << ',' << s.force_N.x() << ',' << s.force_N.y() << ',' << s.force_N.z() << ',' << s.torque_Nm.x() << ','
         << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << axial[i].shown_N;
       f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
-        << (s.params[0] >= 0.5 ? "coupled" : "uncoupled") << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
+        << (view.scheme == static_cast<std::int32_t>(scenes::TeleoperationScheme::kCoupled) ? "coupled" : "uncoupled")
+        << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
         << '\n';
     }
     if (!f) return Status::error("writing " + csv.string() + " failed (disk full?)");
@@ -188,13 +115,13 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     std::size_t peak_row = spans[p].begin, deepest_row = spans[p].begin;
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) {
       const engine::HapticSnapshot& s = rows[i];
-      a.x.push_back(1e3 * s.scene_value);
+      a.x.push_back(1e3 * depth_of(s));
       a.y.push_back(axial[i].sensor_N);
-      b.x.push_back(1e3 * s.scene_value);
+      b.x.push_back(1e3 * depth_of(s));
       b.y.push_back(axial[i].shown_N);
       peak_shown = std::max(peak_shown, axial[i].shown_N);
-      if (s.scene_value > deepest) {
-        deepest = s.scene_value;
+      if (depth_of(s) > deepest) {
+        deepest = depth_of(s);
         deepest_row = i;
       }
     }
@@ -202,14 +129,14 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     for (std::size_t i = spans[p].begin; i <= deepest_row; ++i) {
       if (axial[i].sensor_N > peak) {
         peak = axial[i].sensor_N;
-        peak_depth = rows[i].scene_value;
+        peak_depth = depth_of(rows[i]);
         peak_row = i;
       }
     }
     // after the puncture: the least force in the next 2 mm on the way in (none
     // when the peak is the deepest point: an old hole, no skin to give way)
     double after = peak;
-    for (std::size_t i = peak_row; i <= deepest_row && rows[i].scene_value < peak_depth + 0.002; ++i)
+    for (std::size_t i = peak_row; i <= deepest_row && depth_of(rows[i]) < peak_depth + 0.002; ++i)
       after = std::min(after, axial[i].sensor_N);
     char line[160];
     std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18.3f  %12.1f  %18.3f\n", p + 1, peak, 1e3 * peak_depth,
@@ -223,7 +150,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const double t = rows[i].t_s;
     depth.x.push_back(t);
-    depth.y.push_back(1e3 * rows[i].scene_value);
+    depth.y.push_back(1e3 * depth_of(rows[i]));
     force.x.push_back(t);
     force.y.push_back(axial[i].sensor_N);
     display.x.push_back(t);

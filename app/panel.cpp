@@ -6,6 +6,7 @@
 #include <imgui.h>
 
 #include "app/presets.hpp"
+#include "scenes/registry.hpp"
 
 namespace falconry::app {
 
@@ -30,31 +31,49 @@ bool combo(const char* label, std::string& value, const std::vector<std::string>
   return changed;
 }
 
-// a bounded value: a slider to drag, a field for the exact number (Enter), a reset
-bool gain(PanelState& st, const std::string& id, const char* label, double& value, double seed, double min,
-          double max) {
-  ImGui::PushID(id.c_str());
+// A parameter of a table: a slider to drag and a field for the exact number
+// (Enter), or a list for a named choice; a reset to `start` (the value the
+// scene or the run started with); its bounds and origin in the tooltip.
+bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
+  ImGui::PushID(p.key.c_str());
   bool changed = false;
   const float avail = ImGui::GetContentRegionAvail().x;
-  ImGui::SetNextItemWidth(0.34f * avail);
-  changed |= ImGui::SliderScalar("##drag", ImGuiDataType_Double, &value, &min, &max, "%.4g",
-                                 ImGuiSliderFlags_AlwaysClamp);
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(0.22f * avail);
-  double exact = value;
-  if (ImGui::InputDouble("##exact", &exact, 0.0, 0.0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue)) {
-    value = std::clamp(exact, min, max);
-    changed = true;
+  if (p.is_choice()) {
+    ImGui::SetNextItemWidth(0.56f * avail + ImGui::GetStyle().ItemSpacing.x);
+    int index = static_cast<int>(p.clamp(value));
+    if (ImGui::BeginCombo("##choice", p.choices[static_cast<std::size_t>(index)].c_str())) {
+      for (std::size_t i = 0; i < p.choices.size(); ++i)
+        if (ImGui::Selectable(p.choices[i].c_str(), static_cast<int>(i) == index)) {
+          value = static_cast<double>(i);
+          changed = true;
+        }
+      ImGui::EndCombo();
+    }
+  } else {
+    ImGui::SetNextItemWidth(0.34f * avail);
+    const double min = p.min, max = p.max;
+    changed |= ImGui::SliderScalar("##drag", ImGuiDataType_Double, &value, &min, &max, "%.4g",
+                                   ImGuiSliderFlags_AlwaysClamp);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(0.22f * avail);
+    double exact = value;
+    if (ImGui::InputDouble("##exact", &exact, 0.0, 0.0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+      value = p.clamp(exact);
+      changed = true;
+    }
   }
-  remember(st, "param." + id);
+  remember(st, "param." + p.key);
   ImGui::SameLine();
   if (ImGui::SmallButton("reset")) {
-    value = seed;
+    value = start;
     changed = true;
   }
   ImGui::SameLine();
-  ImGui::TextUnformatted(label);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("seed %.6g, from %.6g to %.6g", seed, min, max);
+  ImGui::TextUnformatted(p.titled().c_str());
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip("%s\nfrom %.6g to %.6g; started at %.6g\n%s%s%s", p.key.c_str(), p.min, p.max, start,
+                      p.origin == Origin::seed ? "seed" : "chosen", p.note.empty() ? "" : ": ", p.note.c_str());
+  }
   ImGui::PopID();
   return changed;
 }
@@ -175,25 +194,24 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     scenes::ParamValues v = session.published_params();
     bool changed = false;
     const auto& params = scene->params();
-    for (std::size_t i = 0; i < params.size(); ++i)
-      changed |= gain(st, params[i].key, params[i].label.c_str(), v[i], params[i].seed, params[i].min, params[i].max);
+    const scenes::ParamValues start = session.started_params();
+    for (std::size_t i = 0; i < params.size(); ++i) changed |= gain(st, params[i], v[i], start[i]);
     if (changed) session.publish_params(v);
-    if (s && scene->name() == "wall") {
-      const engine::PassivityCheck pc = engine::passivity(v[0], v[1], 1.0 / session.rate_hz());
-      if (pc.passive()) ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "passive at this rate (margin %.2f N s/m)", pc.margin_N_s_m);
+    if (const auto pc = scene->passivity(v, 1.0 / session.rate_hz()); s && pc) {
+      if (pc->passive()) ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "passive at this rate (margin %.2f N s/m)", pc->margin_N_s_m);
       else ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1), "NOT passive at this rate: needs %.1f N s/m, K <= %.0f N/m",
-                              pc.required_damping_N_s_m, pc.max_stiffness_N_m);
+                              pc->required_damping_N_s_m, pc->max_stiffness_N_m);
     }
     engine::ForceLimits l = session.limits();
-    const engine::ForceLimits seed = engine::ForceLimits{};
-    double ramp_s = std::chrono::duration<double>(l.ramp).count();
-    bool limits_changed = gain(st, "max_force_N", "force limit [N]", l.max_force_N, seed.max_force_N, 0.0, 20.0);
-    limits_changed |= gain(st, "max_torque_Nm", "torque limit [N m]", l.max_torque_Nm, seed.max_torque_Nm, 0.0, 2.0);
-    limits_changed |= gain(st, "ramp_s", "ramp-in [s]", ramp_s, std::chrono::duration<double>(seed.ramp).count(), 0.0, 10.0);
-    if (limits_changed) {
-      l.ramp = from_seconds(ramp_s);
-      session.set_limits(l);
+    bool limits_changed = false;
+    for (const auto& p : engine::force_limit_params()) {
+      double value = p.get(l);
+      if (gain(st, p.spec, value, p.get(session.started_limits()))) {
+        p.set(l, value);
+        limits_changed = true;
+      }
     }
+    if (limits_changed) session.set_limits(l);
     char path[256];
     std::snprintf(path, sizeof path, "%s", st.preset_path.c_str());
     if (ImGui::InputText("preset", path, sizeof path)) st.preset_path = path;

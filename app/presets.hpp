@@ -1,11 +1,13 @@
-// Gain presets: a scene's parameters and the safety limits in a TOML file,
-// saved from the panel and loaded back into it. Loading checks every key and
-// bound like any configuration file and changes nothing when one is wrong.
+// Gain presets: a scene's live parameters and the safety limits in a TOML
+// file, saved from the panel and loaded back into it. The scene's table is
+// in the same form as in a configuration ([<scene>] with the parameters'
+// keys); loading checks every key and bound like any configuration file and
+// changes nothing when one is wrong.
 //
-//   scene = "wall"
-//   [wall]
-//   stiffness_N_m = 2000.0
-//   [limits]
+//   scene = "ball-beam"
+//   [ball-beam.feel]
+//   torque_gain = 1.0
+//   [safety]
 //   max_force_N = 8.9
 #pragma once
 

@@ -8,6 +8,7 @@
 #include "devices/falcon/falcon_firmware.hpp"
 #include "devices/transport/ftdi_transport.hpp"
 #include "engine/plot.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 namespace falconry::app {
 
@@ -40,8 +41,9 @@ Status write_plot(const std::filesystem::path& path, const std::vector<engine::H
     }
     force.series[3].x.push_back(s.t_s);
     force.series[3].y.push_back(s.operator_force_N.x());
-    if (s.scene_value > 0) {
-      wall.series[0].x.push_back(1e3 * s.scene_value);
+    const double penetration_m = engine::read_view_member(s, &scenes::WallView::penetration_m);
+    if (penetration_m > 0) {
+      wall.series[0].x.push_back(1e3 * penetration_m);
       wall.series[0].y.push_back(s.force_N.x());
     } else if (!wall.series[0].y.empty() && std::isfinite(wall.series[0].y.back())) {
       // a break between contacts, so they are not joined by a line
@@ -55,7 +57,7 @@ Status write_plot(const std::filesystem::path& path, const std::vector<engine::H
 // the CSV's columns
 const std::vector<std::string> kRunFields = {
     "t_s", "tool_x_m", "tool_y_m", "tool_z_m", "tool_vx_m_s", "tool_vy_m_s", "tool_vz_m_s", "fx_N", "fy_N", "fz_N",
-    "scene", "joint1_Nm", "joint2_Nm", "joint3_Nm", "cmd1", "cmd2", "cmd3", "buttons", "hand_fx_N", "hand_fy_N",
+    "penetration_m", "joint1_Nm", "joint2_Nm", "joint3_Nm", "cmd1", "cmd2", "cmd3", "buttons", "hand_fx_N", "hand_fy_N",
     "hand_fz_N", "period_error_us", "compute_us", "faults"};
 
 }  // namespace

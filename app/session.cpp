@@ -1,7 +1,7 @@
 #include "app/session.hpp"
 
 #include "app/device_config.hpp"
-#include "app/scene_config.hpp"
+#include "scenes/registry.hpp"
 
 #include <csignal>
 
@@ -41,27 +41,25 @@ std::string Session::message() const {
 bool Session::open(const std::string& scene, const std::string& device, std::string& error) {
   // everything that can be checked without the hardware first: a bad name
   // leaves what runs alone
-  scenes::SceneSettings settings;
-  settings.wall = options_.config.wall;
-  if (scene == "ball-beam") {
-    if (Status s = load_ball_beam(asset_path("scenes/ball_beam.toml"), settings.ball_beam); !s) {
-      error = s.message();
-      return false;
-    }
-  }
-  if (scene == "needle") {
-    if (Status s = load_needle(asset_path("scenes/needle.toml"), settings.needle); !s) {
-      error = s.message();
-      return false;
-    }
-  }
-  if (options_.adjust_settings) options_.adjust_settings(settings);
-  auto new_scene = scenes::make_scene(scene, settings);
-  if (!new_scene) {
+  const scenes::SceneKind* kind = scenes::find_scene(scene);
+  if (!kind) {
     error = "unknown scene '" + scene + "'; the scenes are:";
     for (const std::string& n : scenes::scene_names()) error += " " + n;
     return false;
   }
+  const std::unique_ptr<scenes::SceneSettings> settings = kind->defaults();
+  if (Status s = load_scene_settings(*kind, options_.config, *settings); !s) {
+    error = s.message();
+    return false;
+  }
+  if (options_.adjust_settings) {
+    options_.adjust_settings(*settings);
+    if (const std::string why = settings->check(); !why.empty()) {
+      error = why;
+      return false;
+    }
+  }
+  auto new_scene = settings->make();
   DeviceChoice choice;
   if (Status s = parse_device(device, choice); !s) {
     error = s.message();
@@ -85,7 +83,9 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   ro.serial = options_.config.serial;
   ro.serial_2 = options_.config.serial_2;
   ro.wrist_serial = options_.config.wrist_serial;
-  ro.script = options_.script_for ? options_.script_for(*new_scene) : options_.script;
+  ro.script = options_.script_for  ? options_.script_for(*new_scene)
+              : options_.scripted ? kind->player(*new_scene)
+                                  : options_.script;
   Status built;
   auto rig = DeviceRig::create(ro, built);
   if (!rig) {
@@ -101,7 +101,9 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   rig_ = std::move(rig);
   scene_name_ = scene;
   device_name_ = app::device_name(choice);
-  published_ = scenes::seed_values(*scene_);
+  kind_ = kind;
+  published_ = scene_->values();
+  started_ = published_;
   scene_->apply(published_);
   scene_->attach(rig_->device().degrees_of_freedom());
 
@@ -126,7 +128,14 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
     const double ticks = options_.duration == Nanos::max() || !options_.keep_every
                              ? 200000.0
                              : to_seconds(options_.duration) * options_.config.rate_hz / double(options_.keep_every);
-    keeper_ = std::make_unique<engine::Recorder>(csv, options_.record_fields, s, options_.keep_every,
+    const std::vector<engine::SnapshotField> all = scenes::session_fields(*kind_, *scene_);
+    std::vector<engine::SnapshotField> columns = all;
+    std::string missing;
+    if (!options_.record_fields.empty() && !engine::select_fields(all, options_.record_fields, columns, missing)) {
+      error = "cannot record '" + missing + "': no such column";
+      return false;
+    }
+    keeper_ = std::make_unique<engine::Recorder>(csv, std::move(columns), s, options_.keep_every,
                                                  static_cast<std::size_t>(ticks) + 16);
     if (!s) {
       error = s.message();
@@ -251,7 +260,7 @@ bool Session::start_recording(const std::filesystem::path& csv, std::string& err
     return false;
   }
   Status s;
-  auto r = std::make_unique<engine::Recorder>(csv, std::vector<std::string>{}, s);
+  auto r = std::make_unique<engine::Recorder>(csv, scenes::session_fields(*kind_, *scene_), s);
   if (!s) {
     error = s.message();
     return false;

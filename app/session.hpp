@@ -18,6 +18,7 @@
 #include "engine/haptic_runtime.hpp"
 #include "engine/recorder.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_kind.hpp"
 
 namespace falconry::app {
 
@@ -35,9 +36,11 @@ struct SessionOptions {
   int spin_us = 0;
   bool request_realtime = true;  // SCHED_FIFO for the haptic thread (real clock)
   devices::PoseTrajectory script{};       // emulated operator: scripted (headless) or the mouse (empty)
-  // or a script that watches the scene (it runs on the haptic thread, as the scene does)
+  // or the scene's own scripted player (registered with it)
+  bool scripted = false;
+  // or a script of the caller's that watches the scene (it runs on the haptic thread, as the scene does)
   std::function<devices::PoseTrajectory(scenes::Scene&)> script_for{};
-  // changes to a scene's settings after its file is read (an experiment's flags)
+  // changes to a scene's settings after its file and the configuration are read (an experiment's flags)
   std::function<void(scenes::SceneSettings&)> adjust_settings{};
   Nanos duration = Nanos::max();
   // A recording from the first tick to the last, when either is set: every
@@ -87,6 +90,9 @@ class Session {
   const scenes::ParamValues& published_params() const { return published_; }
   void set_limits(const engine::ForceLimits& limits);
   const engine::ForceLimits& limits() const { return limits_; }
+  // what the scene and the limits started with (the panel's reset)
+  const scenes::ParamValues& started_params() const { return started_; }
+  const engine::ForceLimits& started_limits() const { return options_.config.limits; }
   void clear_fault();
   double rate_hz() const { return options_.config.rate_hz; }
 
@@ -111,6 +117,7 @@ class Session {
   std::string scene_name_, device_name_;
   // in this order, so they go in reverse: the loop, then the rig (whose hand
   // may call into the scene), then the scene
+  const scenes::SceneKind* kind_ = nullptr;
   std::unique_ptr<scenes::Scene> scene_;
   std::unique_ptr<DeviceRig> rig_;
   std::unique_ptr<engine::HapticRuntime> runtime_;
@@ -121,6 +128,7 @@ class Session {
   mutable std::mutex message_mutex_;  // UI and starter thread only, never the haptic thread
   std::string message_;
   scenes::ParamValues published_{};
+  scenes::ParamValues started_{};
   Status recording_status_;  // how the run's recording ended
   engine::ForceLimits limits_{};
 };

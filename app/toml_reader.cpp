@@ -29,10 +29,12 @@ const toml::node* TomlReader::node(const std::string& path) {
   return root_.at_path(path).node();
 }
 
-bool TomlReader::number(const std::string& path, double& out, double min, double max) {
+bool TomlReader::number(const std::string& path, double& out, double min, double max, bool* present) {
+  if (present) *present = false;
   if (!ok()) return false;
   const toml::node* n = node(path);
   if (!n) return true;
+  if (present) *present = true;
   if (!(n->is_integer() || n->is_floating_point())) return fail(path + " must be a number");
   const double v = *n->value<double>();
   if (!std::isfinite(v) || v < min || v > max) {
@@ -82,20 +84,28 @@ bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max
   return true;
 }
 
+bool TomlReader::has_table(const std::string& path) const {
+  const toml::node* n = root_.at_path(path).node();
+  return n && n->is_table();
+}
+
 bool TomlReader::only_asked() {
   if (!ok()) return false;
-  const std::set<std::string>& known = asked_;
-  for (const auto& [key, value] : root_) {
-    const std::string name(key.str());
-    if (const toml::table* t = value.as_table()) {
-      for (const auto& [sub, v] : *t) {
-        const std::string full = name + "." + std::string(sub.str());
-        if (!known.count(full)) return fail("unknown key '" + full + "'");
-      }
-    } else if (!known.count(name)) {
-      return fail("unknown key '" + name + "'");
+  // every value at any depth must be a key that was read (a table is its keys)
+  std::string unknown;
+  auto walk = [&](auto&& self, const toml::table& t, const std::string& prefix) -> void {
+    for (const auto& [key, value] : t) {
+      if (!unknown.empty()) return;
+      const std::string full = prefix + std::string(key.str());
+      // a quoted key with a dot in it ("safety.max_force_N" = 2) reads like a
+      // path but is not one: nothing reads it
+      if (key.str().find('.') != std::string_view::npos) unknown = full;
+      else if (const toml::table* sub = value.as_table()) self(self, *sub, full + ".");
+      else if (!asked_.count(full)) unknown = full;
     }
-  }
+  };
+  walk(walk, root_, "");
+  if (!unknown.empty()) return fail("unknown key '" + unknown + "'");
   return true;
 }
 

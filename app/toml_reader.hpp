@@ -23,11 +23,17 @@ class TomlReader {
   bool ok() const { return status_.is_ok(); }
 
   // Each reads `path` if present (leaving `out` alone if absent) and returns ok().
-  bool number(const std::string& path, double& out, double min, double max);
+  // `present`, when given, says whether the key was there
+  bool number(const std::string& path, double& out, double min, double max, bool* present = nullptr);
   bool string(const std::string& path, std::string& out);
   bool vec3(const std::string& path, Vec3& out, double min, double max);
   // an array of exactly `count` numbers; `out` is left empty when absent
   bool numbers(const std::string& path, std::vector<double>& out, std::size_t count, double min, double max);
+  // a problem the caller found in what was read: the first one is kept
+  bool refuse(const std::string& message) { return fail(message); }
+  // a table at `path` ("ball-beam", "ball-beam.feel")
+  bool has_table(const std::string& path) const;
+  const std::string& file() const { return file_; }
   // after the reads: every key in the file must be one of the paths read
   // (so a misspelt key is an error, not a setting silently ignored)
   bool only_asked();

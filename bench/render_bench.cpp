@@ -10,7 +10,7 @@
 
 #include "engine/render/offscreen.hpp"
 #include "engine/render/renderer.hpp"
-#include "scenes/scene.hpp"
+#include "scenes/registry.hpp"
 
 namespace {
 
@@ -24,9 +24,9 @@ void BM_HeadlessFrame640x480(benchmark::State& state) {
     state.SkipWithError(error.c_str());
     return;
   }
-  const std::string name = scenes::scene_names()[static_cast<std::size_t>(state.range(0))];
-  state.SetLabel(name);
-  auto scene = scenes::make_scene(name);
+  const scenes::SceneKind& kind = scenes::scene_kinds()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(kind.name);
+  auto scene = kind.defaults()->make();
   scene->attach(5);
   devices::DeviceSample d;
   d.valid = true;

@@ -64,19 +64,22 @@ class ParameterInbox {
   TripleBuffer<Params> buffer_;
 };
 
-// Bounded single-producer single-consumer queue. push() fails (and counts)
-// when full instead of waiting.
+// Bounded single-producer single-consumer queue. push() fails (and counts
+// the loss) when full instead of waiting; try_push() fails without counting,
+// for a producer that waits and tries again.
 template <class T, std::size_t kCapacity>
 class SpscRing {
   static_assert((kCapacity & (kCapacity - 1)) == 0, "capacity must be a power of two");
 
  public:
   bool push(const T& value) {
+    if (try_push(value)) return true;
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  bool try_push(const T& value) {
     const std::size_t head = head_.load(std::memory_order_relaxed);
-    if (head - tail_.load(std::memory_order_acquire) == kCapacity) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return false;
-    }
+    if (head - tail_.load(std::memory_order_acquire) == kCapacity) return false;
     slots_[head & (kCapacity - 1)] = value;
     head_.store(head + 1, std::memory_order_release);
     return true;

@@ -4,37 +4,44 @@
 
 namespace falconry::engine {
 
-Recorder::Recorder(const std::filesystem::path& csv, const std::vector<std::string>& fields, Status& status,
+Recorder::Recorder(const std::filesystem::path& csv, std::vector<SnapshotField> columns, Status& status,
+                   std::size_t keep_every, std::size_t keep_max)
+    : ring_(std::make_unique<SpscRing<HapticSnapshot, kRingRows>>()),
+      columns_(std::move(columns)),
+      path_(csv),
+      keep_every_(keep_every),
+      keep_max_(keep_max) {
+  open(status);
+}
+
+Recorder::Recorder(const std::filesystem::path& csv, std::initializer_list<std::string> fields, Status& status,
                    std::size_t keep_every, std::size_t keep_max)
     : ring_(std::make_unique<SpscRing<HapticSnapshot, kRingRows>>()),
       path_(csv),
       keep_every_(keep_every),
       keep_max_(keep_max) {
   const auto& all = snapshot_fields();
-  if (fields.empty()) {
-    for (const SnapshotField& f : all) columns_.push_back(&f);
-  }
-  for (const std::string& name : fields) {
-    const SnapshotField* found = nullptr;
-    for (const SnapshotField& f : all) {
-      if (f.name == name) found = &f;
-    }
-    if (!found) {
-      std::string known;
-      for (const SnapshotField& f : all) known += (known.empty() ? "" : ", ") + f.name;
-      status = Status::error("cannot record '" + name + "': not a snapshot field. Known: " + known);
-      stopped_ = true;
-      return;
-    }
-    columns_.push_back(found);
-  }
-  file_.open(csv);
-  if (!file_) {
-    status = Status::error("cannot write '" + csv.string() + "'");
+  std::string missing;
+  if (fields.size() == 0) {
+    columns_ = all;
+  } else if (!select_fields(all, std::vector<std::string>(fields), columns_, missing)) {
+    std::string known;
+    for (const SnapshotField& f : all) known += (known.empty() ? "" : ", ") + f.name;
+    status = Status::error("cannot record '" + missing + "': not a snapshot field. Known: " + known);
     stopped_ = true;
     return;
   }
-  for (std::size_t i = 0; i < columns_.size(); ++i) file_ << (i ? "," : "") << columns_[i]->name;
+  open(status);
+}
+
+void Recorder::open(Status& status) {
+  file_.open(path_);
+  if (!file_) {
+    status = Status::error("cannot write '" + path_.string() + "'");
+    stopped_ = true;
+    return;
+  }
+  for (std::size_t i = 0; i < columns_.size(); ++i) file_ << (i ? "," : "") << columns_[i].name;
   file_ << '\n';
   file_.precision(9);
   status = Status::ok();
@@ -46,7 +53,7 @@ Recorder::~Recorder() { (void)stop(); }
 void Recorder::write_row(const HapticSnapshot& s) {
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (i) file_ << ',';
-    file_ << columns_[i]->get(s);
+    file_ << columns_[i].get(s);
   }
   file_ << '\n';
   const std::uint64_t n = written_.fetch_add(1) ;

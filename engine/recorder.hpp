@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -20,19 +21,26 @@ namespace falconry::engine {
 
 class Recorder {
  public:
-  // 2^16 rows: over a minute at 1 kHz of slack for a stalled disk
-  static constexpr std::size_t kRingRows = 1 << 16;
+  // 2^15 rows: half a minute at 1 kHz of slack for a stalled disk
+  static constexpr std::size_t kRingRows = 1 << 15;
 
-  // fields: CSV columns by name (see snapshot_fields()); empty means all.
-  // keep_every: also keep every Nth row in memory (for a plot), at most keep_max.
-  Recorder(const std::filesystem::path& csv, const std::vector<std::string>& fields, Status& status,
+  // columns: what each CSV column reads from a snapshot (snapshot_fields(),
+  // and a scene's parameters and view). keep_every: also keep every Nth row
+  // in memory (for a plot), at most keep_max.
+  Recorder(const std::filesystem::path& csv, std::vector<SnapshotField> columns, Status& status,
+           std::size_t keep_every = 0, std::size_t keep_max = 20000);
+  // columns by name from snapshot_fields(); no names: all of them
+  Recorder(const std::filesystem::path& csv, std::initializer_list<std::string> fields, Status& status,
            std::size_t keep_every = 0, std::size_t keep_max = 20000);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  // real-time: never blocks; false (and counted) when the ring is full
+  // real-time: never blocks; false (and counted as a lost row) when the ring is full
   bool record(const HapticSnapshot& s) { return ring_->push(s); }
+  // the same, for a producer that waits and offers the row again when the
+  // ring is full: nothing is counted lost
+  bool try_record(const HapticSnapshot& s) { return ring_->try_push(s); }
 
   // writes what is left, closes the file
   Status stop();
@@ -44,9 +52,10 @@ class Recorder {
  private:
   void drain();
   void write_row(const HapticSnapshot& s);
+  void open(Status& status);
 
   std::unique_ptr<SpscRing<HapticSnapshot, kRingRows>> ring_;
-  std::vector<const SnapshotField*> columns_;
+  std::vector<SnapshotField> columns_;
   std::filesystem::path path_;
   std::ofstream file_;
   std::thread writer_;

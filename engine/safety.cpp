@@ -5,6 +5,21 @@
 
 namespace falconry::engine {
 
+const std::vector<Param<ForceLimits>>& force_limit_params() {
+  static const std::vector<Param<ForceLimits>> table = {
+      {{"max_force_N", "force limit", "N", 0.0, 20.0, Origin::chosen,
+        "the Falcon's rated force (8.9 N); the bound is above any Falcon's rating, so a typo is caught"},
+       FALCONRY_FIELD(ForceLimits, max_force_N)},
+      {{"max_torque_Nm", "torque limit", "N m", 0.0, 2.0, Origin::chosen,
+        "of the multi-DOF devices: near the wrist's saturation"},
+       FALCONRY_FIELD(ForceLimits, max_torque_Nm)},
+      {{"ramp_s", "ramp-in", "s", 0.0, 10.0, Origin::chosen, "forces ramp in over this time at start and after a fault"},
+       [](const ForceLimits& l) { return to_seconds(l.ramp); },
+       [](ForceLimits& l, double s) { l.ramp = from_seconds(s); }},
+  };
+  return table;
+}
+
 void ForceGuard::start(Nanos now) {
   ramp_start_ = now;
   started_ = true;

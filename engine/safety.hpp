@@ -7,6 +7,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
+
+#include "core/param_table.hpp"
 
 #include "core/clock.hpp"
 #include "core/eigen_types.hpp"
@@ -19,6 +22,9 @@ struct ForceLimits {
   Nanos ramp{std::chrono::milliseconds(500)};
   int stall_ticks = 5;  // a period longer than this many nominal periods is a stall
 };
+
+// the limits a user sets (configuration [safety], presets, the panel)
+const std::vector<Param<ForceLimits>>& force_limit_params();
 
 class ForceGuard {
  public:

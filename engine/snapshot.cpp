@@ -1,5 +1,7 @@
 #include "engine/snapshot.hpp"
 
+#include <algorithm>
+
 namespace falconry::engine {
 
 namespace {
@@ -38,9 +40,6 @@ std::vector<SnapshotField> make_fields() {
   add_vec3(f, "hand_f", "_N", &HapticSnapshot::operator_force_N);
   add_vec3(f, "hand_tau", "_Nm", &HapticSnapshot::operator_torque_Nm);
   add_vec3(f, "hand_joint", "_Nm", &HapticSnapshot::operator_joint_torque_Nm);
-  f.push_back({"scene", [](const HapticSnapshot& s) { return s.scene_value; }});
-  for (std::size_t i = 0; i < std::tuple_size_v<decltype(HapticSnapshot::figures)>; ++i)
-    f.push_back({"figure" + std::to_string(i), [i](const HapticSnapshot& s) { return s.figures[i]; }});
   f.push_back({"buttons", [](const HapticSnapshot& s) { return double(s.buttons); }});
   f.push_back({"period_error_us", [](const HapticSnapshot& s) { return s.period_error_us; }});
   f.push_back({"compute_us", [](const HapticSnapshot& s) { return s.compute_us; }});
@@ -54,6 +53,20 @@ std::vector<SnapshotField> make_fields() {
 const std::vector<SnapshotField>& snapshot_fields() {
   static const std::vector<SnapshotField> fields = make_fields();
   return fields;
+}
+
+bool select_fields(const std::vector<SnapshotField>& fields, const std::vector<std::string>& names,
+                   std::vector<SnapshotField>& out, std::string& missing) {
+  out.clear();
+  for (const std::string& name : names) {
+    const auto it = std::find_if(fields.begin(), fields.end(), [&](const SnapshotField& f) { return f.name == name; });
+    if (it == fields.end()) {
+      missing = name;
+      return false;
+    }
+    out.push_back(*it);
+  }
+  return true;
 }
 
 }  // namespace falconry::engine

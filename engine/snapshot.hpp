@@ -4,9 +4,13 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/eigen_types.hpp"
@@ -27,9 +31,10 @@ inline constexpr std::uint32_t kFaultDevice = 1u << 6;
 
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 16;
-// bodies of the scene (a ball, a plate, a needle) for the frame
-inline constexpr std::size_t kSnapshotBodies = 8;
+// room for the scene's view (its own trivially copyable struct)
+inline constexpr std::size_t kSceneViewBytes = 1024;
 
+// a body's pose in a scene's view, for the frame
 struct SnapshotBody {
   float position[3] = {0, 0, 0};
   float orientation_wxyz[4] = {1, 0, 0, 0};
@@ -51,11 +56,11 @@ struct HapticSnapshot {
   std::array<std::int16_t, 6> motor_commands{};
   // the world
   Vec3 operator_force_N = Vec3::Zero();  // an emulated operator's hand, for the record
-  double scene_value = 0.0;              // the scene's own figure (penetration, depth, ...)
   Vec3 operator_torque_Nm = Vec3::Zero();  // and its torque, where the hand can twist
   Vec3 operator_joint_torque_Nm = Vec3::Zero();  // that torque on the wrist's joints 4-6 (the seed's sensor)
-  std::array<SnapshotBody, kSnapshotBodies> bodies{};
-  std::array<double, 12> figures{};  // the scene's other figures (its header says which)
+  // the scene's view: what its frame and its record need, typed by the scene
+  // (write_view / read_view below)
+  alignas(8) std::array<std::byte, kSceneViewBytes> scene_view{};
   std::array<double, kSnapshotParams> params{};
   std::uint64_t params_applied = 0;  // parameter sets taken so far
   double ramp = 0.0;                 // the force ramp's factor, 0..1
@@ -67,12 +72,46 @@ struct HapticSnapshot {
   std::uint32_t fault_count = 0;
 };
 
+// A scene's view into and out of a snapshot: any trivially copyable struct
+// that fits, copied whole.
+template <class View>
+void write_view(HapticSnapshot& s, const View& view) {
+  static_assert(std::is_trivially_copyable_v<View> && sizeof(View) <= kSceneViewBytes);
+  std::memcpy(s.scene_view.data(), &view, sizeof(View));
+}
+template <class View>
+View read_view(const HapticSnapshot& s) {
+  static_assert(std::is_trivially_copyable_v<View> && sizeof(View) <= kSceneViewBytes);
+  View view;
+  std::memcpy(&view, s.scene_view.data(), sizeof(View));
+  return view;
+}
+
+// One member of a scene's view, read without copying the rest (for its CSV column).
+template <class View, class T>
+T read_view_member(const HapticSnapshot& s, T View::*member) {
+  static_assert(std::is_trivially_copyable_v<View> && std::is_standard_layout_v<View>);
+  static const View probe{};
+  const auto at = static_cast<std::size_t>(reinterpret_cast<const std::byte*>(&(probe.*member)) -
+                                           reinterpret_cast<const std::byte*>(&probe));
+  T value;
+  std::memcpy(&value, s.scene_view.data() + at, sizeof(T));
+  return value;
+}
+
+// One CSV column: its name and how to read it from a snapshot.
 struct SnapshotField {
+  SnapshotField(std::string column, std::function<double(const HapticSnapshot&)> read)
+      : name(std::move(column)), get(std::move(read)) {}
   std::string name;
   std::function<double(const HapticSnapshot&)> get;
 };
 
-// Every recordable field, by CSV column name (t_s, tool_x_m, fx_N, tau1_Nm, ...).
+// Every field of the snapshot itself, by CSV column name (t_s, tool_x_m,
+// fx_N, joint1_Nm, ...); a scene adds its parameters' and its view's.
 const std::vector<SnapshotField>& snapshot_fields();
+// the named ones of `fields`, in the order asked; false and `missing` for a name not there
+bool select_fields(const std::vector<SnapshotField>& fields, const std::vector<std::string>& names,
+                   std::vector<SnapshotField>& out, std::string& missing);
 
 }  // namespace falconry::engine

@@ -1,10 +1,15 @@
 add_library(falconry_scenes STATIC
-  wall/virtual_wall.cpp
   scene.cpp
+  registry.cpp
+  wall/virtual_wall.cpp
   wall/wall_scene.cpp
+  ball_beam/ball_beam_config.cpp
   ball_beam/ball_beam.cpp
+  ball_beam/ball_beam_player.cpp
   needle/tissue.cpp
   needle/slave_arm.cpp
+  needle/needle_config.cpp
   needle/needle.cpp
+  needle/needle_player.cpp
 )
 target_link_libraries(falconry_scenes PUBLIC falconry_engine falconry_render)

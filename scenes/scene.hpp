@@ -1,71 +1,97 @@
-// A virtual environment as the app runs it: a haptic part (the wrench for the
-// device's pose, at the haptic rate, on the haptic thread) and a visual part
-// (a frame drawn from a snapshot, on the render thread). The two share nothing
-// but the snapshot, so the render thread never touches what the haptic thread
-// is changing. Gains are named parameters with seed values and bounds; the UI
-// publishes a whole set, the haptic thread takes it at a tick boundary.
+// A virtual environment as the app runs it: a haptic part (the engine's task:
+// apply, tick, annotate, faults, on the haptic thread) and a visual part (a
+// frame drawn from a snapshot, on the render thread). The two share nothing
+// but the snapshot, which carries the scene's typed view, and the settings a
+// scene is built with that no one changes while it runs. Its gains are a
+// table of parameters (param_table.hpp); the UI publishes a whole set of the
+// live ones, the haptic thread takes it at a tick boundary.
 #pragma once
 
 #include <array>
-#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "devices/haptic_device.hpp"
+#include "engine/haptic_task.hpp"
 #include "engine/render/camera.hpp"
 #include "engine/render/draw_list.hpp"
-#include "engine/haptic_task.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
-#include "scenes/ball_beam/ball_beam_config.hpp"
-#include "scenes/needle/needle_config.hpp"
-#include "scenes/wall/virtual_wall.hpp"
+#include "core/param_table.hpp"
 
 namespace falconry::scenes {
-
-struct SceneParam {
-  std::string key;    // TOML key of presets: "stiffness_N_m"
-  std::string label;  // the panel's
-  double seed = 0.0;  // the starting value: the seed paper's, or Falconry's chosen default
-  double min = 0.0;
-  double max = 1.0;
-};
 
 inline constexpr std::size_t kMaxSceneParams = engine::kSnapshotParams;
 using engine::ParamValues;
 
-// The haptic part is the engine's task (apply, tick, annotate, faults, on
-// the haptic thread); annotate writes the scene's state that the frame
-// needs, and its live gains.
 class Scene : public engine::HapticTask {
  public:
   virtual std::string name() const = 0;  // as on the command line
   virtual std::string title() const = 0;
-  virtual const std::vector<SceneParam>& params() const = 0;
+  // the live parameters, in ParamValues order, and their values now (before
+  // the loop runs: the values the scene was built with)
+  virtual const std::vector<ParamSpec>& params() const = 0;
+  virtual ParamValues values() const = 0;
 
   // --- render thread ---
   virtual void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const = 0;
   virtual void home_camera(engine::OrbitCamera& camera) const = 0;
   // a line for the corner of the screen (a score), or nothing
   virtual std::string overlay(const engine::HapticSnapshot&) const { return {}; }
+  // Colgate and Brown's condition for these gains at this sample period,
+  // where the scene is a spring and damper the hand touches (the wall)
+  virtual std::optional<engine::PassivityCheck> passivity(const ParamValues&, double /*period_s*/) const { return {}; }
   // before the loop starts: what the device can sense (3: position only)
   virtual void attach(int /*degrees_of_freedom*/) {}
 };
 
-// a snapshot body's pose as floats, for drawing
-engine::Mat4f body_matrix(const engine::SnapshotBody& body, const engine::Vec3f& scale);
-void set_body(engine::SnapshotBody& body, const Vec3& position_m, const Eigen::Quaterniond& orientation);
+// A scene whose parameters are a table over its settings struct: params(),
+// values(), apply() and the snapshot's parameters all come from the table.
+template <class Config>
+class TableScene : public Scene {
+ public:
+  TableScene(const std::vector<Param<Config>>& table, const Config& config) : config_(config), table_(table) {
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      if (table[i].spec.use != Use::live) continue;
+      live_.push_back(i);
+      live_specs_.push_back(table[i].spec);
+    }
+  }
+  const std::vector<ParamSpec>& params() const override { return live_specs_; }
+  ParamValues values() const override {
+    ParamValues v{};
+    for (std::size_t i = 0; i < live_.size() && i < v.size(); ++i) v[i] = table_[live_[i]].get(config_);
+    return v;
+  }
+  // haptic thread: every value kept within its bounds
+  void apply(const ParamValues& v) override {
+    for (std::size_t i = 0; i < live_.size() && i < v.size(); ++i) {
+      const Param<Config>& p = table_[live_[i]];
+      p.set(config_, p.spec.clamp(v[i]));
+    }
+    applied();
+  }
+  const Config& config() const { return config_; }
 
-// the seed values of a scene's parameters
-ParamValues seed_values(const Scene& scene);
+ protected:
+  // after apply(): what follows from the new values
+  virtual void applied() {}
+  void annotate_params(engine::HapticSnapshot& s) const { s.params = values(); }
 
-const std::vector<std::string>& scene_names();
-struct SceneSettings {
-  VirtualWallParams wall{};
-  BallBeamConfig ball_beam{};
-  NeedleConfig needle{};
+  Config config_;
+
+ private:
+  const std::vector<Param<Config>>& table_;
+  std::vector<std::size_t> live_;  // table indices of the live parameters
+  std::vector<ParamSpec> live_specs_;
 };
-// nullptr for an unknown name
-std::unique_ptr<Scene> make_scene(const std::string& name, const SceneSettings& settings = {});
+
+// a pose for a view, and back as a matrix for drawing
+engine::SnapshotBody body_pose(const Vec3& position_m, const Eigen::Quaterniond& orientation);
+engine::Mat4f body_matrix(const engine::SnapshotBody& body, const engine::Vec3f& scale);
+Vec3 body_position(const engine::SnapshotBody& body);
 
 }  // namespace falconry::scenes

@@ -33,7 +33,10 @@ if(FALCONRY_FUZZ)
   endforeach()
 endif()
 falconry_add_test(NAME render_test SOURCES render/render_test.cpp render/mesh_test.cpp LIBS falconry_render)
-falconry_add_test(NAME session_test SOURCES app/session_test.cpp LIBS falconry_app)
+falconry_add_test(NAME session_test
+  SOURCES app/session_test.cpp app/presets_test.cpp app/headless_command_test.cpp app/experiment_command_test.cpp
+          app/scene_params_test.cpp
+  LIBS falconry_app)
 # the window test runs alone: a real window, a real X server and xdotool's timing
 add_executable(window_test app/window_test.cpp)
 target_link_libraries(window_test PRIVATE PkgConfig::STB falconry_warnings GTest::gtest_main)

@@ -1,5 +1,7 @@
 #include "scenes/ball_beam/ball_beam.hpp"
 
+#include "scenes/ball_beam/ball_beam_player.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,7 +17,6 @@ using engine::Vec3f;
 using Eigen::Quaterniond;
 
 namespace {
-enum Param : std::size_t { kTorqueGain, kCentringK, kCentringB, kRotationK, kMode };
 constexpr double kG = 9.81;
 constexpr double kOmegaCutoffHz = 30.0;   // the hand's angular velocity filter
 constexpr double kTorqueCutoffHz = 40.0;  // the displayed torque's filter
@@ -41,14 +42,7 @@ Quaterniond swing_of(const Quaterniond& q) {
   return (q * twist.conjugate()).normalized();
 }
 
-BallBeamScene::BallBeamScene(const BallBeamConfig& c) : config_(c) {
-  params_ = {
-      {"torque_gain", "torque display gain", c.torque_gain, 0.0, 3.0},
-      {"centring_Nm_rad", "centring spring [N m/rad]", c.centring_Nm_rad, 0.0, 0.3},
-      {"centring_Nm_s_rad", "centring damper [N m s/rad]", c.centring_Nm_s_rad, 0.0, 0.02},
-      {"rotation_k", "rotation scaling k", c.rotation_k, 0.5, 4.0},
-      {"mode", "torque: 0 contacts, 1 eq. (21)", static_cast<double>(c.mode), 0.0, 1.0},
-  };
+BallBeamScene::BallBeamScene(const BallBeamConfig& c) : TableScene(ball_beam_params(), c) {
   world_ = std::make_unique<engine::PhysicsWorld>(Vec3(0, 0, -kG));
   const engine::Material wood{0.6, 0.0, 0.1};
   world_->add_plane(Vec3::UnitZ(), 0.0, wood);  // the floor
@@ -82,14 +76,6 @@ Vec3 BallBeamScene::drop_point() const {
 BallBeamScene::~BallBeamScene() = default;
 
 Vec3 BallBeamScene::plate_centre() const { return Vec3(0, 0, config_.plate_height_m); }
-
-void BallBeamScene::apply(const ParamValues& v) {
-  config_.torque_gain = v[kTorqueGain];
-  config_.centring_Nm_rad = v[kCentringK];
-  config_.centring_Nm_s_rad = v[kCentringB];
-  config_.rotation_k = std::max(0.1, v[kRotationK]);
-  config_.mode = v[kMode] >= 0.5 ? 1 : 0;
-}
 
 void BallBeamScene::new_ball(const Vec3& offset) {
   const Vec3 lift(0, 0, config_.plate_half_thickness_m + config_.ball_radius_m + 0.0005);
@@ -198,22 +184,23 @@ Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt
 }
 
 void BallBeamScene::annotate(engine::HapticSnapshot& s) const {
-  s.scene_value = now_s_ - round_start_s_;
-  set_body(s.bodies[0], plate_centre(), plate_q_);
+  annotate_params(s);
+  BallBeamView v;
+  v.falls = rounds_;
+  v.balance_s = now_s_ - round_start_s_;
+  v.best_s = best_s_;
+  v.last_round_s = last_round_s_;
   const engine::BodyPose b = world_->pose(ball_);
-  set_body(s.bodies[1], b.position_m, b.orientation);
-  s.figures[0] = rounds_;
-  s.figures[1] = best_s_;
-  s.figures[2] = last_round_s_;
-  for (int i = 0; i < 3; ++i) s.figures[static_cast<std::size_t>(3 + i)] = tau_ball_[i];
   const Vec3 on = plate_q_.conjugate() * (b.position_m - plate_centre());
-  s.figures[6] = on.x();
-  s.figures[7] = on.y();
-  s.params[kTorqueGain] = config_.torque_gain;
-  s.params[kCentringK] = config_.centring_Nm_rad;
-  s.params[kCentringB] = config_.centring_Nm_s_rad;
-  s.params[kRotationK] = config_.rotation_k;
-  s.params[kMode] = config_.mode;
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    v.tau_ball_Nm[k] = tau_ball_[i];
+    v.ball_on_plate_m[k] = on[i];
+    v.ball_m[k] = b.position_m[i];
+  }
+  v.plate = body_pose(plate_centre(), plate_q_);
+  v.ball = body_pose(b.position_m, b.orientation);
+  engine::write_view(s, v);
 }
 
 void BallBeamScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const {
@@ -236,10 +223,12 @@ void BallBeamScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) c
   d.add(Primitive::kBox, pose_matrix(Vec3f(0, 0, 0.5f * top), none, Vec3f(0.12f, 0.12f, top)),
         Colour(0.3f, 0.3f, 0.33f, 1));
   const float ph = static_cast<float>(c.plate_half_m), pt = static_cast<float>(c.plate_half_thickness_m);
-  d.add(Primitive::kBox, body_matrix(s.bodies[0], Vec3f(2 * ph, 2 * ph, 2 * pt)), Colour(0.85f, 0.65f, 0.35f, 1));
-  d.add(Primitive::kSphere, body_matrix(s.bodies[1], Vec3f::Constant(static_cast<float>(c.ball_radius_m))),
+  const BallBeamView v = engine::read_view<BallBeamView>(s);
+  d.add(Primitive::kBox, body_matrix(v.plate, Vec3f(2 * ph, 2 * ph, 2 * pt)), Colour(0.85f, 0.65f, 0.35f, 1));
+  d.add(Primitive::kSphere, body_matrix(v.ball, Vec3f::Constant(static_cast<float>(c.ball_radius_m))),
         Colour(0.85f, 0.12f, 0.1f, 1));
-  const Vec3f tau(static_cast<float>(s.figures[3]), static_cast<float>(s.figures[4]), static_cast<float>(s.figures[5]));
+  const Vec3f tau(static_cast<float>(v.tau_ball_Nm[0]), static_cast<float>(v.tau_ball_Nm[1]),
+                  static_cast<float>(v.tau_ball_Nm[2]));
   d.torque_arrow(centre + Vec3f(0, 0, 0.05f), tau, 0.15f, 0.1f, Colour(0.2f, 0.8f, 0.35f, 1));
 }
 
@@ -251,10 +240,29 @@ void BallBeamScene::home_camera(engine::OrbitCamera& c) const {
 }
 
 std::string BallBeamScene::overlay(const engine::HapticSnapshot& s) const {
+  const BallBeamView v = engine::read_view<BallBeamView>(s);
   char line[128];
-  std::snprintf(line, sizeof line, "balance %.1f s   best %.1f s   falls %d", s.scene_value, s.figures[1],
-                static_cast<int>(s.figures[0]));
+  std::snprintf(line, sizeof line, "balance %.1f s   best %.1f s   falls %d", v.balance_s, v.best_s, v.falls);
   return line;
+}
+
+SceneKind ball_beam_kind() {
+  SceneKind k;
+  k.name = "ball-beam";
+  k.title = "ball and beam";
+  k.summary = "seed 001's game: keep a ball on a tilting plate, feeling its torque";
+  k.file = "scenes/ball_beam.toml";
+  k.defaults = [] {
+    return std::make_unique<TypedSettings<BallBeamConfig, BallBeamScene>>(ball_beam_params(), check_ball_beam);
+  };
+  k.player = [](Scene& scene) { return ball_beam_player(static_cast<BallBeamScene&>(scene)); };
+  using V = BallBeamView;
+  k.view_fields = {view_column("falls", &V::falls), view_column("balance_s", &V::balance_s),
+                   view_column("best_s", &V::best_s), view_column("last_round_s", &V::last_round_s)};
+  add_view_columns(k.view_fields, "tau_ball_", "_Nm", &V::tau_ball_Nm);
+  add_view_columns(k.view_fields, "ball_on_plate_", "_m", &V::ball_on_plate_m);
+  add_view_columns(k.view_fields, "ball_", "_m", &V::ball_m);
+  return k;
 }
 
 }  // namespace falconry::scenes

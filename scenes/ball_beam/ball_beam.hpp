@@ -28,30 +28,38 @@
 // A single Falcon tilts the plate with its position (a lever of length L:
 // tilt = displacement / L) and feels the same torque as a force, F = tau / L.
 //
-// figures of the snapshot: [0] rounds ended, [1] best balance time [s],
-// [2] last round's time [s], [3..5] tau_ball (world), [6..7] the ball's x, y
-// on the plate (plate frame) [m]. scene_value: this round's balance time.
-// bodies: [0] the plate, [1] the ball.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <memory>
 
 #include "engine/physics_world.hpp"
 #include "engine/workspace_scaling.hpp"
 #include "scenes/ball_beam/ball_beam_config.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_kind.hpp"
 
 namespace falconry::scenes {
 
+// what a frame and the record need of the game
+struct BallBeamView {
+  std::int32_t falls = 0;  // rounds ended
+  double balance_s = 0.0;  // this round's time so far
+  double best_s = 0.0;     // the longest round that ended
+  double last_round_s = 0.0;
+  std::array<double, 3> tau_ball_Nm{};      // the ball's torque on the plate, world
+  std::array<double, 3> ball_on_plate_m{};  // the ball from the plate's centre, in the plate's axes
+  std::array<double, 3> ball_m{};           // the ball, world
+  engine::SnapshotBody plate, ball;
+};
 
-class BallBeamScene final : public Scene {
+class BallBeamScene final : public TableScene<BallBeamConfig> {
  public:
   explicit BallBeamScene(const BallBeamConfig& config = {});
   ~BallBeamScene() override;
   std::string name() const override { return "ball-beam"; }
   std::string title() const override { return "ball and beam"; }
-  const std::vector<SceneParam>& params() const override { return params_; }
-  void apply(const ParamValues& values) override;
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
@@ -78,14 +86,11 @@ class BallBeamScene final : public Scene {
   Vec3 contact_torque_Nm() const;
   Vec3 analytic_torque_Nm() const;
   int rounds() const { return rounds_; }
-  const BallBeamConfig& config() const { return config_; }
 
  private:
   Vec3 plate_centre() const;
   Vec3 drop_point() const;
 
-  BallBeamConfig config_;
-  std::vector<SceneParam> params_;
   std::unique_ptr<engine::PhysicsWorld> world_;
   int plate_ = -1, ball_ = -1;
   // haptic thread state
@@ -106,5 +111,7 @@ class BallBeamScene final : public Scene {
 
 // tilt only: the rotation without its twist about the vertical
 Eigen::Quaterniond swing_of(const Eigen::Quaterniond& q);
+
+SceneKind ball_beam_kind();
 
 }  // namespace falconry::scenes

@@ -1,5 +1,12 @@
-// The ball-and-beam scene's settings (assets/scenes/ball_beam.toml).
+// The ball-and-beam scene's settings: the struct whose initialisers are the
+// defaults, and its parameter table (ball_beam_config.cpp), from which
+// assets/scenes/ball_beam.toml is written.
 #pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/param_table.hpp"
 
 namespace falconry::scenes {
 
@@ -36,5 +43,9 @@ struct BallBeamConfig {
   double centring_Nm_s_rad = 0.002;
   int mode = 0;  // 0: Bullet's contact wrench, 1: eq. (21)
 };
+
+const std::vector<Param<BallBeamConfig>>& ball_beam_params();
+// what no one bound can say; empty when sound
+std::string check_ball_beam(const BallBeamConfig& config);
 
 }  // namespace falconry::scenes

@@ -1,5 +1,7 @@
 #include "scenes/needle/needle.hpp"
 
+#include "scenes/needle/needle_player.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,25 +19,6 @@ using Eigen::Quaterniond;
 
 namespace {
 
-enum Param : std::size_t {
-  kScheme,
-  kTranslationScale,
-  kRotationK,
-  kForceGain,
-  kTorqueGain,
-  kStiffness,
-  kDamping,
-  kStiffnessMoment,
-  kDampingMoment,
-  kCouplingStiffness,
-  kCouplingDamping,
-  kCouplingStiffnessMoment,
-  kCouplingDampingMoment,
-  kMass,
-  kSensorCutoff,
-  kSensorNoise,
-};
-
 constexpr double kRateCutoffHz = 30.0;  // the master's velocity and angular velocity filter
 constexpr int kGrid = 97;                // the skin's surface, vertices per side
 
@@ -44,34 +27,12 @@ void link(engine::DrawList& d, const Vec3& a, const Vec3& b, float radius, const
   d.rod(a.cast<float>(), b.cast<float>(), radius, colour);
 }
 
-Vec3f to_f(const float p[3]) { return Vec3f(p[0], p[1], p[2]); }
-
 }  // namespace
 
 NeedleScene::NeedleScene(const NeedleConfig& c)
-    : config_(c), phantom_(c.tissue), admittance_(c.admittance), scheme_(c.scheme),
+    : TableScene(needle_params(), c), phantom_(c.tissue), admittance_(c.admittance),
       tool_home_(Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitY())) {
-  const auto& a = c.admittance;
-  const auto& k = c.coupling;
-  params_ = {
-      {"scheme", "scheme: 0 uncoupled (Fig. 6), 1 coupled (Fig. 7)", static_cast<double>(c.scheme), 0.0, 1.0},
-      {"translation_scale", "translation scaling", c.translation_scale, 0.2, 4.0},
-      {"rotation_k", "rotation scaling k", c.rotation_k, 0.5, 4.0},
-      {"force_gain", "force display gain", c.force_gain, 0.0, 3.0},
-      {"torque_gain", "torque display gain", c.torque_gain, 0.0, 3.0},
-      {"admittance_K_N_m", "controller stiffness K [N/m]", a.stiffness.force, 10.0, 1000.0},
-      {"admittance_B_N_s_m", "controller damping B [N s/m]", a.damping.force, 1.0, 200.0},
-      {"admittance_K_Nm_rad", "controller stiffness K [N m/rad]", a.stiffness.moment, 0.2, 50.0},
-      {"admittance_B_Nm_s_rad", "controller damping B [N m s/rad]", a.damping.moment, 0.05, 10.0},
-      {"coupling_K_N_m", "coupling stiffness Kc [N/m]", k.stiffness.force, 0.0, 1000.0},
-      {"coupling_B_N_s_m", "coupling damping Bc [N s/m]", k.damping.force, 0.0, 50.0},
-      {"coupling_K_Nm_rad", "coupling stiffness Kc [N m/rad]", k.stiffness.moment, 0.0, 20.0},
-      {"coupling_B_Nm_s_rad", "coupling damping Bc [N m s/rad]", k.damping.moment, 0.0, 5.0},
-      {"admittance_M_kg", "controller mass M [kg] (chosen)", a.mass.force, 0.1, 10.0},
-      {"sensor_cutoff_Hz", "F/T sensor filter [Hz]", c.sensor_cutoff_Hz, 5.0, 400.0},
-      {"sensor_noise_N", "F/T sensor noise [N]", c.sensor_noise_N, 0.0, 0.2},
-  };
-  blend_ = scheme_ == TeleoperationScheme::kCoupled ? 1.0 : 0.0;
+  blend_ = config_.scheme == TeleoperationScheme::kCoupled ? 1.0 : 0.0;
   if (const auto q = joints_for(needle_home_m())) q_ = *q;
   else fault_ = true;  // the configuration's checks keep this from happening
   q_cmd_ = q_;
@@ -94,23 +55,7 @@ std::optional<Joints6> NeedleScene::joints_for(const Vec3& tip) const {
   return slave_inverse(config_.arm, ArmPose(tip, tool_home_), guess);
 }
 
-void NeedleScene::apply(const ParamValues& v) {
-  scheme_ = v[kScheme] >= 0.5 ? TeleoperationScheme::kCoupled : TeleoperationScheme::kUncoupled;
-  config_.translation_scale = std::max(0.05, v[kTranslationScale]);
-  config_.rotation_k = std::max(0.1, v[kRotationK]);
-  config_.force_gain = v[kForceGain];
-  config_.torque_gain = v[kTorqueGain];
-  engine::AdmittanceParams a;
-  a.stiffness = {std::max(1.0, v[kStiffness]), std::max(0.01, v[kStiffnessMoment])};
-  a.damping = {std::max(0.0, v[kDamping]), std::max(0.0, v[kDampingMoment])};
-  a.mass = {std::max(0.01, v[kMass]), config_.admittance.mass.moment};
-  config_.admittance = a;
-  admittance_.set_params(a);
-  config_.coupling.stiffness = {std::max(0.0, v[kCouplingStiffness]), std::max(0.0, v[kCouplingStiffnessMoment])};
-  config_.coupling.damping = {std::max(0.0, v[kCouplingDamping]), std::max(0.0, v[kCouplingDampingMoment])};
-  config_.sensor_cutoff_Hz = std::max(1.0, v[kSensorCutoff]);
-  config_.sensor_noise_N = std::max(0.0, v[kSensorNoise]);
-}
+void NeedleScene::applied() { admittance_.set_params(config_.admittance); }
 
 void NeedleScene::home(const devices::DeviceSample& s, bool clutch) {
   // Position: relative, from wherever the hand is when the scene starts (an
@@ -128,18 +73,6 @@ void NeedleScene::home(const devices::DeviceSample& s, bool clutch) {
 
 Vec3 NeedleScene::hand_for_target(const Vec3& x_m) const {
   return master_home_p_ + (x_m - anchor_.position_m) / config_.translation_scale;
-}
-
-void NeedleScene::publish_holes() {
-  const auto& holes = phantom_.holes();
-  const std::size_t shown = hole_count_.load(std::memory_order_relaxed);
-  const std::size_t n = std::min(holes.size(), kDrawnHoles);
-  if (n == shown) return;
-  for (std::size_t i = shown; i < n; ++i) {
-    hole_xy_[2 * i].store(static_cast<float>(holes[i].at_m.x()), std::memory_order_relaxed);
-    hole_xy_[2 * i + 1].store(static_cast<float>(holes[i].at_m.y()), std::memory_order_relaxed);
-  }
-  hole_count_.store(n, std::memory_order_release);
 }
 
 Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
@@ -169,7 +102,7 @@ Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
   last_q_m_ = x_m_.orientation;
 
   // the scheme: the coupling's share moves toward it over switch_s
-  const double want = scheme_ == TeleoperationScheme::kCoupled ? 1.0 : 0.0;
+  const double want = config_.scheme == TeleoperationScheme::kCoupled ? 1.0 : 0.0;
   const double rate = config_.switch_s > 0.0 ? dt / config_.switch_s : 1.0;
   blend_ = std::clamp(want, blend_ - rate, blend_ + rate);
 
@@ -222,7 +155,6 @@ Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
   needle.axis = tool_.orientation * Vec3::UnitX();
   needle.velocity_m_s = v_tool_;
   tissue_force_ = phantom_.update(needle);
-  publish_holes();
   Vec3 noise_f, noise_t;
   for (int i = 0; i < 3; ++i) {
     noise_f[i] = config_.sensor_noise_N * noise_(noise_rng_);
@@ -240,39 +172,30 @@ Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
 }
 
 void NeedleScene::annotate(engine::HapticSnapshot& s) const {
-  s.scene_value = tissue_force_.depth_m;
-  s.figures[0] = tissue_force_.dimple_m;
-  s.figures[1] = tissue_force_.layer;
+  annotate_params(s);
+  NeedleView v;
+  v.depth_m = tissue_force_.depth_m;
+  v.dimple_m = tissue_force_.dimple_m;
+  v.layer = tissue_force_.layer;
+  v.scheme = static_cast<std::int32_t>(config_.scheme);
+  v.coupling_share = blend_;
   for (int i = 0; i < 3; ++i) {
-    s.figures[static_cast<std::size_t>(2 + i)] = sensor_.force_N[i];
-    s.figures[static_cast<std::size_t>(5 + i)] = sensor_.torque_Nm[i];
+    v.sensor_force_N[static_cast<std::size_t>(i)] = sensor_.force_N[i];
+    v.sensor_torque_Nm[static_cast<std::size_t>(i)] = sensor_.torque_Nm[i];
   }
-  s.figures[8] = static_cast<double>(phantom_.holes().size());
-  s.figures[9] = blend_;
   const ArmLinks l = slave_links(config_.arm, q_);
-  set_body(s.bodies[0], tool_.position_m, tool_.orientation);
-  set_body(s.bodies[1], l.shoulder.position_m, l.shoulder.orientation);
-  set_body(s.bodies[2], l.elbow.position_m, l.elbow.orientation);
-  set_body(s.bodies[3], l.wrist.position_m, l.wrist.orientation);
-  set_body(s.bodies[4], l.flange.position_m, l.flange.orientation);
-  set_body(s.bodies[5], x_m_.position_m, x_m_.orientation);
-  set_body(s.bodies[6], admittance_.position_m(), admittance_.orientation());
-  s.params[kScheme] = static_cast<double>(scheme_);
-  s.params[kTranslationScale] = config_.translation_scale;
-  s.params[kRotationK] = config_.rotation_k;
-  s.params[kForceGain] = config_.force_gain;
-  s.params[kTorqueGain] = config_.torque_gain;
-  s.params[kStiffness] = config_.admittance.stiffness.force;
-  s.params[kDamping] = config_.admittance.damping.force;
-  s.params[kStiffnessMoment] = config_.admittance.stiffness.moment;
-  s.params[kDampingMoment] = config_.admittance.damping.moment;
-  s.params[kCouplingStiffness] = config_.coupling.stiffness.force;
-  s.params[kCouplingDamping] = config_.coupling.damping.force;
-  s.params[kCouplingStiffnessMoment] = config_.coupling.stiffness.moment;
-  s.params[kCouplingDampingMoment] = config_.coupling.damping.moment;
-  s.params[kMass] = config_.admittance.mass.force;
-  s.params[kSensorCutoff] = config_.sensor_cutoff_Hz;
-  s.params[kSensorNoise] = config_.sensor_noise_N;
+  v.tip = body_pose(tool_.position_m, tool_.orientation);
+  v.shoulder = body_pose(l.shoulder.position_m, l.shoulder.orientation);
+  v.elbow = body_pose(l.elbow.position_m, l.elbow.orientation);
+  v.wrist = body_pose(l.wrist.position_m, l.wrist.orientation);
+  v.flange = body_pose(l.flange.position_m, l.flange.orientation);
+  v.master_target = body_pose(x_m_.position_m, x_m_.orientation);
+  v.reference = body_pose(admittance_.position_m(), admittance_.orientation());
+  const auto& holes = phantom_.holes();
+  v.holes = static_cast<std::uint32_t>(holes.size());
+  for (std::size_t h = 0; h < holes.size() && h < kDrawnHoles; ++h)
+    v.hole_xy[h] = {static_cast<float>(holes[h].at_m.x()), static_cast<float>(holes[h].at_m.y())};
+  engine::write_view(s, v);
 }
 
 void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const {
@@ -290,9 +213,9 @@ void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) con
   d.add(Primitive::kBox, pose_matrix(Vec3f(0.15f, 0.0f, -0.015f), none, Vec3f(0.9f, 0.7f, 0.03f)),
         Colour(0.45f, 0.38f, 0.3f, 1.0f));
   const Colour arm(0.86f, 0.83f, 0.74f, 1.0f), joint(0.35f, 0.36f, 0.4f, 1.0f);
-  const Vec3 shoulder = to_f(s.bodies[1].position).cast<double>();
-  const Vec3 elbow = to_f(s.bodies[2].position).cast<double>(), wrist = to_f(s.bodies[3].position).cast<double>();
-  const Vec3 flange = to_f(s.bodies[4].position).cast<double>(), tip = to_f(s.bodies[0].position).cast<double>();
+  const NeedleView v = engine::read_view<NeedleView>(s);
+  const Vec3 shoulder = body_position(v.shoulder), elbow = body_position(v.elbow), wrist = body_position(v.wrist);
+  const Vec3 flange = body_position(v.flange), tip = body_position(v.tip);
   const Vec3 column_top(0.0, 0.0, config_.arm.base_height_m);
   link(d, Vec3::Zero(), column_top, 0.055f, arm);
   link(d, column_top, shoulder, 0.035f, joint);
@@ -320,7 +243,7 @@ void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) con
   d.add(Primitive::kBox, pose_matrix(centre + Vec3f(0, 0, wax + 0.45f * skin), none,
                                      Vec3f(2 * half + 0.0004f, 2 * half + 0.0004f, 0.9f * skin)),
         Colour(0.86f, 0.55f, 0.5f, 0.8f));
-  const double dimple = s.figures[0];
+  const double dimple = v.dimple_m;
   const float spacing = 2.0f * half / static_cast<float>(kGrid - 1);
   const float reach = static_cast<float>(0.004 + 2.5 * dimple);  // the dimple's width grows with its depth
   for (int j = 0; j < kGrid; ++j)
@@ -334,25 +257,21 @@ void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) con
   engine::update_grid_mesh(skin_grid_, skin_mesh_);
   d.add_surface(skin_mesh_, pose_matrix(centre + Vec3f(0, 0, top), none), Colour(0.88f, 0.6f, 0.55f, 0.5f));
   // the holes: dark marks where the skin was punctured
-  // as many as the snapshot knew of (the haptic thread may be ahead of the frame)
-  const std::size_t holes =
-      std::min(static_cast<std::size_t>(std::max(0.0, s.figures[8])), hole_count_.load(std::memory_order_acquire));
-  for (std::size_t h = 0; h < holes; ++h) {
-    const Vec3f at(hole_xy_[2 * h].load(std::memory_order_relaxed), hole_xy_[2 * h + 1].load(std::memory_order_relaxed),
-                   top + 0.0003f);
+  for (std::size_t h = 0; h < v.holes && h < kDrawnHoles; ++h) {
+    const Vec3f at(v.hole_xy[h][0], v.hole_xy[h][1], top + 0.0003f);
     d.add(Primitive::kCylinder, pose_matrix(at, none, Vec3f(0.0016f, 0.0016f, 0.0004f)),
           Colour(0.45f, 0.12f, 0.12f, 1.0f), false);
   }
   if ((entry - tip).norm() > 1e-5) link(d, entry, tip, 0.0012f, Colour(0.15f, 0.2f, 0.45f, 0.9f));
   // the master's commanded tip (green) and the admittance's reference (blue)
-  d.add(Primitive::kSphere, pose_matrix(to_f(s.bodies[5].position), none, Vec3f::Constant(0.003f)),
+  d.add(Primitive::kSphere, pose_matrix(body_position(v.master_target).cast<float>(), none, Vec3f::Constant(0.003f)),
         Colour(0.2f, 0.85f, 0.3f, 0.6f), false);
-  d.add(Primitive::kSphere, pose_matrix(to_f(s.bodies[6].position), none, Vec3f::Constant(0.0025f)),
+  d.add(Primitive::kSphere, pose_matrix(body_position(v.reference).cast<float>(), none, Vec3f::Constant(0.0025f)),
         Colour(0.25f, 0.5f, 0.95f, 0.6f), false);
   // the sensor's force on the needle, 2 cm per newton, from the tip
-  const Vec3f f(static_cast<float>(s.figures[2]), static_cast<float>(s.figures[3]), static_cast<float>(s.figures[4]));
+  const Vec3f f = Eigen::Map<const Vec3>(v.sensor_force_N.data()).cast<float>();
   d.arrow(tip.cast<float>(), 0.02f * f, Colour(0.9f, 0.2f, 0.15f, 1.0f), 0.0012f);
-  const Vec3f tau(static_cast<float>(s.figures[5]), static_cast<float>(s.figures[6]), static_cast<float>(s.figures[7]));
+  const Vec3f tau = Eigen::Map<const Vec3>(v.sensor_torque_Nm.data()).cast<float>();
   d.torque_arrow(tip.cast<float>(), tau, 0.02f, 0.012f, Colour(0.2f, 0.8f, 0.35f, 1.0f));
 }
 
@@ -373,16 +292,67 @@ std::string NeedleScene::overlay(const engine::HapticSnapshot& s) const {
                   "SLAVE HOLDING: target out of reach\nbring the master back to the needle, or press button 1");
     return line;
   }
-  const int layer = static_cast<int>(s.figures[1]);
-  const char* where = s.figures[0] > 0.0 ? "pressing on the skin"
+  const NeedleView v = engine::read_view<NeedleView>(s);
+  const int layer = v.layer;
+  const char* where = v.dimple_m > 0.0 ? "pressing on the skin"
                       : layer == 0       ? "in the skin"
                       : layer == 1       ? "in the wax"
                                          : "above the phantom";
-  const bool coupled = s.params[kScheme] >= 0.5;
-  std::snprintf(line, sizeof line, "%s   depth %.1f mm\nsensor %.2f N   holes %d   %s", where, 1e3 * s.scene_value,
-                std::hypot(s.figures[2], s.figures[3], s.figures[4]), static_cast<int>(s.figures[8]),
+  const bool coupled = v.scheme == static_cast<std::int32_t>(TeleoperationScheme::kCoupled);
+  std::snprintf(line, sizeof line, "%s   depth %.1f mm\nsensor %.2f N   holes %d   %s", where, 1e3 * v.depth_m,
+                std::hypot(v.sensor_force_N[0], v.sensor_force_N[1], v.sensor_force_N[2]), static_cast<int>(v.holes),
                 coupled ? "coupled" : "uncoupled");
   return line;
+}
+
+std::string check_needle(const NeedleConfig& v) {
+  const double bottom = v.tissue.layers[0].thickness_m + v.tissue.layers[1].thickness_m;
+  if (v.tissue.surface_z_m < bottom - 1e-12)
+    return "the phantom's layers (" + std::to_string(bottom) + " m) are thicker than its top is high "
+           "(phantom.surface_z_m = " + std::to_string(v.tissue.surface_z_m) + " m): it would stand below the table";
+  // the arm must reach the needle's home, and the phantom's bottom under its
+  // middle and under the corners of the experiment's grid of sites (24 mm out)
+  const NeedleScene probe(v);
+  const Vec3 home = probe.needle_home_m();
+  const Vec3 down(0, 0, v.home_above_m + bottom);
+  const double corner = 2.0 * NeedlePlan{}.spacing_m;
+  const std::pair<const char*, Vec3> targets[] = {
+      {"the needle's home over the phantom", home},
+      {"the phantom's bottom under its middle", home - down},
+      {"the phantom's bottom under a corner site", home - down + Vec3(corner, corner, 0)},
+      {"the phantom's bottom under a corner site", home - down + Vec3(corner, -corner, 0)},
+      {"the phantom's bottom under a corner site", home - down + Vec3(-corner, corner, 0)},
+      {"the phantom's bottom under a corner site", home - down + Vec3(-corner, -corner, 0)},
+  };
+  for (const auto& [what, at] : targets) {
+    if (probe.joints_for(at)) continue;
+    return std::string("the arm cannot reach ") + what + " (" + std::to_string(at.x()) + ", " + std::to_string(at.y()) +
+           ", " + std::to_string(at.z()) +
+           " m) with the needle pointing down; move the phantom (phantom.centre_x_m, phantom.surface_z_m) nearer the arm";
+  }
+  return {};
+}
+
+SceneKind needle_kind() {
+  SceneKind k;
+  k.name = "needle";
+  k.title = "needle insertion";
+  k.summary = "seed 000's teleoperation: a slave arm's needle into skin over wax, both schemes";
+  k.file = "scenes/needle.toml";
+  k.defaults = [] { return std::make_unique<TypedSettings<NeedleConfig, NeedleScene>>(needle_params(), check_needle); };
+  k.player = [](Scene& scene) {
+    NeedlePlan plan;
+    plan.penetrations = 1000;  // as many as the run has time for
+    return needle_player(static_cast<NeedleScene&>(scene), plan);
+  };
+  using V = NeedleView;
+  k.view_fields = {view_column("depth_m", &V::depth_m), view_column("dimple_m", &V::dimple_m),
+                   view_column("layer", &V::layer), view_column("scheme", &V::scheme),
+                   view_column("coupling_share", &V::coupling_share)};
+  add_view_columns(k.view_fields, "sensor_f", "_N", &V::sensor_force_N);
+  add_view_columns(k.view_fields, "sensor_tau", "_Nm", &V::sensor_torque_Nm);
+  k.view_fields.push_back(view_column("holes", &V::holes));
+  return k;
 }
 
 }  // namespace falconry::scenes

@@ -25,17 +25,12 @@
 // the arm's (x along the needle, toward its tip); with the master at home it
 // points straight down.
 //
-// Snapshot: scene_value is the tip's depth below the skin [m]. figures: [0]
-// the skin's dimple [m], [1] the tip's layer (-1 outside, 0 skin, 1 wax),
-// [2..4] the sensor's force (on the needle, world) [N], [5..7] its torque
-// about the tip [N m], [8] the holes so far, [9] the coupling's share (0
-// uncoupled .. 1 coupled, between them while a switch blends). bodies: [0] the tool (tip), [1] the shoulder (turned by
-// joint 1), [2] the elbow (the upper arm's frame), [3] the wrist centre (the
-// forearm's frame), [4] the flange (the tool's frame), [5] x_m, [6] x_c.
+// The scene's view (NeedleView) carries what the frame and the record need:
+// the tip's depth and layer, the skin's dimple, the sensor's wrench, the arm's
+// links, x_m and x_c, and the holes.
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -43,16 +38,33 @@
 #include "engine/render/mesh.hpp"
 #include "scenes/needle/needle_config.hpp"
 #include "scenes/scene.hpp"
+#include "scenes/scene_kind.hpp"
 
 namespace falconry::scenes {
 
-class NeedleScene final : public Scene {
+// the holes a frame draws (the phantom remembers them all)
+inline constexpr std::size_t kDrawnHoles = 64;
+
+// what a frame and the record need of the insertion
+struct NeedleView {
+  double depth_m = 0.0;   // the tip below the skin
+  double dimple_m = 0.0;  // the skin pushed in, before puncture
+  std::int32_t layer = -1;  // -1 outside, 0 skin, 1 wax
+  std::int32_t scheme = 0;  // the scheme set: 0 uncoupled, 1 coupled
+  double coupling_share = 0.0;  // 0 uncoupled .. 1 coupled, between them while a switch blends
+  std::array<double, 3> sensor_force_N{};  // on the needle, world
+  std::array<double, 3> sensor_torque_Nm{};  // about the tip
+  engine::SnapshotBody tip, shoulder, elbow, wrist, flange;  // the arm (see slave_links)
+  engine::SnapshotBody master_target, reference;             // x_m and the admittance's x_c
+  std::uint32_t holes = 0;  // made so far
+  std::array<std::array<float, 2>, kDrawnHoles> hole_xy{};  // the first kDrawnHoles of them, on the skin
+};
+
+class NeedleScene final : public TableScene<NeedleConfig> {
  public:
   explicit NeedleScene(const NeedleConfig& config = {});
   std::string name() const override { return "needle"; }
   std::string title() const override { return "needle insertion"; }
-  const std::vector<SceneParam>& params() const override { return params_; }
-  void apply(const ParamValues& values) override;
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   std::uint32_t faults() const override { return fault_ ? engine::kFaultSlave : 0u; }
@@ -79,21 +91,17 @@ class NeedleScene final : public Scene {
   const Vec3& master_velocity_m_s() const { return v_m_; }  // slave side, filtered
   const Vec3& slave_velocity_m_s() const { return v_tool_; }
   const TissuePhantom& phantom() const { return phantom_; }
-  const NeedleConfig& config() const { return config_; }
   bool slave_fault() const { return fault_; }
 
   // the joints that hold the needle's tip at `tip` pointing down
   std::optional<Joints6> joints_for(const Vec3& tip) const;
 
  private:
+  void applied() override;
   void home(const devices::DeviceSample& sample, bool clutch);
-  void publish_holes();
 
-  NeedleConfig config_;
-  std::vector<SceneParam> params_;
   TissuePhantom phantom_;
   engine::AdmittanceController admittance_;
-  TeleoperationScheme scheme_;
   // haptic thread state
   bool homed_ = false;
   int dof_ = 5;
@@ -117,15 +125,16 @@ class NeedleScene final : public Scene {
   std::normal_distribution<double> noise_{0.0, 1.0};
   std::uint8_t last_buttons_ = 0;
 
-  // the holes for the frame: appended by the haptic thread, read by the
-  // render thread (a count published after its entries)
-  static constexpr std::size_t kDrawnHoles = 64;
-  std::array<std::atomic<float>, 2 * kDrawnHoles> hole_xy_{};
-  std::atomic<std::size_t> hole_count_{0};
-
   // render thread only: the skin's surface, rebuilt each frame
   mutable engine::HeightGrid skin_grid_;
   mutable engine::Mesh skin_mesh_;
 };
+
+// what no one bound can say: the arm reaches the phantom (its home above the
+// skin, the bottom of the wax under it and under the corners of the
+// experiment's grid of sites), and the phantom stands on the table; empty when sound
+std::string check_needle(const NeedleConfig& config);
+
+SceneKind needle_kind();
 
 }  // namespace falconry::scenes

@@ -1,8 +1,13 @@
-// The needle-insertion scene's settings (assets/scenes/needle.toml): the
-// phantom, the slave arm, the teleoperation's gains, the force sensor.
+// The needle-insertion scene's settings: the phantom, the slave arm, the
+// teleoperation's gains, the force sensor. The struct's initialisers are the
+// defaults; its parameter table (needle_config.cpp) is what
+// assets/scenes/needle.toml is written from.
 #pragma once
 
+#include <vector>
+
 #include "engine/teleoperation.hpp"
+#include "core/param_table.hpp"
 #include "scenes/needle/slave_arm.hpp"
 #include "scenes/needle/tissue.hpp"
 
@@ -47,5 +52,7 @@ struct NeedleConfig {
   double reengage_m = 0.005;
   double reengage_rad = 0.1;
 };
+
+const std::vector<Param<NeedleConfig>>& needle_params();
 
 }  // namespace falconry::scenes

@@ -7,57 +7,56 @@ using engine::Primitive;
 using engine::Vec3f;
 
 namespace {
-enum Param : std::size_t { kStiffness, kDamping, kOffset };
-constexpr float kFloorZ = -0.09f;       // below the Falcon's workspace
-constexpr float kForceScale = 0.012f;   // metres of arrow per newton
+constexpr float kFloorZ = -0.09f;      // below the Falcon's workspace
+constexpr float kForceScale = 0.012f;  // metres of arrow per newton
+
+enum Index : std::size_t { kStiffness, kDamping, kOffset };
 }  // namespace
 
-ParamValues seed_values(const Scene& scene) {
-  ParamValues v{};
-  const auto& p = scene.params();
-  for (std::size_t i = 0; i < p.size() && i < v.size(); ++i) v[i] = p[i].seed;
-  return v;
-}
-
-WallScene::WallScene(const VirtualWallParams& wall) : wall_(wall) {
-  // seeds: the configured wall (assets/config/falconry.toml); bounds: what a
-  // Falcon renders at all (CHAI3D rates it 3000 N/m at 1 kHz; above, the
-  // passivity check in the panel says so)
-  params_ = {
-      {"stiffness_N_m", "stiffness [N/m]", wall.stiffness_N_m, 0.0, 6000.0},
-      {"damping_N_s_m", "damping [N s/m]", wall.damping_N_s_m, 0.0, 40.0},
-      {"offset_m", "wall position [m]", wall.offset_m, -0.05, 0.05},
+const std::vector<Param<VirtualWallParams>>& wall_params() {
+  using P = Param<VirtualWallParams>;
+  static const std::vector<P> table = {
+      {{"stiffness_N_m", "stiffness", "N/m", 0.0, 6000.0, Origin::chosen,
+        "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz; up to twice that, where the panel's passivity line "
+        "says it is no longer passive"},
+       FALCONRY_FIELD(VirtualWallParams, stiffness_N_m)},
+      {{"damping_N_s_m", "damping", "N s/m", 0.0, 40.0, Origin::chosen,
+        "only while in contact and only against motion into the wall, so leaving it never feels sticky"},
+       FALCONRY_FIELD(VirtualWallParams, damping_N_s_m)},
+      {{"offset_m", "wall position", "m", -0.05, 0.05, Origin::chosen,
+        "the plane x = offset in the device frame (x toward the user), within the Falcon's reach"},
+       FALCONRY_FIELD(VirtualWallParams, offset_m)},
   };
+  return table;
 }
 
-void WallScene::apply(const ParamValues& v) {
-  wall_.stiffness_N_m = v[kStiffness];
-  wall_.damping_N_s_m = v[kDamping];
-  wall_.offset_m = v[kOffset];
-}
+WallScene::WallScene(const VirtualWallParams& wall) : TableScene(wall_params(), wall) {}
 
 Wrench WallScene::tick(const devices::DeviceSample& s, double, double) {
-  const WallContact c = wall_force(wall_, s.position_m, s.velocity_m_s);
+  const WallContact c = wall_force(config_, s.position_m, s.velocity_m_s);
   penetration_m_ = c.penetration_m;
   return Wrench{c.force_N, Vec3::Zero()};
 }
 
 void WallScene::annotate(engine::HapticSnapshot& s) const {
-  s.scene_value = penetration_m_;
-  s.params[kStiffness] = wall_.stiffness_N_m;
-  s.params[kDamping] = wall_.damping_N_s_m;
-  s.params[kOffset] = wall_.offset_m;
+  annotate_params(s);
+  engine::write_view(s, WallView{penetration_m_, config_.offset_m});
+}
+
+std::optional<engine::PassivityCheck> WallScene::passivity(const ParamValues& v, double period_s) const {
+  return engine::passivity(v[kStiffness], v[kDamping], period_s);
 }
 
 void WallScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const {
   using engine::pose_matrix;
+  const WallView view = engine::read_view<WallView>(s);
   const Eigen::Quaternionf none = Eigen::Quaternionf::Identity();
   d.bounds_centre = Vec3f(0, 0, -0.02f);
   d.bounds_radius_m = 0.2f;
   d.add(Primitive::kPlane, pose_matrix(Vec3f(0, 0, kFloorZ), none, Vec3f(0.5f, 0.5f, 1)), Colour(0.55f, 0.57f, 0.6f, 1));
   // the wall: the half space behind normal . p = offset, drawn as a slab
   const Vec3f n = Vec3f::UnitX();  // the wall's normal: toward the user
-  const float offset = static_cast<float>(s.params[kOffset]);
+  const float offset = static_cast<float>(view.offset_m);
   const float thickness = 0.02f;
   d.add(Primitive::kBox,
         pose_matrix(n * (offset - 0.5f * thickness) + Vec3f(0, 0, 0.5f * (kFloorZ + 0.002f + 0.08f)), none,
@@ -65,7 +64,7 @@ void WallScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const
         Colour(0.35f, 0.55f, 0.85f, 0.55f));
   // the tool, red in contact
   const Vec3f p = s.tool_position_m.cast<float>();
-  const bool touching = s.scene_value > 0.0;
+  const bool touching = view.penetration_m > 0.0;
   d.add(Primitive::kSphere, pose_matrix(p, none, Vec3f::Constant(0.006f)),
         touching ? Colour(0.9f, 0.15f, 0.1f, 1) : Colour(0.95f, 0.65f, 0.15f, 1));
   // the handle hangs down from the tool point, turned with the device's orientation
@@ -82,6 +81,18 @@ void WallScene::home_camera(engine::OrbitCamera& c) const {
   c.distance_m = 0.38f;
   c.yaw_rad = 0.75f;  // from the user's side and to the right, so the wall is seen edge-on-ish
   c.pitch_rad = 0.45f;
+}
+
+SceneKind wall_kind() {
+  SceneKind k;
+  k.name = "wall";
+  k.title = "virtual wall";
+  k.summary = "a stiff plane pushed into, the classic first haptic scene";
+  k.file = "scenes/wall.toml";
+  k.defaults = [] { return std::make_unique<TypedSettings<VirtualWallParams, WallScene>>(wall_params()); };
+  k.player = [](Scene&) { return devices::PoseTrajectory(devices::scripted_pose); };
+  k.view_fields = {view_column("penetration_m", &WallView::penetration_m)};
+  return k;
 }
 
 }  // namespace falconry::scenes

@@ -1,31 +1,40 @@
-// The virtual wall (scenes/virtual_wall) as a scene: a translucent slab you
-// push into, the tool as a ball that turns red in contact, the rendered force
-// as an arrow, and a floor to throw shadows on.
+// The virtual wall (virtual_wall.hpp) as a scene: a translucent slab you push
+// into, the tool as a ball that turns red in contact, the rendered force as an
+// arrow, and a floor to throw shadows on.
 #pragma once
 
 #include "scenes/scene.hpp"
+#include "scenes/scene_kind.hpp"
 #include "scenes/wall/virtual_wall.hpp"
 
 namespace falconry::scenes {
 
-class WallScene final : public Scene {
+// the wall's parameters (the defaults are VirtualWallParams')
+const std::vector<Param<VirtualWallParams>>& wall_params();
+
+// what a frame and the record need of the wall
+struct WallView {
+  double penetration_m = 0.0;  // > 0 inside the wall
+  double offset_m = 0.0;       // where the wall is
+};
+
+class WallScene final : public TableScene<VirtualWallParams> {
  public:
   explicit WallScene(const VirtualWallParams& wall = {});
   std::string name() const override { return "wall"; }
   std::string title() const override { return "virtual wall"; }
-  const std::vector<SceneParam>& params() const override { return params_; }
-  void apply(const ParamValues& values) override;
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
   void home_camera(engine::OrbitCamera& camera) const override;
+  std::optional<engine::PassivityCheck> passivity(const ParamValues& values, double period_s) const override;
 
-  const VirtualWallParams& wall() const { return wall_; }
+  const VirtualWallParams& wall() const { return config_; }
 
  private:
-  std::vector<SceneParam> params_;
-  VirtualWallParams wall_;  // the haptic thread's
   double penetration_m_ = 0.0;
 };
+
+SceneKind wall_kind();
 
 }  // namespace falconry::scenes

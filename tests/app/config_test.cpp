@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <tuple>
+
+#include "scenes/registry.hpp"
 
 namespace falconry::app {
 namespace {
@@ -33,12 +36,35 @@ TEST_F(ConfigTest, TheShippedExampleLoads) {
 TEST_F(ConfigTest, ValuesOverrideDefaultsAndFirmwareIsRelativeToTheFile) {
   Config c;
   ASSERT_TRUE(load_config(file("[falcon]\nfirmware = \"fw/nvent_firmware.bin\"\n[loop]\nrate_hz = 2000\n"
-                               "[wall]\nstiffness_N_m = 1500.5\n[safety]\nramp_s = 0.25\n"),
+                               "[wall]\nstiffness_N_m = 1500.5\n[safety]\nramp_s = 0.25\n"
+                               "[ball-beam.feel]\nmode = \"analytic\"\n"),
                           c));
   EXPECT_EQ(c.firmware, dir / "fw/nvent_firmware.bin");
   EXPECT_EQ(c.rate_hz, 2000.0);
-  EXPECT_EQ(c.wall.stiffness_N_m, 1500.5);
   EXPECT_EQ(c.limits.ramp, std::chrono::milliseconds(250));
+  // a scene's table overrides its settings file, key for key
+  for (const auto& [scene, key, value] : {std::tuple{"wall", "stiffness_N_m", 1500.5},
+                                          std::tuple{"ball-beam", "feel.mode", 1.0}}) {
+    const scenes::SceneKind* kind = scenes::find_scene(scene);
+    ASSERT_NE(kind, nullptr);
+    auto settings = kind->defaults();
+    ASSERT_TRUE(load_scene_settings(*kind, c, *settings));
+    EXPECT_EQ(settings->get(*settings->find(key)), value) << scene << " " << key;
+  }
+}
+
+TEST_F(ConfigTest, TheShippedExampleHoldsTheDefaults) {
+  Config c;
+  ASSERT_TRUE(load_config(std::filesystem::path(FALCONRY_SOURCE_DIR) / "assets/config/falconry.toml", c));
+  const Config d;
+  EXPECT_EQ(c.rate_hz, d.rate_hz);
+  EXPECT_EQ(c.haptic_cpu, d.haptic_cpu);
+  EXPECT_EQ(c.duration_s, d.duration_s);
+  EXPECT_EQ(c.out, d.out);
+  EXPECT_EQ(c.limits.max_force_N, d.limits.max_force_N);
+  EXPECT_EQ(c.limits.max_torque_Nm, d.limits.max_torque_Nm);
+  EXPECT_EQ(c.limits.ramp, d.limits.ramp);
+  EXPECT_TRUE(c.scene_overrides.empty());
 }
 
 TEST_F(ConfigTest, BrokenFilesSayWhereAndLoseNothing) {
@@ -60,6 +86,20 @@ TEST_F(ConfigTest, BrokenFilesSayWhereAndLoseNothing) {
   const Status range = load_config(file("[loop]\nrate_hz = 100\n"), c);
   ASSERT_FALSE(range);
   EXPECT_THAT(range.message(), HasSubstr("outside"));
+
+  const Status scene_range = load_config(file("[ball-beam.feel]\ntorque_gain = 9.0\n"), c);
+  ASSERT_FALSE(scene_range);
+  EXPECT_THAT(scene_range.message(), HasSubstr("ball-beam.feel.torque_gain"));
+  const Status scene_key = load_config(file("[needle.teleoperation]\nschem = \"coupled\"\n"), c);
+  ASSERT_FALSE(scene_key);
+  EXPECT_THAT(scene_key.message(), HasSubstr("unknown key 'needle.teleoperation.schem'"));
+  const Status scene_check = load_config(file("[needle.phantom]\ncentre_x_m = 0.6\nsurface_z_m = 0.05\n"), c);
+  ASSERT_FALSE(scene_check);
+  EXPECT_THAT(scene_check.message(), HasSubstr("cannot reach"));
+  const Status dotted = load_config(file("\"safety.max_force_N\" = 2.0\n"), c);
+  ASSERT_FALSE(dotted);
+  EXPECT_THAT(dotted.message(), HasSubstr("unknown key"));
+  EXPECT_TRUE(c.scene_overrides.empty()) << "a failed load changes nothing";
 
   const Status missing = load_config(dir / "nope.toml", c);
   ASSERT_FALSE(missing);

@@ -2,8 +2,7 @@
 // simulated clock: both schemes stay stable through 20 s of scripted
 // insertions at Table 1's gains and show the skin's peak and its drop, a
 // second insertion through the same hole peaks lower, every kind of master
-// drives the slave, and bad input is exit code 2. And needle.toml: the
-// shipped file is the defaults, a bad one changes nothing.
+// drives the slave, and bad input is exit code 2.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,9 +13,7 @@
 #include <sstream>
 
 #include "app/experiment_command.hpp"
-#include "app/scene_config.hpp"
 #include "app/session.hpp"
-#include "engine/virtual_fixture.hpp"
 #include "scenes/needle/needle.hpp"
 
 namespace falconry::app {
@@ -167,70 +164,6 @@ TEST(NeedleExperiment, EveryKindOfMasterDrivesTheSlave) {
   }
 }
 
-TEST(NeedleSession, TheStylusFeelsATorqueWhenTheInsertedNeedleIsPushedSidewaysOrTwisted) {
-  // on the emulated 5-DOF stylus, through its wrench mapping to the two Falcons
-  for (int twist = 0; twist < 2; ++twist) {
-    SessionOptions so;
-    so.clock = "simulated";
-    so.request_realtime = false;
-    so.config.out = temp("session");
-    so.duration = std::chrono::seconds(11);
-    so.keep_every = 1;
-    so.script_for = [twist](scenes::Scene& scene) -> devices::PoseTrajectory {
-      auto& needle = dynamic_cast<scenes::NeedleScene&>(scene);
-      auto t0 = std::make_shared<double>(-1.0);
-      return [&needle, t0, twist](double t) {
-        if (!needle.homed()) return devices::HandPose();
-        if (*t0 < 0) *t0 = t;
-        const double u = t - *t0;
-        // down 35 mm at 6 mm/s, hold, then from 8 s the push or the twist
-        Vec3 tip = needle.needle_home_m() - Vec3(0, 0, std::min(0.035, 0.006 * std::max(0.0, u - 0.5)));
-        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-        if (u > 8.0 && !twist) tip.y() += std::min(0.003, 0.006 * (u - 8.0));
-        if (u > 8.0 && twist) q = Eigen::Quaterniond(Eigen::AngleAxisd(std::min(0.06, 0.1 * (u - 8.0)), Vec3::UnitX()));
-        return devices::HandPose(needle.hand_for_target(tip), q);
-      };
-    };
-    Session session(so);
-    std::string error;
-    ASSERT_TRUE(session.open("needle", "emulated-dual-falcon", error)) << error;
-    ASSERT_TRUE(session.run_to_end(error)) << error;
-    const auto& rows = session.kept();
-    ASSERT_GT(rows.size(), 10000u);
-    // what the device renders is the scene's torque and its workspace
-    // constraint's (39 mm down, a grip 10 mm forward meets its sphere): the
-    // scene's is the rendered torque less the constraint's, from the same positions
-    const engine::StylusSphericalConstraint constraint(devices::seed_dual_falcon_geometry(),
-                                                       engine::SphericalConstraint{});
-    auto scene_torque_x = [&](const engine::HapticSnapshot& s) {
-      devices::DeviceSample at;
-      at.falcon_position_m = s.falcon_position_m;
-      return s.torque_Nm.x() - constraint.wrench(at).torque_Nm.x();
-    };
-    double before = 0, after = 0, depth = 0;
-    int n_before = 0, n_after = 0;
-    for (const engine::HapticSnapshot& s : rows) {
-      if (s.t_s > 7.0 && s.t_s < 8.0) {
-        before += scene_torque_x(s);
-        ++n_before;
-        depth = std::max(depth, s.scene_value);
-      }
-      if (s.t_s > 10.0) {
-        after += scene_torque_x(s);
-        ++n_after;
-      }
-      EXPECT_EQ(s.faults & engine::kFaultSlave, 0u);
-    }
-    before /= std::max(1, n_before);
-    after /= std::max(1, n_after);
-    EXPECT_GT(depth, 0.015) << "the needle is in the wax";
-    // rendered by the stylus (the snapshot's torque is what the device put out)
-    if (twist) EXPECT_LT(after - before, -1e-3) << "twisted about +x: the hand is turned back";
-    else EXPECT_GT(after - before, 1e-3) << "pushed +y: the shaft's resistance above the tip turns the stylus about +x";
-    fs::remove_all(so.config.out);
-  }
-}
-
 TEST(NeedleExperiment, BadInputIsExitCodeTwo) {
   ExperimentOptions o = needle("bad");
   std::ostringstream out, err;
@@ -245,35 +178,6 @@ TEST(NeedleExperiment, BadInputIsExitCodeTwo) {
   EXPECT_EQ(run_experiment(o, out, err), 2);
   EXPECT_FALSE(fs::exists(o.config.out / "needle.csv"));
   fs::remove_all(o.config.out);
-}
-
-TEST(SceneConfig, TheShippedNeedleFileIsTheDefaultsAndABadOneChangesNothing) {
-  scenes::NeedleConfig c;
-  ASSERT_TRUE(load_needle(FALCONRY_SOURCE_DIR "/assets/scenes/needle.toml", c));
-  const scenes::NeedleConfig d;
-  EXPECT_EQ(c.tissue.layers[0].puncture_N, d.tissue.layers[0].puncture_N) << "the file documents the defaults";
-  EXPECT_EQ(c.tissue.layers[1].stick_band_m_s, d.tissue.layers[1].stick_band_m_s);
-  EXPECT_EQ(c.tissue.surface_z_m, d.tissue.surface_z_m);
-  EXPECT_EQ(c.admittance.stiffness.force, 160.0) << "Table 1";
-  EXPECT_EQ(c.coupling.damping.moment, 1.2) << "Table 1";
-  EXPECT_EQ(c.scheme, scenes::TeleoperationScheme::kUncoupled);
-  const fs::path p = temp("needle.toml");
-  auto refused = [&](const std::string& text, const std::string& expect) {
-    std::ofstream(p) << text;
-    scenes::NeedleConfig keep;
-    const Status s = load_needle(p, keep);
-    EXPECT_FALSE(s) << text;
-    EXPECT_NE(s.message().find(expect), std::string::npos) << s.message();
-    EXPECT_EQ(keep.tissue.layers[0].puncture_N, d.tissue.layers[0].puncture_N);
-  };
-  refused("[skin]\npuncture_N = 50.0\n", "skin.puncture_N");
-  refused("[skin]\npunture_N = 2.0\n", "punture_N");
-  refused("[admittance]\nstiffness = [160.0]\n", "array of 2 numbers");
-  refused("[teleoperation]\nscheme = \"both\"\n", "teleoperation.scheme");
-  refused("[phantom]\ncentre_x_m = 0.6\nsurface_z_m = 0.05\n", "cannot reach the needle's home");
-  refused("[phantom]\ncentre_x_m = 0.385\nsurface_z_m = 0.05\n", "cannot reach the phantom's bottom");
-  refused("[phantom]\nsurface_z_m = 0.03\n", "thicker than its top is high");
-  fs::remove(p);
 }
 
 }  // namespace

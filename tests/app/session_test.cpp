@@ -1,8 +1,8 @@
 // Sessions and rigs on emulated devices and the simulated clock: gains
 // published by the UI side reach the haptic thread, the mouse's target moves
 // every kind of device, switching devices leaves the old one at zero force,
-// presets round-trip and refuse bad files, and headless runs write frames
-// and data (and refuse bad input with exit code 2).
+// a session stopped or destroyed while running joins its loop with the
+// device at zero, and the stylus renders an inserted needle's torque.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,47 +11,19 @@
 #include <sstream>
 #include <thread>
 
-#include "app/experiment_command.hpp"
-#include "app/headless_command.hpp"
-#include "app/presets.hpp"
-#include "app/scene_config.hpp"
 #include "app/session.hpp"
-#include "scenes/ball_beam/ball_beam.hpp"
-#include "scenes/wall/wall_scene.hpp"
+#include "engine/virtual_fixture.hpp"
+#include "scenes/needle/needle.hpp"
+#include "tests/support/session.hpp"
 
 namespace falconry::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp(const std::string& name) { return fs::temp_directory_path() / ("falconry_session_" + name); }
-
-SessionOptions simulated() {
-  SessionOptions o;
-  o.clock = "simulated";
-  o.request_realtime = false;
-  o.config.out = temp("out");
-  return o;
-}
-
-// the newest snapshot once the loop has run `t_s` seconds
-engine::HapticSnapshot run_until(Session& s, double t_s);
-
-// the newest snapshot `seconds` of loop time from now (the simulated loop
-// races ahead: a change made now is only seen from now on)
-engine::HapticSnapshot run_for(Session& s, double seconds) {
-  const engine::HapticSnapshot* now = s.latest();
-  return run_until(s, (now ? now->t_s : 0.0) + seconds);
-}
-
-engine::HapticSnapshot run_until(Session& s, double t_s) {
-  for (int i = 0; i < 20000; ++i) {
-    if (const engine::HapticSnapshot* snap = s.latest(); snap && snap->t_s >= t_s) return *snap;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ADD_FAILURE() << "the loop did not reach t = " << t_s;
-  return {};
-}
+using testing::run_for;
+using testing::run_until;
+using testing::simulated;
+using testing::temp;
 
 TEST(Session, APublishedGainIsTakenByTheHapticThreadAtATickBoundary) {
   Session session(simulated());
@@ -134,7 +106,7 @@ TEST(Session, TheBallAndBeamOnTheRealClockStopsCleanly) {
   // the rig's hand calls into the scene: the rig must go before the scene
   SessionOptions o = simulated();
   o.clock = "real";
-  o.script_for = scripted_player;
+  o.scripted = true;
   auto session = std::make_unique<Session>(o);
   std::string error;
   ASSERT_TRUE(session->open("ball-beam", "emulated", error)) << error;
@@ -144,7 +116,16 @@ TEST(Session, TheBallAndBeamOnTheRealClockStopsCleanly) {
   run_for(*session, 0.3);
   ASSERT_TRUE(session->open("wall", "emulated", error)) << "switching scenes on the same device: " << error;
   ASSERT_EQ(session->wait_started(), SessionPhase::kRunning) << session->message();
-  session.reset();  // and destroyed while running
+  run_for(*session, 0.3);
+  session->close();
+  EXPECT_FALSE(session->running()) << "the loop's thread has joined";
+  EXPECT_EQ(session->phase(), SessionPhase::kStopped);
+  EXPECT_EQ(session->rig()->device().output().force_N, Vec3::Zero()) << "the device ended at zero force";
+  // and one destroyed while running stops the same way (nothing hangs, nothing is left running)
+  ASSERT_TRUE(session->open("ball-beam", "emulated-falcon-wrist", error)) << error;
+  ASSERT_EQ(session->wait_started(), SessionPhase::kRunning) << session->message();
+  run_for(*session, 0.2);
+  session.reset();
 }
 
 TEST(Session, RecordingWhileRunningWritesEveryTickBetweenStartAndStop) {
@@ -169,193 +150,68 @@ TEST(Session, RecordingWhileRunningWritesEveryTickBetweenStartAndStop) {
   fs::remove(csv);
 }
 
-TEST(Presets, RoundTripAndRefuseBadFilesWithoutChangingAnything) {
-  scenes::WallScene wall;
-  scenes::ParamValues v = scenes::seed_values(wall);
-  v[0] = 1500.0;
-  engine::ForceLimits l;
-  l.max_force_N = 5.0;
-  const fs::path p = temp("preset.toml");
-  ASSERT_TRUE(save_preset(p, wall, v, l));
-  scenes::ParamValues back = scenes::seed_values(wall);
-  engine::ForceLimits lback;
-  ASSERT_TRUE(load_preset(p, wall, back, lback));
-  EXPECT_EQ(back[0], 1500.0);
-  EXPECT_EQ(lback.max_force_N, 5.0);
-
-  auto bad = [&](const std::string& text, const std::string& expect) {
-    std::ofstream(p) << text;
-    scenes::ParamValues keep = scenes::seed_values(wall);
-    engine::ForceLimits keep_l;
-    const Status s = load_preset(p, wall, keep, keep_l);
-    EXPECT_FALSE(s) << text;
-    EXPECT_NE(s.message().find(expect), std::string::npos) << s.message();
-    EXPECT_EQ(keep[0], 2000.0) << "nothing changed";
-    EXPECT_EQ(keep_l.max_force_N, engine::ForceLimits{}.max_force_N);
-  };
-  bad("scene = \"wall\"\n[wall]\nstiffness_N_m = 99999.0\n", "stiffness_N_m");
-  bad("scene = \"wall\"\n[wall]\nstifness_N_m = 100.0\n", "stifness_N_m");
-  bad("scene = \"ball-beam\"\n", "ball-beam");
-  bad("scene = \"wall\"\n[limits]\nmax_force_N = 100.0\n", "max_force_N");
-  bad("scene = \"wall\"\n[wall\n", "preset");
-  fs::remove(p);
-}
-
-TEST(Headless, WritesFramesWithTheSceneAndThePanelAndTheRunsCsv) {
-  HeadlessOptions o;
-  o.config.out = temp("headless");
-  fs::remove_all(o.config.out);
-  o.device = "emulated";
-  o.frames = 6;
-  std::ostringstream out, err;
-  ASSERT_EQ(run_headless(o, out, err), 0) << err.str();
-  for (int k = 0; k < 6; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%04d.png", k);
-    EXPECT_TRUE(fs::exists(o.config.out / name)) << name;
+TEST(NeedleSession, TheStylusFeelsATorqueWhenTheInsertedNeedleIsPushedSidewaysOrTwisted) {
+  // on the emulated 5-DOF stylus, through its wrench mapping to the two Falcons
+  for (int twist = 0; twist < 2; ++twist) {
+    SessionOptions so;
+    so.clock = "simulated";
+    so.request_realtime = false;
+    so.config.out = temp("session");
+    so.duration = std::chrono::seconds(11);
+    so.keep_every = 1;
+    so.script_for = [twist](scenes::Scene& scene) -> devices::PoseTrajectory {
+      auto& needle = static_cast<scenes::NeedleScene&>(scene);  // the session opened the needle scene
+      auto t0 = std::make_shared<double>(-1.0);
+      return [&needle, t0, twist](double t) {
+        if (!needle.homed()) return devices::HandPose();
+        if (*t0 < 0) *t0 = t;
+        const double u = t - *t0;
+        // down 35 mm at 6 mm/s, hold, then from 8 s the push or the twist
+        Vec3 tip = needle.needle_home_m() - Vec3(0, 0, std::min(0.035, 0.006 * std::max(0.0, u - 0.5)));
+        Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+        if (u > 8.0 && !twist) tip.y() += std::min(0.003, 0.006 * (u - 8.0));
+        if (u > 8.0 && twist) q = Eigen::Quaterniond(Eigen::AngleAxisd(std::min(0.06, 0.1 * (u - 8.0)), Vec3::UnitX()));
+        return devices::HandPose(needle.hand_for_target(tip), q);
+      };
+    };
+    Session session(so);
+    std::string error;
+    ASSERT_TRUE(session.open("needle", "emulated-dual-falcon", error)) << error;
+    ASSERT_TRUE(session.run_to_end(error)) << error;
+    const auto& rows = session.kept();
+    ASSERT_GT(rows.size(), 10000u);
+    // what the device renders is the scene's torque and its workspace
+    // constraint's (39 mm down, a grip 10 mm forward meets its sphere): the
+    // scene's is the rendered torque less the constraint's, from the same positions
+    const engine::StylusSphericalConstraint constraint(devices::seed_dual_falcon_geometry(),
+                                                       engine::SphericalConstraint{});
+    auto scene_torque_x = [&](const engine::HapticSnapshot& s) {
+      devices::DeviceSample at;
+      at.falcon_position_m = s.falcon_position_m;
+      return s.torque_Nm.x() - constraint.wrench(at).torque_Nm.x();
+    };
+    double before = 0, after = 0, depth = 0;
+    int n_before = 0, n_after = 0;
+    for (const engine::HapticSnapshot& s : rows) {
+      if (s.t_s > 7.0 && s.t_s < 8.0) {
+        before += scene_torque_x(s);
+        ++n_before;
+        depth = std::max(depth, engine::read_view_member(s, &scenes::NeedleView::depth_m));
+      }
+      if (s.t_s > 10.0) {
+        after += scene_torque_x(s);
+        ++n_after;
+      }
+      EXPECT_EQ(s.faults & engine::kFaultSlave, 0u);
+    }
+    before /= std::max(1, n_before);
+    after /= std::max(1, n_after);
+    EXPECT_GT(depth, 0.015) << "the needle is in the wax";
+    // rendered by the stylus (the snapshot's torque is what the device put out)
+    if (twist) EXPECT_LT(after - before, -1e-3) << "twisted about +x: the hand is turned back";
+    else EXPECT_GT(after - before, 1e-3) << "pushed +y: the shaft's resistance above the tip turns the stylus about +x";
+    fs::remove_all(so.config.out);
   }
-  std::ifstream csv(o.config.out / "wall_run.csv");
-  std::string line;
-  int rows = -1;
-  while (std::getline(csv, line)) ++rows;
-  EXPECT_NEAR(rows, 200, 2) << "6 frames at 30 frames/s: 0.2 s of 1 kHz ticks";
-  EXPECT_NE(out.str().find("OpenGL"), std::string::npos);
-  fs::remove_all(o.config.out);
-}
-
-TEST(Headless, BadInputIsExitCodeTwoWithAReason) {
-  HeadlessOptions o;
-  o.config.out = temp("headless_bad");
-  std::ostringstream out, err;
-  o.frames = 0;
-  EXPECT_EQ(run_headless(o, out, err), 2);
-  EXPECT_NE(err.str().find("--frames"), std::string::npos);
-  o.frames = 3;
-  o.device = "falcon-typo";
-  EXPECT_EQ(run_headless(o, out, err), 2);
-  EXPECT_NE(err.str().find("the devices are"), std::string::npos);
-  o.device = "falcon";  // a real Falcon needs Novint's firmware file
-  o.config.firmware = "/nonexistent/falcon_firmware.bin";
-  EXPECT_EQ(run_headless(o, out, err), 2);
-  EXPECT_NE(err.str().find("falcon_firmware.bin"), std::string::npos) << err.str();
-  fs::remove_all(o.config.out);
-}
-
-}  // namespace
-}  // namespace falconry::app
-
-namespace falconry::app {
-namespace {
-
-struct BallBeamRun {
-  int rows = 0;
-  double falls = -1;
-  double max_off_centre_m = 0;
-};
-
-BallBeamRun read_ball_beam_csv(const fs::path& csv) {
-  std::ifstream f(csv);
-  std::string line;
-  std::getline(f, line);
-  BallBeamRun r;
-  while (std::getline(f, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-    ++r.rows;
-    r.falls = v.back();
-    r.max_off_centre_m = std::max(r.max_off_centre_m, std::hypot(v[4], v[5]));
-  }
-  return r;
-}
-
-TEST(BallBeamExperiment, TheScriptedOperatorKeepsTheBallOnThePlateFor20Seconds) {
-  for (const char* device : {"emulated-falcon-wrist", "emulated-dual-falcon"}) {
-    ExperimentOptions o;
-    o.config.out = temp(std::string("ball_beam_") + device);
-    fs::remove_all(o.config.out);
-    o.device = device;
-    o.duration_s = 20.0;
-    std::ostringstream out, err;
-    ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
-    const BallBeamRun r = read_ball_beam_csv(o.config.out / "ball_beam.csv");
-    EXPECT_NEAR(r.rows, 20000, 2) << device;
-    EXPECT_EQ(r.falls, 0.0) << device << ": the ball never fell\n" << out.str();
-    EXPECT_LT(r.max_off_centre_m, 0.15) << device << ": and stayed well inside the 20 cm half-plate";
-    EXPECT_TRUE(fs::exists(o.config.out / "ball_beam_torques.png"));
-    fs::remove_all(o.config.out);
-  }
-}
-
-TEST(BallBeamExperiment, InAnalyticModeJoint4GetsNoTorqueWhileJoints5And6Do) {
-  SessionOptions so = simulated();
-  so.keep_every = 1;
-  so.duration = std::chrono::seconds(6);
-  so.script_for = scripted_player;
-  Session session(so);
-  std::string error;
-  ASSERT_TRUE(session.open("ball-beam", "emulated-falcon-wrist", error)) << error;
-  scenes::ParamValues v = session.published_params();
-  v[4] = 1.0;  // eq. (21)
-  session.publish_params(v);
-  ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << session.message();
-  while (session.running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  session.close();
-  double max4 = 0, max5 = 0, max6 = 0;
-  int analytic = 0;
-  for (const engine::HapticSnapshot& s : session.kept()) {
-    if (s.params[4] != 1.0) continue;
-    ++analytic;
-    max4 = std::max(max4, std::abs(s.joint_torque_Nm[3]));
-    max5 = std::max(max5, std::abs(s.joint_torque_Nm[4]));
-    max6 = std::max(max6, std::abs(s.joint_torque_Nm[5]));
-  }
-  EXPECT_GT(analytic, 5000);
-  EXPECT_LT(max4, 1e-12) << "no vertical torque, and joint 4's axis is vertical (zero to rounding)";
-  EXPECT_GT(max5, 5e-4) << "the first ball starts on the x axis: joint 5 sees less, but not nothing";
-  EXPECT_GT(max6, 2e-3);
-}
-
-TEST(BallBeamExperiment, BadInputIsExitCodeTwo) {
-  ExperimentOptions o;
-  o.config.out = temp("ball_beam_bad");
-  std::ostringstream out, err;
-  o.device = "falcon-wrist";  // a real device cannot be held by a script
-  EXPECT_EQ(run_experiment(o, out, err), 2);
-  EXPECT_NE(err.str().find("--operator human"), std::string::npos) << err.str();
-  o.device = "emulated-falcon-wrist";
-  o.duration_s = -1;
-  EXPECT_EQ(run_experiment(o, out, err), 2);
-  fs::remove_all(o.config.out);
-}
-
-}  // namespace
-}  // namespace falconry::app
-
-namespace falconry::app {
-namespace {
-
-TEST(SceneConfig, TheShippedBallBeamFileLoadsAndABadOneChangesNothing) {
-  scenes::BallBeamConfig c;
-  ASSERT_TRUE(load_ball_beam(FALCONRY_SOURCE_DIR "/assets/scenes/ball_beam.toml", c));
-  const scenes::BallBeamConfig defaults;
-  EXPECT_EQ(c.ball_radius_m, defaults.ball_radius_m) << "the file documents the defaults";
-  EXPECT_EQ(c.rotation_k, defaults.rotation_k);
-  const fs::path p = temp("ball_beam.toml");
-  auto refused = [&](const std::string& text, const std::string& expect) {
-    std::ofstream(p) << text;
-    scenes::BallBeamConfig keep;
-    const Status s = load_ball_beam(p, keep);
-    EXPECT_FALSE(s) << text;
-    EXPECT_NE(s.message().find(expect), std::string::npos) << s.message();
-    EXPECT_EQ(keep.ball_mass_kg, defaults.ball_mass_kg);
-  };
-  refused("[ball]\nmass_kg = 50.0\n", "ball.mass_kg");
-  refused("[ball]\nmas_kg = 0.2\n", "mas_kg");
-  refused("[feel]\nmode = \"sideways\"\n", "feel.mode");
-  refused("[plate]\nheight_m = 0.3\nhalf_size_m = 0.9\nmax_tilt_rad = 1.0\n", "too low");
-  fs::remove(p);
 }
 
 }  // namespace

@@ -136,8 +136,11 @@ TEST(SpscRing, AFullRingRefusesAndCounts) {
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.push(i));
   EXPECT_FALSE(ring.push(99));
   EXPECT_EQ(ring.dropped(), 1u);
+  EXPECT_FALSE(ring.try_push(99));
+  EXPECT_EQ(ring.dropped(), 1u) << "a try that will be made again is no loss";
   EXPECT_EQ(ring.pop(), 0);
-  EXPECT_TRUE(ring.push(4));
+  EXPECT_TRUE(ring.try_push(4));
+  EXPECT_EQ(ring.pop(), 1);
 }
 
 }  // namespace

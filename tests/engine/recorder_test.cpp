@@ -26,7 +26,7 @@ TEST(Recorder, WritesEveryRecordedRowBeforeStopReturns) {
       snap.tick = static_cast<std::uint64_t>(i);
       snap.t_s = i * 1e-3;
       snap.force_N = Vec3(0.5 * i, 0, 0);
-      while (!r.record(snap)) std::this_thread::yield();
+      while (!r.try_record(snap)) std::this_thread::yield();  // more rows than the ring holds
     }
   });
   producer.join();

@@ -82,9 +82,10 @@ TEST(BallBeam, AFallenBallEndsTheRoundAndANewOneIsPlaced) {
   for (int i = 0; i < 4000 && s.rounds() == 0; ++i) (void)s.tick(held(tilted), t += kDt, kDt);
   ASSERT_EQ(s.rounds(), 1) << "the ball rolled off the lowered edge";
   s.annotate(snap);
-  EXPECT_EQ(snap.figures[0], 1.0);
-  EXPECT_GT(snap.figures[2], 0.3) << "the round lasted while the ball rolled";
-  EXPECT_LT(snap.scene_value, 0.01) << "a new round started";
+  const BallBeamView view = engine::read_view<BallBeamView>(snap);
+  EXPECT_EQ(view.falls, 1);
+  EXPECT_GT(view.last_round_s, 0.3) << "the round lasted while the ball rolled";
+  EXPECT_LT(view.balance_s, 0.01) << "a new round started";
   EXPECT_NEAR(std::hypot(s.ball_on_plate_m().x(), s.ball_on_plate_m().y()), 0.04, 0.005)
       << "the new ball is dropped 4 cm from the centre";
   EXPECT_NE(s.overlay(snap).find("falls 1"), std::string::npos);
@@ -177,7 +178,7 @@ TEST(BallBeam, AFrameShowsTheBallOnThePlate) {
     const std::size_t i = 3 * (static_cast<std::size_t>(y) * 640 + static_cast<std::size_t>(x));
     return std::array<int, 3>{im.rgb[i], im.rgb[i + 1], im.rgb[i + 2]};
   };
-  const Vec3 ball(snap.bodies[1].position[0], snap.bodies[1].position[1], snap.bodies[1].position[2]);
+  const Vec3 ball = body_position(engine::read_view<BallBeamView>(snap).ball);
   const auto red = rgb(ball + Vec3(0, 0, 0.5 * s.config().ball_radius_m));
   EXPECT_GT(red[0], red[1] + 80) << "the ball is red where it projects";
   EXPECT_GT(red[0], red[2] + 80);

@@ -223,7 +223,8 @@ TEST(Needle, SwitchingSchemeWhileRunningBlendsWithoutAStep) {
     NeedleScene scene(c);
     double t = 0;
     run(scene, t, 0.6, press(0.01));
-    ParamValues v = seed_values(scene);
+    ParamValues v = scene.values();
+    EXPECT_EQ(scene.params()[0].key, "teleoperation.scheme");
     v[0] = 1.0;  // coupled
     scene.apply(v);
     double step = 0.0;
@@ -264,21 +265,23 @@ TEST(Needle, TheFrameShowsTheSkinDimpledUnderTheNeedleAndAHoleAfter) {
   run(scene, t, 4.0, press(0.018));
   engine::HapticSnapshot s;
   scene.annotate(s);
-  ASSERT_GT(s.figures[0], 0.001);
+  const double dimple = engine::read_view<NeedleView>(s).dimple_m;
+  ASSERT_GT(dimple, 0.001);
   engine::DrawList frame;
   scene.draw(s, frame);
   ASSERT_EQ(frame.surfaces.size(), 1u);
   float lowest = 0.0f;
   for (const engine::MeshVertex& v : frame.surfaces[0]->vertices) lowest = std::min(lowest, v.position.z());
-  EXPECT_NEAR(lowest, -s.figures[0], 0.35 * s.figures[0]) << "the dimple's depth, within the grid's spacing";
-  EXPECT_EQ(s.figures[8], 0.0);
+  EXPECT_NEAR(lowest, -dimple, 0.35 * dimple) << "the dimple's depth, within the grid's spacing";
+  EXPECT_EQ(engine::read_view<NeedleView>(s).holes, 0u);
   // on through the skin and out again: one hole
   run(scene, t, 4.0, press(0.035, 1.0));
   run(scene, t, 3.0, [](double) { return Master{}; });
   scene.annotate(s);
   EXPECT_EQ(scene.phantom().holes().size(), 1u);
-  EXPECT_EQ(s.figures[8], 1.0);
-  EXPECT_EQ(s.figures[0], 0.0) << "out of the phantom: no dimple";
+  const NeedleView after = engine::read_view<NeedleView>(s);
+  EXPECT_EQ(after.holes, 1u);
+  EXPECT_EQ(after.dimple_m, 0.0) << "out of the phantom: no dimple";
 }
 
 }  // namespace

@@ -1,0 +1,46 @@
+#include "scenes/ball_beam/ball_beam_player.hpp"
+
+#include <algorithm>
+#include <memory>
+
+#include "core/rotation.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
+
+namespace falconry::scenes {
+
+// A player who keeps the ball centred. Outer loop: a PD law on the ball's
+// place on the plate gives the acceleration wanted, hence the tilt that gives
+// it on a rolling ball (a = 5/7 g sin tilt). Inner loop: the displayed torque
+// pushes the hand, so the hand's aim is corrected by the integral of the
+// plate's tilt error, as a person leans into a load they feel. Gains chosen
+// for about a second to settle; the inner loop slower (6 to 15 /s): at 30 /s
+// it oscillated against the device's and the plate's lag.
+devices::PoseTrajectory ball_beam_player(BallBeamScene& scene) {
+  struct Aim {
+    Vec3 correction = Vec3::Zero();  // rotation vector added to the wanted tilt
+    double last_t = -1.0;
+  };
+  auto aim = std::make_shared<Aim>();
+  return [&scene, aim](double t) {
+    const Vec3 p = scene.ball_on_plate_m(), v = scene.ball_velocity_m_s();
+    const double kp = 1.6, kd = 2.5, roll = 5.0 / 7.0 * 9.81;
+    // the wrist's hand (1.5 N m/rad) gives more under the torque it feels than
+    // the stylus' two grips (about 3.4 N m/rad): it leans in faster
+    const double ki = scene.degrees_of_freedom() == 6 ? 15.0 : 6.0;
+    const Vec3 a = -kp * p - kd * v;
+    const double ty = std::clamp(a.x() / roll, -0.3, 0.3), tx = std::clamp(-a.y() / roll, -0.3, 0.3);
+    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(tx, Vec3::UnitX()) * Eigen::AngleAxisd(ty, Vec3::UnitY()));
+    // each emulator calls this from its own substeps, a little out of step
+    // with the other's: integrate over the newest time seen, not over calls
+    const double dt = aim->last_t < 0.0 ? 0.0 : std::clamp(t - aim->last_t, 0.0, 0.01);
+    aim->last_t = std::max(aim->last_t, t);
+    const Vec3 error = rotation_log((tilt * scene.plate_orientation().conjugate()).normalized());
+    aim->correction = (aim->correction + ki * dt * Vec3(error.x(), error.y(), 0.0)).cwiseMax(-0.4).cwiseMin(0.4);
+    const Eigen::Quaterniond aimed = rotation_exp(aim->correction) * tilt;
+    if (scene.degrees_of_freedom() < 5)
+      return devices::HandPose(scene.grip_for_tilt(aimed), Eigen::Quaterniond::Identity());
+    return devices::HandPose(Vec3::Zero(), scene.hand_for_tilt(aimed));
+  };
+}
+
+}  // namespace falconry::scenes
