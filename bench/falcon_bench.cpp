@@ -1,8 +1,12 @@
-// Falcon kinematics and protocol costs. Targets (DESIGN.md): warm FK median <= 1 us.
+// Falcon kinematics and protocol costs. Targets (DESIGN.md): warm FK median
+// <= 1 us and, on a 0.2 m/s path, at most two evaluations of the inverse
+// kinematics a solve (the counter `evaluations`: per solve, on average).
 //   build/bench/falcon_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -44,18 +48,34 @@ std::vector<Vec3> random_points(int n) {
   return out;
 }
 
-void BM_ForwardKinematicsWarm(benchmark::State& state) {
-  const auto angles = trajectory_angles();
+// the same angles rounded to whole encoder counts, as a Falcon reports them
+std::vector<Vec3> encoder_angles() {
+  std::vector<Vec3> out = trajectory_angles();
+  for (Vec3& theta : out)
+    for (int k = 0; k < 3; ++k) theta[k] = encoder_to_angle_rad(model(), std::round(angle_to_encoder(model(), theta[k])));
+  return out;
+}
+
+void warm_solves(benchmark::State& state, const std::vector<Vec3>& angles) {
   FalconFkState fk;
   std::size_t i = 0;
+  std::int64_t evaluations = 0, solves = 0;
   for (auto _ : state) {
     FkResult r = forward_kinematics(model(), angles[i], fk);
     benchmark::DoNotOptimize(r);
+    evaluations += r.iterations;
+    ++solves;
     i = (i + 1) % angles.size();
     if (i == 0) fk.warm = false;  // the wrap-around jump is not a tick
   }
+  state.counters["evaluations"] = static_cast<double>(evaluations) / static_cast<double>(std::max<std::int64_t>(1, solves));
 }
+
+void BM_ForwardKinematicsWarm(benchmark::State& state) { warm_solves(state, trajectory_angles()); }
 BENCHMARK(BM_ForwardKinematicsWarm);
+
+void BM_ForwardKinematicsWarmEncoderCounts(benchmark::State& state) { warm_solves(state, encoder_angles()); }
+BENCHMARK(BM_ForwardKinematicsWarmEncoderCounts);
 
 void BM_ForwardKinematicsCold(benchmark::State& state) {
   std::vector<Vec3> angles;

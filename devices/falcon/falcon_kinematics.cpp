@@ -134,7 +134,11 @@ bool forward_jacobian(const FalconIk& ik, Mat3& dx_dtheta) {
 namespace {
 
 // Newton's method from x0: x <- x - J (theta(x) - theta_target), halving a step
-// that leaves the workspace.
+// that leaves the workspace. After a step s the error is at most
+// kFkQuadraticBound_per_m |s|^2: once that is below the tolerance the step's
+// end is the solution, and the Jacobian of this evaluation is the one at the
+// solution to within |s| (at most sqrt(tolerance / bound), 2.2 um at 1e-9 m:
+// the Jacobian's relative change over that is below 1e-4).
 FkResult newton(const FalconModel& model, const Vec3& theta_rad, Vec3 x, const FkOptions& options) {
   FkResult result;
   Vec3 step = Vec3::Zero();
@@ -157,7 +161,7 @@ FkResult newton(const FalconModel& model, const Vec3& theta_rad, Vec3 x, const F
     if (length > kMaxStep_m) step *= kMaxStep_m / length;
     x += step;
     result.last_step_m = step.norm();
-    if (result.last_step_m <= options.tolerance_m) {
+    if (std::min(1.0, kFkQuadraticBound_per_m * result.last_step_m) * result.last_step_m <= options.tolerance_m) {
       result.status = FkStatus::converged;
       result.position_m = x;
       return result;
@@ -174,10 +178,21 @@ FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, Fal
   const bool warm = state.warm;
   state.warm = false;
   FkResult result;
-  if (warm) result = newton(model, theta_rad, state.position_m, options);
+  int evaluations = 0;  // of every attempt
+  // from the extrapolation of the last two solutions: on a smooth path at
+  // 1 kHz it is off by about a dt^2 (a micrometre at 0.2 m/s on a 3 cm circle)
+  if (warm && state.has_previous) {
+    result = newton(model, theta_rad, 2.0 * state.position_m - state.previous_m, options);
+    evaluations += result.iterations;
+  }
+  if (warm && result.status != FkStatus::converged) {
+    result = newton(model, theta_rad, state.position_m, options);
+    evaluations += result.iterations;
+  }
   if (result.status != FkStatus::converged) {
     // cold start from the workspace centre
     result = newton(model, theta_rad, model.workspace_centre_m(), options);
+    evaluations += result.iterations;
   }
   if (result.status != FkStatus::converged) {
     // far from the centre Newton can wander out of the workspace: walk there
@@ -186,20 +201,23 @@ FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, Fal
     if (inverse_kinematics(model, model.workspace_centre_m(), centre) == IkStatus::ok) {
       constexpr int kLegs = 16;
       Vec3 x = model.workspace_centre_m();
-      int iterations = result.iterations;
       for (int k = 1; k <= kLegs; ++k) {
         const double s = double(k) / kLegs;
         result = newton(model, centre.theta_rad + s * (theta_rad - centre.theta_rad), x, options);
-        iterations += result.iterations;
+        evaluations += result.iterations;
         if (result.status != FkStatus::converged) break;
         x = result.position_m;
       }
-      result.iterations = iterations;
     }
   }
+  result.iterations = evaluations;
   if (result.status == FkStatus::converged) {
+    state.has_previous = warm;
+    state.previous_m = state.position_m;
     state.position_m = result.position_m;
     state.warm = true;
+  } else {
+    state.has_previous = false;
   }
   return result;
 }

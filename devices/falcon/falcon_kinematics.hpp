@@ -52,12 +52,23 @@ const char* to_string(FkStatus status);
 
 // Warm-start memory for forward kinematics, owned by the caller (one per device).
 struct FalconFkState {
-  Vec3 position_m = Vec3::Zero();
-  bool warm = false;  // false: the next solve starts from the workspace centre
+  Vec3 position_m = Vec3::Zero();  // the last solution
+  Vec3 previous_m = Vec3::Zero();  // the one before it
+  bool warm = false;        // false: the next solve starts from the workspace centre
+  bool has_previous = false;  // two solutions in a row: the next starts from their extrapolation
 };
 
+// Newton's error after a step s is at most kFkQuadraticBound_per_m |s|^2:
+// measured over the workspace within the arms' travel (the worst ratio of the
+// error after a step to the step's square is 51 per metre for starts up to
+// 1 mm off), with a margin of four. falcon_kinematics_test checks it holds.
+inline constexpr double kFkQuadraticBound_per_m = 200.0;
+
 struct FkOptions {
-  double tolerance_m = 1e-9;  // stop when a Newton step is shorter than this
+  // the solution is within this of the true position: a step this short, or
+  // one whose quadratic bound is (then the next evaluation, at the solution,
+  // gives its Jacobian)
+  double tolerance_m = 1e-9;
   int max_iterations = 30;
 };
 
@@ -65,14 +76,18 @@ struct FkResult {
   FkStatus status = FkStatus::no_solution;
   Vec3 position_m = Vec3::Zero();  // valid only when converged
   Mat3 dx_dtheta = Mat3::Zero();   // forward Jacobian at the solution, when converged
-  int iterations = 0;
+  int iterations = 0;  // evaluations of the inverse kinematics (and its Jacobian), every attempt
   double last_step_m = 0.0;
 };
 
-// Solves theta(x) = theta_rad for x by Newton's method, starting from
-// state.position_m when state.warm, else from the workspace centre. On
-// convergence state holds the new solution; on failure state is marked cold, so
-// a stale position is never reused silently.
+// Solves theta(x) = theta_rad for x by Newton's method, starting from the
+// position extrapolated from the last two solutions (from the last one when
+// there is one, else from the workspace centre). It stops when Newton's
+// quadratic convergence bounds the error below the tolerance, and returns the
+// Jacobian evaluated at the solution: on a warm 1 kHz path at 0.2 m/s that is
+// two evaluations of the inverse kinematics. On convergence state holds the
+// new solution; on failure state is marked cold, so a stale position is never
+// reused silently.
 FkResult forward_kinematics(const FalconModel& model, const Vec3& theta_rad, FalconFkState& state,
                             const FkOptions& options = FkOptions{});
 

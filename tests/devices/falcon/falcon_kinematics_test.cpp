@@ -136,21 +136,56 @@ TEST(FalconKinematics, ForwardOfInverseIsIdentityOverTheWorkspace) {
   EXPECT_LT(worst_warm, 1e-9);
 }
 
-TEST(FalconKinematics, WarmStartFromTheLastTickTakesFewIterations) {
+// A 0.2 m/s path (a 3 cm circle at 6 rad/s with a vertical wobble) recorded
+// at 1 kHz: started from the extrapolation of the last two solutions and
+// stopped by Newton's quadratic bound, a warm solve takes at most two
+// evaluations, to 1e-9 m, with the Jacobian of the solution.
+TEST(FalconKinematics, AWarmSolveOnAPointTwoMetrePerSecondPathTakesAtMostTwoEvaluations) {
   FalconFkState state;
-  int max_iterations = 0;
-  for (int k = 0; k < 2000; ++k) {
-    // a 0.2 m/s circle sampled at 1 kHz
+  int max_evaluations = 0, total = 0, solves = 0;
+  double worst_jacobian = 0.0;
+  for (int k = 0; k < 4000; ++k) {
     const double t = k * 1e-3;
     const Vec3 p(0.03 * std::cos(6.0 * t), 0.03 * std::sin(6.0 * t), 0.12 + 0.02 * std::sin(3.0 * t));
     FalconIk ik;
     ASSERT_EQ(inverse_kinematics(model(), p, ik), IkStatus::ok);
+    Mat3 truth;
+    ASSERT_TRUE(forward_jacobian(ik, truth));
     const FkResult r = forward_kinematics(model(), ik.theta_rad, state);
     ASSERT_EQ(r.status, FkStatus::converged);
-    EXPECT_LT((r.position_m - p).norm(), 1e-9);
-    if (k > 0) max_iterations = std::max(max_iterations, r.iterations);
+    EXPECT_LT((r.position_m - p).norm(), 1e-9) << "tick " << k;
+    if (k < 2) continue;  // cold, then warm from one solution
+    max_evaluations = std::max(max_evaluations, r.iterations);
+    total += r.iterations;
+    ++solves;
+    worst_jacobian = std::max(worst_jacobian, (r.dx_dtheta - truth).norm() / truth.norm());
   }
-  EXPECT_LE(max_iterations, 4);
+  EXPECT_LE(max_evaluations, 2);
+  EXPECT_LT(static_cast<double>(total) / solves, 1.5) << "most take one";
+  EXPECT_LT(worst_jacobian, 1e-4) << "the Jacobian is the solution's";
+}
+
+// the bound the solver stops by: after one Newton step s from anywhere within
+// 2 mm of a reachable point, the error is at most kFkQuadraticBound_per_m |s|^2
+TEST(FalconKinematics, NewtonsQuadraticBoundHoldsOverTheWorkspace) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> xy(-0.05, 0.05), z(0.07, 0.17), d(-1.0, 1.0);
+  int checked = 0;
+  double worst = 0.0;
+  while (checked < 5000) {
+    const Vec3 p(xy(rng), xy(rng), z(rng));
+    FalconIk ik;
+    if (inverse_kinematics(model(), p, ik) != IkStatus::ok || !model().within_travel(ik.theta_rad)) continue;
+    const Vec3 x0 = p + 0.002 * Vec3(d(rng), d(rng), d(rng));
+    FalconIk at;
+    Mat3 J;
+    if (inverse_kinematics(model(), x0, at) != IkStatus::ok || !forward_jacobian(at, J)) continue;
+    const Vec3 s = -J * (at.theta_rad - ik.theta_rad);
+    worst = std::max(worst, (x0 + s - p).norm() / s.squaredNorm());
+    ++checked;
+  }
+  EXPECT_LT(worst, kFkQuadraticBound_per_m) << "the worst ratio seen, per metre";
+  EXPECT_GT(worst, 0.1 * kFkQuadraticBound_per_m) << "and the bound is not loose beyond its margin";
 }
 
 TEST(FalconKinematics, AnglesOfNoPositionAreReportedNotKept) {
