@@ -51,6 +51,7 @@ struct SessionOptions {
   std::size_t keep_every = 0;
   // what the device's start is doing (firmware, homing), from the thread that starts it
   devices::StartProgress progress{};
+  engine::TickProbe* probe = nullptr;  // watches every tick (tests); it outlives the session
 };
 
 class Session {

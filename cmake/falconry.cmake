@@ -20,15 +20,21 @@ if(FALCONRY_SANITIZE)
   add_link_options(-fno-sanitize-recover=all)
 endif()
 
-# falconry_add_test(NAME <name> SOURCES <files...> LIBS <targets...>)
-# Builds one GoogleTest program and registers its tests with ctest.
+# falconry_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [THREADS])
+# Builds one GoogleTest program and registers its tests with ctest. THREADS:
+# its tests start threads that share state (a haptic loop, a recorder), so
+# ThreadSanitizer runs them too (ctest label "threads").
 function(falconry_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "THREADS" "NAME" "SOURCES;LIBS" ${ARGN})
+  set(_labels "")
+  if(T_THREADS)
+    set(_labels LABELS threads)
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} falconry_warnings GTest::gmock GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE
     FALCONRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FALCONRY_BINARY="$<TARGET_FILE:falconry>")
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "FALCONRY_TEST=1" TIMEOUT 300)
+    PROPERTIES ENVIRONMENT "FALCONRY_TEST=1" TIMEOUT 300 ${_labels})
 endfunction()

@@ -56,6 +56,13 @@ void HapticRuntime::stop() {
 }
 
 bool HapticRuntime::tick(const HapticLoop::TickInfo& t) {
+  if (options_.probe) options_.probe->begin();
+  const bool go_on = run_tick(t);
+  if (options_.probe) options_.probe->end();
+  return go_on;
+}
+
+bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   using devices::DeviceStatus;
   ForceLimits limits;
   if (limits_inbox_.take(limits)) guard_.set_limits(limits, t.now);

@@ -24,6 +24,16 @@
 
 namespace falconry::engine {
 
+// Called at the start and the end of every tick, on the haptic thread: for
+// tests and profilers that watch what a tick does (no_allocation_test counts
+// its heap allocations).
+class TickProbe {
+ public:
+  virtual ~TickProbe() = default;
+  virtual void begin() = 0;
+  virtual void end() = 0;
+};
+
 struct RuntimeOptions {
   double rate_hz = 1000.0;
   ForceLimits limits{};
@@ -34,6 +44,7 @@ struct RuntimeOptions {
   std::vector<const VirtualFixture*> fixtures{};
   // an emulated operator's hand, for the record (it outlives the runtime)
   const devices::HandProbe* hand = nullptr;
+  TickProbe* probe = nullptr;  // it outlives the runtime
 };
 
 class HapticRuntime {
@@ -84,6 +95,7 @@ class HapticRuntime {
 
  private:
   bool tick(const HapticLoop::TickInfo& t);
+  bool run_tick(const HapticLoop::TickInfo& t);
 
   Clock& clock_;
   devices::HapticDevice& device_;

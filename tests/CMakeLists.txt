@@ -1,6 +1,14 @@
+# One test program per library layer (core, device math, devices, engine,
+# render, scenes, app), their sources mirroring the sources folder by folder.
 include(GoogleTest)
 
-falconry_add_test(NAME core_test SOURCES core/clock_test.cpp core/rotation_test.cpp core/exchange_test.cpp LIBS falconry_core Threads::Threads)
+# the layer rule: no folder includes from a folder above it
+add_test(NAME LayerRule.NoFolderIncludesFromAHigherLayer COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+add_test(NAME LayerRule.ABadIncludeIsCaught COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers --self-test)
+
+falconry_add_test(NAME core_test THREADS
+  SOURCES core/clock_test.cpp core/rotation_test.cpp core/exchange_test.cpp
+  LIBS falconry_core Threads::Threads)
 
 falconry_add_test(NAME device_math_test
   SOURCES devices/falcon/falcon_kinematics_test.cpp devices/falcon/falcon_protocol_test.cpp
@@ -8,19 +16,39 @@ falconry_add_test(NAME device_math_test
           devices/composite/dual_falcon_test.cpp devices/composite/falcon_wrist_test.cpp
           devices/composite/composite_mapping_test.cpp
   LIBS falconry_device_math)
-falconry_add_test(NAME wrist_driver_test SOURCES devices/wrist/wrist_driver_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME falcon_firmware_test SOURCES devices/falcon/falcon_firmware_test.cpp LIBS falconry_devices)
-falconry_add_test(NAME falcon_driver_test SOURCES devices/falcon/falcon_driver_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME engine_test
-  SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp engine/workspace_scaling_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp engine/physics_world_test.cpp
-  LIBS falconry_engine)
-falconry_add_test(NAME haptic_runtime_test SOURCES engine/haptic_runtime_test.cpp engine/virtual_fixture_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME virtual_wall_test SOURCES scenes/wall/virtual_wall_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME app_test
+falconry_add_test(NAME devices_test
+  SOURCES devices/falcon/falcon_firmware_test.cpp devices/falcon/falcon_driver_test.cpp
+          devices/wrist/wrist_driver_test.cpp
+  LIBS falconry_scenes)
+
+falconry_add_test(NAME engine_test THREADS
+  SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp
+          engine/workspace_scaling_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp
+          engine/physics_world_test.cpp engine/haptic_runtime_test.cpp engine/virtual_fixture_test.cpp
+  LIBS falconry_scenes)
+# its own program: it replaces malloc to count what a tick allocates
+falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_app)
+falconry_add_test(NAME render_test SOURCES render/render_test.cpp render/mesh_test.cpp LIBS falconry_render)
+
+falconry_add_test(NAME scenes_test
+  SOURCES scenes/wall/virtual_wall_test.cpp scenes/ball_beam/ball_beam_test.cpp scenes/needle/tissue_test.cpp
+          scenes/needle/slave_arm_test.cpp scenes/needle/needle_test.cpp
+  LIBS falconry_scenes)
+
+falconry_add_test(NAME app_test THREADS
   SOURCES app/kin_command_test.cpp app/config_test.cpp app/device_config_test.cpp app/cli_test.cpp
+          app/session_test.cpp app/presets_test.cpp app/headless_command_test.cpp app/experiment_command_test.cpp
+          app/needle_experiment_test.cpp app/scene_params_test.cpp
   LIBS falconry_app nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# the window test runs alone: a real window, a real X server and xdotool's timing
+add_executable(window_test app/window_test.cpp)
+target_link_libraries(window_test PRIVATE PkgConfig::STB falconry_warnings GTest::gtest_main)
+target_compile_definitions(window_test PRIVATE FALCONRY_BINARY="$<TARGET_FILE:falconry>")
+add_test(NAME XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce COMMAND window_test)
+set_tests_properties(XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
+  PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
 
 if(FALCONRY_FUZZ)
   # falconry_device_math is compiled with the fuzzers' coverage instrumentation (devices/CMakeLists.txt)
@@ -32,20 +60,3 @@ if(FALCONRY_FUZZ)
     add_test(NAME ${fuzzer} COMMAND ${fuzzer} -max_total_time=20 -seed=1)
   endforeach()
 endif()
-falconry_add_test(NAME render_test SOURCES render/render_test.cpp render/mesh_test.cpp LIBS falconry_render)
-falconry_add_test(NAME session_test
-  SOURCES app/session_test.cpp app/presets_test.cpp app/headless_command_test.cpp app/experiment_command_test.cpp
-          app/scene_params_test.cpp
-  LIBS falconry_app)
-# the window test runs alone: a real window, a real X server and xdotool's timing
-add_executable(window_test app/window_test.cpp)
-target_link_libraries(window_test PRIVATE PkgConfig::STB falconry_warnings GTest::gtest_main)
-target_compile_definitions(window_test PRIVATE FALCONRY_BINARY="$<TARGET_FILE:falconry>")
-add_test(NAME XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce COMMAND window_test)
-set_tests_properties(XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
-  PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
-falconry_add_test(NAME ball_beam_test SOURCES scenes/ball_beam/ball_beam_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME tissue_test SOURCES scenes/needle/tissue_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME slave_arm_test SOURCES scenes/needle/slave_arm_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME needle_test SOURCES scenes/needle/needle_test.cpp LIBS falconry_scenes)
-falconry_add_test(NAME needle_experiment_test SOURCES app/needle_experiment_test.cpp LIBS falconry_app)

@@ -18,6 +18,7 @@
 #include "scenes/wall/virtual_wall.hpp"
 #include "tests/support/emulated_falcon.hpp"
 #include "tests/support/function_task.hpp"
+#include "tests/support/session.hpp"
 
 namespace falconry::engine {
 namespace {
@@ -35,7 +36,7 @@ void run_until(HapticRuntime& rt, double t_s) {
   while (rt.running() && rt.latest().t_s < t_s) std::this_thread::sleep_for(std::chrono::microseconds(200));
 }
 
-std::filesystem::path csv(const char* name) { return std::filesystem::temp_directory_path() / name; }
+std::filesystem::path csv(const char* name) { return falconry::testing::temp(name); }
 
 TEST(HapticRuntime, RendersASceneOnItsOwnThreadAndEndsAtZero) {
   SimulatedClock clock;

@@ -12,6 +12,7 @@
 #include "engine/haptic_runtime.hpp"
 #include "tests/support/emulated_falcon.hpp"
 #include "tests/support/function_task.hpp"
+#include "tests/support/session.hpp"
 
 namespace falconry::engine {
 namespace {
@@ -70,7 +71,7 @@ TEST(StylusSphericalConstraint, ItsForceIsRampedAndLimitedLikeTheScenes) {
   o.fixtures = {&fixture};
   HapticRuntime rt(clock, device, nothing, o);
   Status st;
-  Recorder rec(std::filesystem::temp_directory_path() / "falconry_fixture.csv", {"t_s"}, st, 1, 10000);
+  Recorder rec(testing::temp("fixture.csv"), {"t_s"}, st, 1, 10000);
   ASSERT_TRUE(st);
   rt.start(&rec);
   while (rt.running() && rt.latest().t_s < 6.0) std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -101,7 +102,7 @@ TEST(StylusSphericalConstraint, ItsForceIsRampedAndLimitedLikeTheScenes) {
   }
   EXPECT_GT(ramped, 100) << "the constraint acts while the force ramps in";
   EXPECT_GT(limited, 500) << "and is held to the limit after";
-  std::filesystem::remove(std::filesystem::temp_directory_path() / "falconry_fixture.csv");
+  std::filesystem::remove(testing::temp("fixture.csv"));
 }
 
 }  // namespace

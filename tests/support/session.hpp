@@ -6,14 +6,22 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "app/session.hpp"
 
 namespace falconry::testing {
 
+// a path of this test's own: ctest runs tests side by side, each in its own process
 inline std::filesystem::path temp(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("falconry_" + name);
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string who = test ? std::string(test->test_suite_name()) + "." + test->name() : "";
+  for (char& c : who)
+    if (c == '/') c = '_';
+  return std::filesystem::temp_directory_path() /
+         ("falconry_" + name + "_" + who + "_" + std::to_string(static_cast<long>(::getpid())));
 }
 
 inline app::SessionOptions simulated() {
