@@ -30,6 +30,9 @@ add_library(falconry_app STATIC
   panel.cpp
   headless_command.cpp
   window_app.cpp
+  frame.cpp
+  glfw_platform.cpp
+  offscreen_platform.cpp
 )
 target_include_directories(falconry_app PUBLIC /usr/include/imgui/backends)
 target_link_libraries(falconry_app

@@ -5,15 +5,11 @@
 #include <ostream>
 #include <thread>
 
-#include <imgui.h>
-#include <imgui_impl_opengl3.h>
-
-#include "app/experiment_command.hpp"
+#include "app/frame.hpp"
+#include "app/offscreen_platform.hpp"
 #include "app/panel.hpp"
 #include "app/session.hpp"
-#include "engine/plot.hpp"
 #include "engine/render/gl_load.hpp"
-#include "engine/render/offscreen.hpp"
 #include "engine/render/renderer.hpp"
 
 namespace falconry::app {
@@ -38,9 +34,9 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     return 2;
   }
   std::string error;
-  auto context = engine::OffscreenContext::create(o.width, o.height, error);
+  auto platform = OffscreenPlatform::open(o.width, o.height, o.fps, error);
   engine::Renderer renderer;
-  if (!context || !renderer.init(error)) {
+  if (!platform || !renderer.init(error)) {
     err << "falconry: headless rendering is not available: " << error << '\n';
     return 2;
   }
@@ -75,15 +71,12 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
 
   engine::OrbitCamera camera;
   session.scene()->home_camera(camera);
-  // ImGui draws the panel and the scene's line (a score)
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;
-  ImGui_ImplOpenGL3_Init("#version 330 core");
   PanelState panel;
   panel.scene = o.scene;
   panel.device = session.device_name();
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t row = 0;
+  int written = 0;
   for (int k = 0; k < o.frames && !interrupted(); ++k) {
     // the snapshot at this frame's time
     const double t = k / o.fps;
@@ -91,31 +84,20 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
       if (rows[row].tick % 16 == 0) panel.history.add(rows[row]);
       ++row;
     }
-    const engine::HapticSnapshot& s = rows[row];
-    engine::DrawList frame;
-    session.scene()->draw(s, frame);
     camera.orbit(0.004f, 0.0f);  // a slow turn, so depth reads
-    const int scene_w = o.panel ? o.width - kPanelWidth : o.width;
-    renderer.render(frame, engine::render_view(camera.view(), scene_w, o.height), scene_w, o.height);
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(static_cast<float>(o.width), static_cast<float>(o.height));
-    io.DeltaTime = static_cast<float>(1.0 / o.fps);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui::NewFrame();
-    if (o.panel) draw_panel(session, panel, &s, static_cast<float>(o.width), static_cast<float>(o.height), kPanelWidth);
-    draw_overlay(session.scene()->overlay(s));
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    FrameOptions fo;
+    fo.panel_width = o.panel ? static_cast<float>(kPanelWidth) : 0.0f;
+    fo.view = camera.view();
+    draw_frame(*platform, renderer, session, panel, &rows[row], fo);
     char name[64];
     std::snprintf(name, sizeof name, "frame_%04d.png", k);
-    if (Status st = write_png(o.config.out / name, context->read()); !st) {
+    if (Status st = write_png(o.config.out / name, platform->read()); !st) {
       err << "falconry: " << st.message() << '\n';
       return 2;
     }
+    ++written;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext();
   const auto csv = o.config.out / (o.scene + "_run.csv");
   std::error_code ec;
   std::filesystem::rename(o.config.out / "session.csv", csv, ec);
@@ -123,8 +105,9 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     err << "falconry: cannot name the run's data " << csv.string() << ": " << ec.message() << '\n';
     return 2;
   }
-  out << "wrote " << o.frames << " frames to " << (o.config.out / "frame_*.png").string() << " (" << o.frames / seconds
-      << " frames/s rendered and written)\n";
+  out << "wrote " << written << " frames to " << (o.config.out / "frame_*.png").string();
+  if (written > 0) out << " (" << written / seconds << " frames/s rendered and written)";
+  out << '\n';
   out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
   return 0;
 }

@@ -1,0 +1,144 @@
+#include "app/glfw_platform.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "engine/render/gl.hpp"
+// after our GL macros, and without GLFW's own GL header
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+namespace falconry::app {
+
+// key presses and the wheel, gathered by GLFW's callbacks between polls
+struct GlfwPlatform::Events {
+  WindowInput pending;
+  static WindowInput& of(GLFWwindow* w) { return static_cast<Events*>(glfwGetWindowUserPointer(w))->pending; }
+};
+
+std::unique_ptr<GlfwPlatform> GlfwPlatform::open(int width, int height, std::string& error) {
+  if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) return nullptr;
+  glfwSetErrorCallback([](int, const char*) {});
+  if (!glfwInit()) return nullptr;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(width, height, "Falconry", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    return nullptr;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  if (!gl::load(reinterpret_cast<gl::ProcAddress>(glfwGetProcAddress), error)) {
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return nullptr;
+  }
+  std::unique_ptr<GlfwPlatform> p(new GlfwPlatform());
+  p->window_ = window;
+  p->events_ = std::make_unique<Events>();
+  glfwSetWindowUserPointer(window, p->events_.get());
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double, double dy) { Events::of(w).wheel += dy; });
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action != GLFW_PRESS) return;
+    WindowInput& in = Events::of(w);
+    if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard && key != GLFW_KEY_ESCAPE) return;
+    if (key == GLFW_KEY_ESCAPE) in.quit = true;
+    if (key == GLFW_KEY_F1) in.help = true;
+    if (key == GLFW_KEY_F12) in.screenshot = true;
+    if (key == GLFW_KEY_V) in.vsync = true;
+    if (key == GLFW_KEY_C) in.camera = true;
+  });
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks above
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  glfwGetCursorPos(window, &p->last_x_, &p->last_y_);
+  return p;
+}
+
+GlfwPlatform::~GlfwPlatform() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+WindowInput GlfwPlatform::poll() {
+  glfwPollEvents();
+  WindowInput in = events_->pending;
+  events_->pending = WindowInput{};
+  double x = 0, y = 0;
+  glfwGetCursorPos(window_, &x, &y);
+  in.cursor_dx = static_cast<float>(x - last_x_);
+  in.cursor_dy = static_cast<float>(y - last_y_);
+  last_x_ = x;
+  last_y_ = y;
+  auto down = [&](int button) { return glfwGetMouseButton(window_, button) == GLFW_PRESS; };
+  auto key = [&](int k) { return glfwGetKey(window_, k) == GLFW_PRESS; };
+  in.left = down(GLFW_MOUSE_BUTTON_LEFT);
+  in.right = down(GLFW_MOUSE_BUTTON_RIGHT);
+  in.middle = down(GLFW_MOUSE_BUTTON_MIDDLE);
+  in.shift = key(GLFW_KEY_LEFT_SHIFT);
+  in.ctrl = key(GLFW_KEY_LEFT_CONTROL);
+  in.forward = static_cast<float>(key(GLFW_KEY_W)) - static_cast<float>(key(GLFW_KEY_S));
+  in.sideways = static_cast<float>(key(GLFW_KEY_D)) - static_cast<float>(key(GLFW_KEY_A));
+  in.up = static_cast<float>(key(GLFW_KEY_E)) - static_cast<float>(key(GLFW_KEY_Q));
+  in.ui_wants_mouse = ImGui::GetIO().WantCaptureMouse;
+  in.ui_wants_keyboard = ImGui::GetIO().WantCaptureKeyboard;
+  return in;
+}
+
+bool GlfwPlatform::closing() const { return glfwWindowShouldClose(window_); }
+void GlfwPlatform::present() { glfwSwapBuffers(window_); }
+void GlfwPlatform::set_vsync(bool on) { glfwSwapInterval(on ? 1 : 0); }
+
+int GlfwPlatform::width() const {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  return w;
+}
+int GlfwPlatform::height() const {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  return h;
+}
+float GlfwPlatform::ui_width() const {
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  return static_cast<float>(w);
+}
+float GlfwPlatform::ui_height() const {
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  return static_cast<float>(h);
+}
+
+void GlfwPlatform::new_ui_frame() { ImGui_ImplGlfw_NewFrame(); }
+
+Image GlfwPlatform::read() const {
+  const int w = width(), h = height();
+  Image im;
+  im.width = w;
+  im.height = h;
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  im.rgb.resize(rgb.size());
+  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  for (std::size_t y = 0; y < static_cast<std::size_t>(h); ++y)
+    std::copy_n(rgb.data() + (static_cast<std::size_t>(h) - 1 - y) * row, row, im.rgb.data() + y * row);
+  return im;
+}
+
+}  // namespace falconry::app
