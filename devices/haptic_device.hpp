@@ -15,6 +15,7 @@
 #include "core/clock.hpp"
 #include "core/eigen_types.hpp"
 #include "core/status.hpp"
+#include "devices/transport/byte_stream.hpp"
 
 namespace falconry::devices {
 
@@ -26,6 +27,10 @@ enum class DeviceStatus : std::uint8_t {
   disconnected,  // it is gone (unplugged, or silent past its timeout); its output is zero
 };
 inline DeviceStatus worst(DeviceStatus a, DeviceStatus b) { return a < b ? b : a; }
+// what a transfer's outcome means for the device
+inline DeviceStatus device_status(IoStatus io) {
+  return io == IoStatus::ok ? DeviceStatus::ok : io == IoStatus::error ? DeviceStatus::error : DeviceStatus::disconnected;
+}
 const char* to_string(DeviceStatus status);
 
 struct DeviceSample {
@@ -66,6 +71,17 @@ class HapticDevice {
   virtual const DeviceOutput& output() const = 0;
   // asks every part to clear its latched faults (taken with the next write)
   virtual void clear_faults() {}
+};
+
+// What every implementation keeps: the last sample and the last output.
+class SampledDevice : public HapticDevice {
+ public:
+  const DeviceSample& sample() const final { return sample_; }
+  const DeviceOutput& output() const final { return output_; }
+
+ protected:
+  DeviceSample sample_;
+  DeviceOutput output_;
 };
 
 }  // namespace falconry::devices

@@ -12,7 +12,7 @@
 namespace falconry::devices {
 
 // The 5-DOF stylus of seed 000.
-class DualFalconDevice final : public HapticDevice {
+class DualFalconDevice final : public SampledDevice {
  public:
   DualFalconDevice(std::array<FalconDriver*, 2> drivers, const DualFalconGeometry& geometry,
                    std::vector<std::uint8_t> firmware);
@@ -23,8 +23,6 @@ class DualFalconDevice final : public HapticDevice {
   void stop() override;
   DeviceStatus read(Nanos now) override;
   DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) override;
-  const DeviceSample& sample() const override { return sample_; }
-  const DeviceOutput& output() const override { return output_; }
   const StylusPose& pose() const { return mapping_.pose(); }
   const StylusWrench& wrench() const { return mapping_.wrench(); }
 
@@ -33,8 +31,6 @@ class DualFalconDevice final : public HapticDevice {
   DualFalconGeometry geometry_;
   DualFalconMapping mapping_;
   std::vector<std::uint8_t> firmware_;
-  DeviceSample sample_;
-  DeviceOutput output_;
 };
 
 }  // namespace falconry::devices

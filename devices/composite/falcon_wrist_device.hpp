@@ -10,7 +10,7 @@
 namespace falconry::devices {
 
 // The 6-DOF Falcon with the spherical wrist of seed 001.
-class FalconWristDevice final : public HapticDevice {
+class FalconWristDevice final : public SampledDevice {
  public:
   FalconWristDevice(FalconDriver& falcon, WristDriver& wrist, const WristParams& params,
                     std::vector<std::uint8_t> firmware);
@@ -21,17 +21,13 @@ class FalconWristDevice final : public HapticDevice {
   void stop() override;
   DeviceStatus read(Nanos now) override;
   DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) override;
-  const DeviceSample& sample() const override { return sample_; }
   void clear_faults() override { wrist_.clear_faults(); }
-  const DeviceOutput& output() const override { return output_; }
 
  private:
   FalconDriver& falcon_;
   WristDriver& wrist_;
   FalconWristMapping mapping_;
   std::vector<std::uint8_t> firmware_;
-  DeviceSample sample_;
-  DeviceOutput output_;
 };
 
 }  // namespace falconry::devices

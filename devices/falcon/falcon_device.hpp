@@ -20,7 +20,7 @@ Status start_falcon(FalconDriver& driver, std::span<const std::uint8_t> firmware
 void copy_falcon_output(const FalconState& state, DeviceOutput& out, int slot);
 
 // One Falcon: force only.
-class FalconDevice final : public HapticDevice {
+class FalconDevice final : public SampledDevice {
  public:
   FalconDevice(FalconDriver& driver, std::vector<std::uint8_t> firmware);
   std::string name() const override { return "Falcon"; }
@@ -30,14 +30,10 @@ class FalconDevice final : public HapticDevice {
   void stop() override { driver_.deactivate(); }
   DeviceStatus read(Nanos now) override;
   DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) override;
-  const DeviceSample& sample() const override { return sample_; }
-  const DeviceOutput& output() const override { return output_; }
 
  private:
   FalconDriver& driver_;
   std::vector<std::uint8_t> firmware_;
-  DeviceSample sample_;
-  DeviceOutput output_;
 };
 
 }  // namespace falconry::devices

@@ -123,26 +123,20 @@ DeviceStatus FalconDriver::read(Nanos now) {
   if (state_.phase == FalconPhase::disconnected) return DeviceStatus::disconnected;
   std::array<std::uint8_t, 256> buf;
   bool fresh = false;
-  bool failed = false;
   FalconReport newest;
-  for (int chunk = 0; chunk < 8; ++chunk) {
-    const IoResult r = transport_.read(buf, std::chrono::microseconds(0));
-    if (r.status == IoStatus::disconnected) {
-      mark_disconnected();
-      return DeviceStatus::disconnected;
-    }
-    if (r.status == IoStatus::error) {
-      ++state_.transport_errors;
-      failed = true;
-    }
-    if (r.bytes == 0) break;
-    parser_.feed(std::span(buf).first(r.bytes), [&](const FalconPacket& frame) {
+  const IoStatus io = drain(transport_, buf, state_.transport_errors, [&](std::span<const std::uint8_t> bytes) {
+    parser_.feed(bytes, [&](const FalconPacket& frame) {
       if (auto report = decode_report(frame)) {
         newest = *report;
         fresh = true;
       }
     });
+  });
+  if (io == IoStatus::disconnected) {
+    mark_disconnected();
+    return DeviceStatus::disconnected;
   }
+  const bool failed = io == IoStatus::error;
   state_.discarded_bytes = parser_.discarded_bytes();
 
   if (!fresh) {
@@ -218,14 +212,10 @@ DeviceStatus FalconDriver::write(const MotorCommands& commands, const Vec3& torq
 
 DeviceStatus FalconDriver::send(const FalconCommand& command) {
   const FalconPacket packet = encode_command(command);
-  const IoResult r = transport_.write(packet);
-  if (r.status == IoStatus::disconnected) {
-    mark_disconnected();
-    return DeviceStatus::disconnected;
-  }
-  if (r.status == IoStatus::ok) return DeviceStatus::ok;
-  ++state_.transport_errors;
-  return DeviceStatus::error;
+  const DeviceStatus status = device_status(transport_.write(packet).status);
+  if (status == DeviceStatus::disconnected) mark_disconnected();
+  if (status == DeviceStatus::error) ++state_.transport_errors;
+  return status;
 }
 
 }  // namespace falconry::devices

@@ -41,6 +41,26 @@ class ByteStream {
   virtual IoResult read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) = 0;
 };
 
+// What a stream holds now, in up to `reads` reads of `buffer`'s size, each
+// handed to `use` as a span of bytes; a failed read is counted in `errors`.
+// Returns disconnected at once when the device is gone, error when some read
+// failed, else ok. Real-time: no waiting.
+template <class Use>
+IoStatus drain(ByteStream& stream, std::span<std::uint8_t> buffer, std::uint64_t& errors, Use&& use, int reads = 8) {
+  IoStatus status = IoStatus::ok;
+  for (int i = 0; i < reads; ++i) {
+    const IoResult r = stream.read(buffer, std::chrono::microseconds(0));
+    if (r.status == IoStatus::disconnected) return IoStatus::disconnected;
+    if (r.status == IoStatus::error) {
+      ++errors;
+      status = IoStatus::error;
+    }
+    if (r.bytes == 0) break;
+    use(std::span<const std::uint8_t>(buffer.first(r.bytes)));
+  }
+  return status;
+}
+
 // The Falcon's pipe adds the FTDI serial controls of the firmware handshake.
 // read() never returns the FTDI modem-status bytes.
 class FalconTransport : public ByteStream {

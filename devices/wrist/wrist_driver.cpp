@@ -101,20 +101,9 @@ void WristDriver::deactivate() {
 DeviceStatus WristDriver::read(Nanos now) {
   if (state_.phase == WristPhase::disconnected) return DeviceStatus::disconnected;
   std::array<std::uint8_t, 256> buf;
-  bool failed = false;
   std::optional<WristStateFrame> newest;
-  for (int chunk = 0; chunk < 8; ++chunk) {
-    const IoResult r = stream_.read(buf, std::chrono::microseconds(0));
-    if (r.status == IoStatus::disconnected) {
-      mark_disconnected();
-      return DeviceStatus::disconnected;
-    }
-    if (r.status == IoStatus::error) {
-      ++state_.transport_errors;
-      failed = true;
-    }
-    if (r.bytes == 0) break;
-    parser_.feed(std::span(buf).first(r.bytes), [&](const WristFrame& frame) {
+  const IoStatus io = drain(stream_, buf, state_.transport_errors, [&](std::span<const std::uint8_t> bytes) {
+    parser_.feed(bytes, [&](const WristFrame& frame) {
       const auto s = decode_state(frame);
       if (!s) return;
       // one state per command: a lost state hides one acknowledgement, so
@@ -133,7 +122,12 @@ DeviceStatus WristDriver::read(Nanos now) {
       newest = s;
       ++state_.states;
     });
+  });
+  if (io == IoStatus::disconnected) {
+    mark_disconnected();
+    return DeviceStatus::disconnected;
   }
+  const bool failed = io == IoStatus::error;
   state_.crc_errors = parser_.crc_errors();
   if (!newest) {
     if (!last_heard_) last_heard_ = now;
@@ -184,14 +178,10 @@ DeviceStatus WristDriver::send(bool enable, const Vec3& current_A) {
   for (int i = 0; i < 3; ++i) {
     cmd.current_mA[i] = static_cast<std::int16_t>(std::lround(std::clamp(current_A[i], -30.0, 30.0) * 1000.0));
   }
-  const IoResult r = stream_.write(encode(cmd).view());
-  if (r.status == IoStatus::disconnected) {
-    mark_disconnected();
-    return DeviceStatus::disconnected;
-  }
-  if (r.status == IoStatus::ok) return DeviceStatus::ok;
-  ++state_.transport_errors;
-  return DeviceStatus::error;
+  const DeviceStatus status = device_status(stream_.write(encode(cmd).view()).status);
+  if (status == DeviceStatus::disconnected) mark_disconnected();
+  if (status == DeviceStatus::error) ++state_.transport_errors;
+  return status;
 }
 
 }  // namespace falconry::devices

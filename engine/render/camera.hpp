@@ -27,6 +27,13 @@ class OrbitCamera {
   float yaw_rad = 0.0f;    // about z; 0 looks from +x toward the target
   float pitch_rad = 0.4f;  // above the horizon
 
+  // where a scene's camera starts
+  void home(const Vec3f& at, float distance, float yaw, float pitch) {
+    target = at;
+    distance_m = distance;
+    yaw_rad = yaw;
+    pitch_rad = pitch;
+  }
   void orbit(float dyaw_rad, float dpitch_rad);
   void zoom(float factor);  // distance *= factor, within 2 cm .. 50 m
   // moves the target in the view plane by a fraction of the distance

@@ -233,10 +233,7 @@ void BallBeamScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) c
 }
 
 void BallBeamScene::home_camera(engine::OrbitCamera& c) const {
-  c.target = plate_centre().cast<float>();
-  c.distance_m = 1.3f;
-  c.yaw_rad = 0.5f;  // from the operator's side, a little to the right
-  c.pitch_rad = 0.55f;
+  c.home(plate_centre().cast<float>(), 1.3f, 0.5f, 0.55f);  // from the operator's side, a little to the right
 }
 
 std::string BallBeamScene::overlay(const engine::HapticSnapshot& s) const {

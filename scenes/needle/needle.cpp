@@ -278,11 +278,9 @@ void NeedleScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) con
 void NeedleScene::home_camera(engine::OrbitCamera& c) const {
   const TissueConfig& t = config_.tissue;
   // from the operator's side, a little to the right, the phantom large and the arm behind it
-  c.target = Vec3f(static_cast<float>(t.centre_m.x()) - 0.02f, static_cast<float>(t.centre_m.y()),
-                   static_cast<float>(t.surface_z_m) + 0.03f);
-  c.distance_m = 0.3f;
-  c.yaw_rad = 0.45f;
-  c.pitch_rad = 0.2f;
+  c.home(Vec3f(static_cast<float>(t.centre_m.x()) - 0.02f, static_cast<float>(t.centre_m.y()),
+               static_cast<float>(t.surface_z_m) + 0.03f),
+         0.3f, 0.45f, 0.2f);
 }
 
 std::string NeedleScene::overlay(const engine::HapticSnapshot& s) const {

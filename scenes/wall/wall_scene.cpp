@@ -77,10 +77,8 @@ void WallScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const
 }
 
 void WallScene::home_camera(engine::OrbitCamera& c) const {
-  c.target = Vec3f(0, 0, -0.02f);
-  c.distance_m = 0.38f;
-  c.yaw_rad = 0.75f;  // from the user's side and to the right, so the wall is seen edge-on-ish
-  c.pitch_rad = 0.45f;
+  // from the user's side and to the right, so the wall is seen edge-on-ish
+  c.home(Vec3f(0, 0, -0.02f), 0.38f, 0.75f, 0.45f);
 }
 
 SceneKind wall_kind() {
