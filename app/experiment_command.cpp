@@ -161,11 +161,12 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
       << " operator" << (needle ? ", " + o.scheme + " scheme" : std::string()) << ", " << seconds << " s of "
       << so.clock << " time\n"
       << std::flush;
-  if (!session.run_to_end(error)) {
+  const bool ran = session.run_to_end(error);
+  out << session.report();
+  if (!ran) {
     err << "falconry: " << error << '\n';
     return 2;
   }
-  out << "loop: " << session.summary().to_string() << '\n';
   const Status s = needle ? write_needle_results(o.config.out, session.kept(), out)
                           : write_ball_beam_results(o.config.out, session.kept(),
                                                     choice.kind == DeviceKind::kFalconWrist, out);

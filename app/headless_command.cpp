@@ -61,13 +61,13 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
       << " frames/s of " << so.clock << " time, " << o.width << "x" << o.height << " (" << "OpenGL "
       << gl::version() << ")\n"
       << std::flush;
-  if (!session.run_to_end(error)) {
+  const bool ran = session.run_to_end(error);
+  out << session.report();
+  if (!ran) {
     err << "falconry: " << error << '\n';
     return 2;
   }
-  const engine::LoopSummary summary = session.summary();
   const auto& rows = session.kept();
-  out << "loop: " << summary.to_string() << '\n';
 
   engine::OrbitCamera camera;
   session.scene()->home_camera(camera);
@@ -107,6 +107,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   }
   out << "wrote " << written << " frames to " << (o.config.out / "frame_*.png").string();
   if (written > 0) out << " (" << written / seconds << " frames/s rendered and written)";
+  if (written < o.frames) out << ", stopped early by a signal: " << o.frames - written << " frames not written";
   out << '\n';
   out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
   return 0;

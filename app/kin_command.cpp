@@ -230,7 +230,8 @@ std::string kin_answer(const KinModels& models, const std::string& line) {
   } catch (const std::exception& e) {
     out = json{{"error", e.what()}};
   }
-  return out.dump();
+  // a request's bad bytes echoed in an error are replaced, never thrown
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 int run_kin(const KinModels& models, std::istream& in, std::ostream& out) {

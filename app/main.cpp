@@ -1,7 +1,10 @@
 // falconry: the command line.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <initializer_list>
 #include <iostream>
+#include <utility>
 
 #include "app/config.hpp"
 #include "app/device_config.hpp"
@@ -101,6 +104,46 @@ int falconry_main(int argc, char** argv) {
     return 2;
   }
 
+  // a configuration given to any command is read, and a bad one refused
+  if (!config_path.empty()) {
+    if (Status s = app::load_config(config_path, run.config); !s) {
+      std::cerr << "falconry: " << s.message() << '\n';
+      return 2;
+    }
+  }
+  // NaN passes CLI11's range checks
+  for (const auto& [flag, value] : {std::pair{"--duration", duration_s}, std::pair{"--rate", rate_hz}}) {
+    if (std::isnan(value)) {
+      std::cerr << "falconry: " << flag << " must be a number (got nan)\n";
+      return 2;
+    }
+  }
+  // what a command does not use is refused, not ignored
+  auto refuse = [&](std::initializer_list<const char*> flags, const char* why) {
+    for (const char* f : flags) {
+      if (cli.count(f)) {
+        std::cerr << "falconry: " << f << ' ' << why << '\n';
+        return true;
+      }
+    }
+    return false;
+  };
+  if (run_cmd->parsed() &&
+      refuse({"--scene", "--frames", "--no-panel", "--ui-map", "--screenshot", "--headless"},
+             "is not for 'run' (one Falcon and the virtual wall, in real time); drop it"))
+    return 2;
+  if (headless && refuse({"--ui-map", "--screenshot"}, "is for the window; a headless run writes every frame"))
+    return 2;
+  // the written output must reach its reader
+  auto written = [](int code) {
+    std::cout.flush();
+    if (!std::cout) {
+      std::cerr << "falconry: cannot write the output (is the disk full, or the pipe closed?)\n";
+      return code == 0 ? 2 : code;
+    }
+    return code;
+  };
+
   if (kin_cmd->parsed()) {
     app::KinModels models;
     Status s = app::load_dual_falcon(dual_path, models.dual);
@@ -109,18 +152,13 @@ int falconry_main(int argc, char** argv) {
       std::cerr << "falconry: " << s.message() << '\n';
       return 2;
     }
-    app::run_kin(models, std::cin, std::cout);
-    return 0;
+    const int bad = app::run_kin(models, std::cin, std::cout);
+    if (bad) std::cerr << "falconry: " << bad << " lines got an error answer\n";
+    return written(0);
   }
-  if (devices_cmd->parsed()) return app::run_devices(std::cout, std::cerr);
-  if (params_cmd->parsed()) return app::run_params(params_toml, std::cout, std::cerr);
+  if (devices_cmd->parsed()) return written(app::run_devices(std::cout, std::cerr));
+  if (params_cmd->parsed()) return written(app::run_params(params_toml, std::cout, std::cerr));
 
-  if (!config_path.empty()) {
-    if (Status s = app::load_config(config_path, run.config); !s) {
-      std::cerr << "falconry: " << s.message() << '\n';
-      return 2;
-    }
-  }
   if (!firmware.empty()) run.config.firmware = firmware;
   if (!serial.empty()) run.config.serial = serial;
   if (duration_s > 0) run.config.duration_s = duration_s;
@@ -138,7 +176,21 @@ int falconry_main(int argc, char** argv) {
       }
       experiment.duration_s = duration_s;
     }
+    if (experiment.experiment != "needle") {
+      for (const char* flag : {"--scheme", "--penetrations", "--same-site"}) {
+        if (experiment_cmd->count(flag)) {
+          std::cerr << "falconry: " << flag << " is the needle experiment's; drop it for " << experiment.experiment
+                    << '\n';
+          return 2;
+        }
+      }
+    }
     return app::run_experiment(experiment, std::cout, std::cerr);
+  }
+  if (duration_s > 0) {
+    std::cerr << "falconry: --duration is for 'run' and 'experiment ball-beam'; a headless run lasts its --frames at "
+                 "30 frames/s, the window until it is closed\n";
+    return 2;
   }
 
   // the main job: the window when there is a display, else a headless run

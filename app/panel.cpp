@@ -116,13 +116,13 @@ void scatter(const PlotHistory& h) {
 
 std::string fault_text(std::uint32_t f) {
   std::string s;
-  if (f & engine::kFaultNonFiniteWrench) s += " non-finite-wrench(latched)";
+  if (f & engine::kFaultNonFiniteWrench) s += " non-finite-wrench(latched: clear fault)";
   if (f & engine::kFaultDisconnected) s += " disconnected";
   if (f & engine::kFaultKinematics) s += " kinematics";
   if (f & engine::kFaultLoopStall) s += " loop-stall";
   if (f & engine::kFaultSaturated) s += " saturated";
   if (f & engine::kFaultSlave) s += " slave-out-of-reach(holding)";
-  if (f & engine::kFaultDevice) s += " device-error";
+  if (f & engine::kFaultDevice) s += " device-error(zero force: clear fault to retry)";
   return s.empty() ? " none" : s;
 }
 

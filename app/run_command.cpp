@@ -105,6 +105,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
         << std::endl;
   // the loop ends at the duration, on Ctrl-C, or when the device stops answering
   const bool recorded = session.run_to_end(error);
+  if (interrupted()) out << "stopped early by a signal: every row up to then is kept\n";
   out << session.report();
   out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
   if (!recorded) {

@@ -19,9 +19,7 @@ std::string choices_text(const ParamSpec& p) {
 
 // the shortest decimal that reads back as v, written as a TOML float
 std::string number_text(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, r.ptr);
+  std::string s = shortest(v);
   if (s.find_first_of(".en") == std::string::npos) s += ".0";  // inf and nan never get here: bounds are finite
   return s;
 }
@@ -70,7 +68,8 @@ ParamReadings read_params(TomlReader& r, const std::string& prefix, const std::v
     const std::string path = prefix + p.key;
     if (p.is_choice()) {
       std::string name;
-      if (!r.string(path, name) || name.empty()) continue;
+      bool present = false;
+      if (!r.string(path, name, &present) || !present) continue;
       const auto it = std::find(p.choices.begin(), p.choices.end(), name);
       if (it == p.choices.end()) {
         r.refuse(path + " must be " + choices_text(p) + " (got \"" + name + "\")");
@@ -140,7 +139,8 @@ std::string scene_file_toml(const scenes::SceneKind& kind) {
   for (std::size_t i = 0; i < settings->specs().size(); ++i) values.push_back(settings->get(i));
   return "# The " + kind.title + " scene's settings: every key is optional and the values here are the\n"
          "# defaults. Written by 'falconry params --toml " + kind.name + "' from the scene's parameter table;\n"
-         "# a user's configuration overrides any of them in a [" + kind.name + "] table.\n\n" +
+         "# a configuration file overrides any of them under [" + kind.name + "], with the same sections\n"
+         "# (a key of [feel] here is one of [" + kind.name + ".feel] there).\n\n" +
          params_toml(settings->specs(), values, "", true);
 }
 

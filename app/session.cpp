@@ -116,6 +116,7 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   opts.fixtures = rig_->fixtures();
   opts.hand = rig_->hand_probe();
   opts.probe = options_.probe;
+  opts.wait_for_recorder = options_.clock == "simulated";
   runtime_ = std::make_unique<engine::HapticRuntime>(rig_->clock(), rig_->device(), *scene_, opts);
   if (options_.keep_every || !options_.record_csv.empty()) {
     const std::filesystem::path csv =

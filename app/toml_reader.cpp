@@ -1,13 +1,25 @@
 #include "app/toml_reader.hpp"
 
+#include <charconv>
 #include <cmath>
 
 namespace falconry::app {
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 
 TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string()) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     status_ = Status::error("configuration file '" + file_ + "' does not exist");
+    return;
+  }
+  // a folder, a device or a pipe is not a configuration file (it would read as empty)
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    status_ = Status::error("configuration '" + file_ + "' is not a file: give the path of a TOML file");
     return;
   }
   try {
@@ -24,6 +36,22 @@ bool TomlReader::fail(const std::string& message) {
   return false;
 }
 
+bool TomlReader::value_of(const toml::node& n, const std::string& path, double& out) {
+  // an integer is read as one, and must be one a double holds exactly (toml++
+  // gives no double for an integer beyond 2^53)
+  constexpr std::int64_t kExact = std::int64_t{1} << 53;
+  if (const auto i = n.value_exact<std::int64_t>(); i && n.is_integer()) {
+    if (*i > kExact || *i < -kExact) return fail(path + " = " + std::to_string(*i) + " is too large to be exact");
+    out = static_cast<double>(*i);
+    return true;
+  }
+  if (const auto d = n.value_exact<double>(); d && n.is_floating_point()) {
+    out = *d;
+    return true;
+  }
+  return fail(path + " must be a number");
+}
+
 const toml::node* TomlReader::node(const std::string& path) {
   asked_.insert(path);
   return root_.at_path(path).node();
@@ -35,20 +63,21 @@ bool TomlReader::number(const std::string& path, double& out, double min, double
   const toml::node* n = node(path);
   if (!n) return true;
   if (present) *present = true;
-  if (!(n->is_integer() || n->is_floating_point())) return fail(path + " must be a number");
-  const double v = *n->value<double>();
+  double v = 0.0;
+  if (!value_of(*n, path, v)) return false;
   if (!std::isfinite(v) || v < min || v > max) {
-    return fail(path + " = " + std::to_string(v) + " is outside " + std::to_string(min) + " .. " +
-                std::to_string(max));
+    return fail(path + " = " + shortest(v) + " is outside " + shortest(min) + " to " + shortest(max));
   }
   out = v;
   return true;
 }
 
-bool TomlReader::string(const std::string& path, std::string& out) {
+bool TomlReader::string(const std::string& path, std::string& out, bool* present) {
+  if (present) *present = false;
   if (!ok()) return false;
   const toml::node* n = node(path);
   if (!n) return true;
+  if (present) *present = true;
   if (!n->is_string()) return fail(path + " must be a string");
   out = *n->value<std::string>();
   return true;
@@ -67,10 +96,9 @@ bool TomlReader::numbers(const std::string& path, std::vector<double>& out, std:
   for (std::size_t i = 0; i < count; ++i) {
     const toml::node& e = (*a)[i];
     if (!(e.is_integer() || e.is_floating_point())) return fail(shape);
-    v[i] = *e.value<double>();
+    if (!value_of(e, path, v[i])) return false;
     if (!std::isfinite(v[i]) || v[i] < min || v[i] > max) {
-      return fail(path + " has " + std::to_string(v[i]) + ", outside " + std::to_string(min) + " .. " +
-                  std::to_string(max));
+      return fail(path + " has " + shortest(v[i]) + ", outside " + shortest(min) + " to " + shortest(max));
     }
   }
   out = v;
@@ -82,6 +110,19 @@ bool TomlReader::vec3(const std::string& path, Vec3& out, double min, double max
   if (!numbers(path, v, 3, min, max)) return false;
   if (!v.empty()) out = Vec3(v[0], v[1], v[2]);
   return true;
+}
+
+std::vector<std::string> TomlReader::root_keys() const {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : root_) keys.emplace_back(key.str());
+  return keys;
+}
+
+std::set<std::string> TomlReader::tables_read() const {
+  std::set<std::string> tables;
+  for (const std::string& path : asked_)
+    if (const auto dot = path.find('.'); dot != std::string::npos) tables.insert(path.substr(0, dot));
+  return tables;
 }
 
 bool TomlReader::has_table(const std::string& path) const {

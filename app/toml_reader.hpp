@@ -14,6 +14,9 @@
 
 namespace falconry::app {
 
+// the shortest decimal that reads back as v ("0.05", "6000", "2.5e-05")
+std::string shortest(double v);
+
 class TomlReader {
  public:
   // Parses the file; status() says why when it cannot.
@@ -25,7 +28,7 @@ class TomlReader {
   // Each reads `path` if present (leaving `out` alone if absent) and returns ok().
   // `present`, when given, says whether the key was there
   bool number(const std::string& path, double& out, double min, double max, bool* present = nullptr);
-  bool string(const std::string& path, std::string& out);
+  bool string(const std::string& path, std::string& out, bool* present = nullptr);
   bool vec3(const std::string& path, Vec3& out, double min, double max);
   // an array of exactly `count` numbers; `out` is left empty when absent
   bool numbers(const std::string& path, std::vector<double>& out, std::size_t count, double min, double max);
@@ -34,12 +37,18 @@ class TomlReader {
   // a table at `path` ("ball-beam", "ball-beam.feel")
   bool has_table(const std::string& path) const;
   const std::string& file() const { return file_; }
+  // the file's top-level keys and tables
+  std::vector<std::string> root_keys() const;
+  // the tables of the paths read so far ("loop" of "loop.rate_hz")
+  std::set<std::string> tables_read() const;
   // after the reads: every key in the file must be one of the paths read
   // (so a misspelt key is an error, not a setting silently ignored)
   bool only_asked();
 
  private:
   bool fail(const std::string& message);
+  // a number node as a double, exactly, or a failure that says why
+  bool value_of(const toml::node& n, const std::string& path, double& out);
   const toml::node* node(const std::string& path);  // and remembers that it was asked for
 
   std::string file_;

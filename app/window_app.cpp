@@ -185,7 +185,11 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   if (const engine::HapticSnapshot* s = session.latest(); s && session.scene()) {
     out << "haptic thread:";
     const auto& params = session.scene()->params();
-    for (std::size_t i = 0; i < params.size(); ++i) out << ' ' << params[i].key << '=' << s->params[i];
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      out << ' ' << params[i].key << '=';
+      if (params[i].is_choice()) out << params[i].choices[static_cast<std::size_t>(params[i].clamp(s->params[i]))];
+      else out << s->params[i];
+    }
     out << " (" << s->params_applied << " sets taken)\n";
   }
   session.close();

@@ -1,13 +1,29 @@
 #include "core/image.hpp"
 
+#include <cstdio>
+#include <vector>
+
 #include <stb_image_write.h>
 
 namespace falconry {
 
 Status write_png(const std::filesystem::path& path, const Image& image) {
-  if (!stbi_write_png(path.string().c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3)) {
-    return Status::error("cannot write '" + path.string() + "'");
-  }
+  // encoded in memory, then written and closed with every error seen (stb's
+  // own file writer does not report a short write: a full disk went unsaid)
+  std::vector<unsigned char> png;
+  const auto append = [](void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<unsigned char>*>(context);
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    out->insert(out->end(), bytes, bytes + size);
+  };
+  if (!stbi_write_png_to_func(append, &png, image.width, image.height, 3, image.rgb.data(), image.width * 3) ||
+      png.empty())
+    return Status::error("cannot encode '" + path.string() + "' as PNG");
+  std::FILE* f = std::fopen(path.string().c_str(), "wb");
+  if (!f) return Status::error("cannot write '" + path.string() + "': check that its folder exists and is writable");
+  const bool wrote = std::fwrite(png.data(), 1, png.size(), f) == png.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed) return Status::error("writing '" + path.string() + "' failed (is the disk full?)");
   return Status::ok();
 }
 

@@ -89,7 +89,11 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   }
   const Nanos period = t.index ? t.now - last_start_ : loop_.period();
   last_start_ = t.now;
+  const std::uint64_t stalls = guard_.stall_count();
   Wrench out = guard_.filter(wanted, t.now, period, loop_.period());
+  // after a stall the devices' own watchdogs have cut their motors (and the
+  // wrist's latches that): clear it, as the guard ramps the force in again
+  if (guard_.stall_count() != stalls) device_.clear_faults();
   if (read != DeviceStatus::ok) out = Wrench{};  // zero force on a device fault
   const DeviceStatus status = worst(read, device_.write(out.force_N, out.torque_Nm));
   device_status_.store(status, std::memory_order_release);
@@ -133,7 +137,13 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
     s.operator_torque_Nm = h.torque_Nm;
     s.operator_joint_torque_Nm = h.joint_torque_Nm;
   }
-  if (Recorder* r = recorder_.load()) r->record(s);
+  if (Recorder* r = recorder_.load()) {
+    if (options_.wait_for_recorder) {
+      while (!r->try_record(s)) std::this_thread::yield();
+    } else {
+      r->record(s);
+    }
+  }
   snapshots_.publish();
   // once a second: 0.05 us, 6 us with a 15 ms tail to walk (engine_bench BM_LoopSummaryOnceASecond)
   if (t.index % static_cast<std::uint64_t>(std::max(1.0, options_.rate_hz)) == 0) {

@@ -45,6 +45,11 @@ struct RuntimeOptions {
   // an emulated operator's hand, for the record (it outlives the runtime)
   const devices::HandProbe* hand = nullptr;
   TickProbe* probe = nullptr;  // it outlives the runtime
+  // On a simulated clock there is no deadline to keep: a full recorder's
+  // ring makes the tick wait for its writer (back-pressure) instead of
+  // losing the row. On the real clock a row that does not fit is lost,
+  // counted, and reported when the recording stops.
+  bool wait_for_recorder = false;
 };
 
 class HapticRuntime {

@@ -92,6 +92,18 @@ std::string tick_label(double v, double step) {
   return buf;
 }
 
+// each tick of an axis: whole multiples of `step` within [lo, hi], at most 64
+// (counted, not summed: a step far below lo's precision still ends)
+template <class Each>
+void for_ticks(double lo, double hi, double step, Each&& each) {
+  const double first = std::ceil(lo / step);
+  for (int k = 0; k < 64; ++k) {
+    const double t = (first + k) * step;
+    if (t > hi + 1e-9 * step) break;
+    each(t);
+  }
+}
+
 void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right, int bottom) {
   double x_min = INFINITY, x_max = -INFINITY, y_min = INFINITY, y_max = -INFINITY;
   for (const PlotSeries& s : panel.series) {
@@ -117,16 +129,16 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
   auto Y = [&](double y) { return ay1 - (y - y_min) / (y_max - y_min) * (ay1 - ay0); };
 
   const double xs = tick_step(x_max - x_min, 8), ys = tick_step(y_max - y_min, 5);
-  for (double t = std::ceil(x_min / xs) * xs; t <= x_max + 1e-12; t += xs) {
+  for_ticks(x_min, x_max, xs, [&](double t) {
     c.line(X(t), ay0, X(t), ay1, kGrid, 1.0);
     const std::string l = tick_label(t, xs);
     c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
-  }
-  for (double t = std::ceil(y_min / ys) * ys; t <= y_max + 1e-12; t += ys) {
+  });
+  for_ticks(y_min, y_max, ys, [&](double t) {
     c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
     const std::string l = tick_label(t, ys);
     c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
-  }
+  });
   c.line(ax0, ay0, ax0, ay1, kInk, 1.5);
   c.line(ax0, ay1, ax1, ay1, kInk, 1.5);
 

@@ -78,8 +78,10 @@ Status Recorder::stop() {
   file_.close();
   if (!file_) return Status::error("writing '" + path_.string() + "' failed (disk full?)");
   if (ring_->dropped()) {
-    return Status::error(std::to_string(ring_->dropped()) + " rows could not be recorded to '" + path_.string() +
-                         "': the disk did not keep up");
+    return Status::error(std::to_string(ring_->dropped()) + " of " + std::to_string(written_.load() + ring_->dropped()) +
+                         " rows could not be recorded to '" + path_.string() +
+                         "': the writer did not keep up with the haptic loop. Record to a faster disk (or a "
+                         "tmpfs such as /dev/shm), or fewer columns");
   }
   return Status::ok();
 }

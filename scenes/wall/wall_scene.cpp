@@ -17,8 +17,9 @@ const std::vector<Param<VirtualWallParams>>& wall_params() {
   using P = Param<VirtualWallParams>;
   static const std::vector<P> table = {
       {{"stiffness_N_m", "stiffness", "N/m", 0.0, 6000.0, Origin::chosen,
-        "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz; up to twice that, where the panel's passivity line "
-        "says it is no longer passive"},
+        "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz, the bound twice that; the panel's passivity line "
+        "(Colgate and Brown, for the 4 N s/m a relaxed hand adds) says whether the gains are passive at the "
+        "loop's rate"},
        FALCONRY_FIELD(VirtualWallParams, stiffness_N_m)},
       {{"damping_N_s_m", "damping", "N s/m", 0.0, 40.0, Origin::chosen,
         "only while in contact and only against motion into the wall, so leaving it never feels sticky"},

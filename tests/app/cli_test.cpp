@@ -118,6 +118,38 @@ TEST_F(Cli, EmulatedRunOnTheSimulatedClockWritesEveryTick) {
   EXPECT_GT(std::filesystem::file_size(dir / "falcon_run.png"), 10000u);
 }
 
+// a run longer than the recorder's ring holds (32 s at 1 kHz) on the simulated
+// clock: the loop waits for the writer, so every row is kept
+TEST_F(Cli, ASimulatedRunLongerThanTheRecordersRingKeepsEveryRow) {
+  const Result r = run("run --device emulated --clock simulated --duration 45 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream csv(dir / "falcon_run.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 45000);
+}
+
+TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
+  for (const std::string& args : {std::string("--headless --duration 5 --frames 3"), std::string("--rate nan"),
+                                  std::string("run --scene needle --duration 1"),
+                                  std::string("experiment ball-beam --penetrations 3"),
+                                  std::string("--headless --screenshot x.png --frames 3"),
+                                  std::string("--config /dev/null params"), std::string("--config / kin")}) {
+    const Result r = run(args + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
+    EXPECT_THAT(r.output, HasSubstr("falconry: ")) << args;
+  }
+}
+
+TEST_F(Cli, KinAnswersALineWithBadBytesAndTheNextOne) {
+  const Result r = run("kin", "{\"device\":\"f\xff\"}\n{\"device\":\"falcon\",\"encoders\":[0,0,0]}\n");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"error\""));
+  EXPECT_THAT(r.output, HasSubstr("\"converged\":true"));
+  EXPECT_THAT(r.output, HasSubstr("1 lines got an error answer"));
+}
+
 // Ctrl-C in the middle of a real-time run stops the loop, zeroes the force and
 // still writes everything recorded so far.
 TEST_F(Cli, InterruptedRunKeepsItsData) {

@@ -98,7 +98,20 @@ TEST_F(ConfigTest, BrokenFilesSayWhereAndLoseNothing) {
   EXPECT_THAT(scene_check.message(), HasSubstr("cannot reach"));
   const Status dotted = load_config(file("\"safety.max_force_N\" = 2.0\n"), c);
   ASSERT_FALSE(dotted);
-  EXPECT_THAT(dotted.message(), HasSubstr("unknown key"));
+  EXPECT_THAT(dotted.message(), HasSubstr("write it as [safety] max_force_N = ..."));
+  const Status table = load_config(file("[ball_beam.feel]\ntorque_gain = 1.0\n"), c);
+  ASSERT_FALSE(table);
+  EXPECT_THAT(table.message(), HasSubstr("unknown table or key 'ball_beam'"));
+  EXPECT_THAT(table.message(), HasSubstr("[ball-beam]"));
+  const Status huge = load_config(file("[safety]\nramp_s = 9007199254740993\n"), c);
+  ASSERT_FALSE(huge);
+  EXPECT_THAT(huge.message(), HasSubstr("too large to be exact"));
+  const Status folder = load_config(dir, c);
+  ASSERT_FALSE(folder);
+  EXPECT_THAT(folder.message(), HasSubstr("is not a file"));
+  const Status empty_choice = load_config(file("[needle.teleoperation]\nscheme = \"\"\n"), c);
+  ASSERT_FALSE(empty_choice);
+  EXPECT_THAT(empty_choice.message(), HasSubstr("teleoperation.scheme must be"));
   EXPECT_TRUE(c.scene_overrides.empty()) << "a failed load changes nothing";
 
   const Status missing = load_config(dir / "nope.toml", c);

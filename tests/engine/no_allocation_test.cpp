@@ -29,6 +29,17 @@
 #define FALCONRY_COUNTS_ALLOCATIONS 1
 #endif
 
+namespace {
+thread_local bool t_in_tick = false;
+std::atomic<long> g_allocations{0};
+std::atomic<long> g_ticks{0};
+std::atomic<bool> g_counting{false};
+
+[[maybe_unused]] void note() {
+  if (t_in_tick && g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
 #ifdef FALCONRY_COUNTS_ALLOCATIONS
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -36,17 +47,6 @@ void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
 }
-
-namespace {
-thread_local bool t_in_tick = false;
-std::atomic<long> g_allocations{0};
-std::atomic<long> g_ticks{0};
-std::atomic<bool> g_counting{false};
-
-void note() {
-  if (t_in_tick && g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
 
 extern "C" {
 void* malloc(std::size_t n) {

@@ -42,6 +42,16 @@ TEST(Plot, NonFiniteValuesBreakTheLine) {
   EXPECT_EQ(count_colour(img, kPalette[0], 200, 260, 60, 220), 0);
 }
 
+// values far below the ticks' precision (a force limit of 1e-300 N) and far
+// above it draw in bounded time: the ticks are counted, not summed
+TEST(Plot, TinyAndHugeRangesDrawInBoundedTime) {
+  for (double scale : {1e-300, 1e-20, 1e-16, 1e300}) {
+    PlotSeries s{"tiny", {0, 1, 2}, {0, 0.5 * scale, scale}, kPalette[0]};
+    const Image img = render_plot({PlotPanel{"", "", "", {s}}}, 400, 300);
+    EXPECT_GT(count_colour(img, kPalette[0], 0, 400, 0, 300), 0) << scale;
+  }
+}
+
 TEST(Plot, WritesAPng) {
   const auto path = std::filesystem::temp_directory_path() / "falconry_plot_test.png";
   ASSERT_TRUE(write_png(path, render_plot({PlotPanel{"p", "x", "y", {}}}, 64, 48)));
