@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/device_config.hpp"
+#include "app/toml_reader.hpp"
 
 namespace falconry::app {
 

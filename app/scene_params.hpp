@@ -11,11 +11,12 @@
 #include <utility>
 #include <vector>
 
-#include "app/toml_reader.hpp"
 #include "core/status.hpp"
 #include "scenes/scene_kind.hpp"
 
 namespace falconry::app {
+
+class TomlReader;  // toml_reader.hpp: toml++ stays out of the headers most files include
 
 // (index in the table, value) of each parameter read
 using ParamReadings = std::vector<std::pair<std::size_t, double>>;

@@ -245,8 +245,8 @@ std::string BallBeamScene::overlay(const engine::HapticSnapshot& s) const {
 
 SceneKind ball_beam_kind() {
   SceneKind k;
-  k.name = "ball-beam";
-  k.title = "ball and beam";
+  k.name = BallBeamScene::kName;
+  k.title = BallBeamScene::kTitle;
   k.summary = "seed 001's game: keep a ball on a tilting plate, feeling its torque";
   k.file = "scenes/ball_beam.toml";
   k.defaults = [] {

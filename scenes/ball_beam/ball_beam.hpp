@@ -58,8 +58,10 @@ class BallBeamScene final : public TableScene<BallBeamConfig> {
  public:
   explicit BallBeamScene(const BallBeamConfig& config = {});
   ~BallBeamScene() override;
-  std::string name() const override { return "ball-beam"; }
-  std::string title() const override { return "ball and beam"; }
+  static constexpr const char* kName = "ball-beam";  // on the command line
+  static constexpr const char* kTitle = "ball and beam";
+  std::string name() const override { return kName; }
+  std::string title() const override { return kTitle; }
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;

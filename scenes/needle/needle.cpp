@@ -333,8 +333,8 @@ std::string check_needle(const NeedleConfig& v) {
 
 SceneKind needle_kind() {
   SceneKind k;
-  k.name = "needle";
-  k.title = "needle insertion";
+  k.name = NeedleScene::kName;
+  k.title = NeedleScene::kTitle;
   k.summary = "seed 000's teleoperation: a slave arm's needle into skin over wax, both schemes";
   k.file = "scenes/needle.toml";
   k.defaults = [] { return std::make_unique<TypedSettings<NeedleConfig, NeedleScene>>(needle_params(), check_needle); };

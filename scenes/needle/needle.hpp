@@ -63,8 +63,10 @@ struct NeedleView {
 class NeedleScene final : public TableScene<NeedleConfig> {
  public:
   explicit NeedleScene(const NeedleConfig& config = {});
-  std::string name() const override { return "needle"; }
-  std::string title() const override { return "needle insertion"; }
+  static constexpr const char* kName = "needle";  // on the command line
+  static constexpr const char* kTitle = "needle insertion";
+  std::string name() const override { return kName; }
+  std::string title() const override { return kTitle; }
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   std::uint32_t faults() const override { return fault_ ? engine::kFaultSlave : 0u; }

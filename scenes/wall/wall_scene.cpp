@@ -84,8 +84,8 @@ void WallScene::home_camera(engine::OrbitCamera& c) const {
 
 SceneKind wall_kind() {
   SceneKind k;
-  k.name = "wall";
-  k.title = "virtual wall";
+  k.name = WallScene::kName;
+  k.title = WallScene::kTitle;
   k.summary = "a stiff plane pushed into, the classic first haptic scene";
   k.file = "scenes/wall.toml";
   k.defaults = [] { return std::make_unique<TypedSettings<VirtualWallParams, WallScene>>(wall_params()); };

@@ -21,8 +21,10 @@ struct WallView {
 class WallScene final : public TableScene<VirtualWallParams> {
  public:
   explicit WallScene(const VirtualWallParams& wall = {});
-  std::string name() const override { return "wall"; }
-  std::string title() const override { return "virtual wall"; }
+  static constexpr const char* kName = "wall";  // on the command line
+  static constexpr const char* kTitle = "virtual wall";
+  std::string name() const override { return kName; }
+  std::string title() const override { return kTitle; }
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;

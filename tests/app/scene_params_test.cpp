@@ -12,6 +12,7 @@
 #include "app/params_command.hpp"
 #include "app/presets.hpp"
 #include "app/scene_params.hpp"
+#include "app/toml_reader.hpp"
 #include "scenes/ball_beam/ball_beam.hpp"
 #include "scenes/needle/needle.hpp"
 #include "scenes/registry.hpp"
