@@ -148,9 +148,12 @@ double FalconDriver::max_encoder_step(Nanos dt) const {
   return options_.arm_top_speed_rad_s * to_seconds(dt) / model_.rad_per_count() + kQuantisationCounts;
 }
 
-double FalconDriver::max_encoder_surprise(Nanos dt) const {
+double FalconDriver::max_encoder_surprise(Nanos dt, double rate_counts_s) const {
   const double s = to_seconds(dt);
-  return 0.5 * options_.arm_top_acceleration_rad_s2 * s * s / model_.rad_per_count() + kQuantisationCounts;
+  return 0.5 * options_.arm_top_acceleration_rad_s2 * s * s / model_.rad_per_count()  // the top acceleration
+         + std::abs(rate_counts_s) * s                                              // which command a report answers
+         + 2.0 * s / rate_interval_s_                                               // the rate's own quantisation
+         + kQuantisationCounts;
 }
 
 void FalconDriver::mark_disconnected(const char* reason) {
@@ -187,19 +190,22 @@ DeviceStatus FalconDriver::read(Nanos now) {
     fresh = false;
   }
   std::uint32_t faults = io == IoStatus::error ? kDeviceFaultTransfer : 0u;
+  last_read_time_ = now;
   if (fresh) {
     watch_.heard(now);
+    // sampled when the last command sent arrived (or now, before any)
+    const Nanos sampled = command_sent_ ? last_command_time_ : now;
     // after a silence the velocity starts again from the next two poses
     if (watch_.resumed()) have_last_pose_ = false;
     ++state_.reports;
     state_.last_report_time = now;
     state_.buttons = newest.buttons;
     if (state_.phase == FalconPhase::homed || state_.phase == FalconPhase::active) {
-      if (plausible(newest, now)) {
+      if (plausible(newest, sampled)) {
         // a rate across held reports is no velocity to predict the next by
         const bool after_held = implausible_in_row_ > 0;
         implausible_in_row_ = 0;
-        take_report(newest, now, !after_held);
+        take_report(newest, sampled, !after_held);
       } else {
         ++state_.rejected_reports;
         faults |= kDeviceFaultEncoderStep;
@@ -228,35 +234,47 @@ DeviceStatus FalconDriver::read(Nanos now) {
   return zero || latched_ ? DeviceStatus::error : DeviceStatus::ok;
 }
 
-bool FalconDriver::plausible(const FalconReport& r, Nanos now) const {
+bool FalconDriver::plausible(const FalconReport& r, Nanos sampled) const {
   // the counters restart at the index: an unhomed axis while running is a reset, or a flipped bit
   if (!(r.homed[0] && r.homed[1] && r.homed[2])) return false;
   if (!have_last_encoder_) return true;
-  const Nanos dt = now - last_encoder_time_;
+  const Nanos dt = sampled - last_encoder_time_;
   const double step_bound = max_encoder_step(dt);
-  const double surprise_bound = max_encoder_surprise(dt);
   for (std::size_t i = 0; i < 3; ++i) {
     const double step = double(r.encoder[i]) - double(state_.encoder[i]);
     if (std::abs(step) > step_bound) return false;
-    if (have_encoder_rate_ && std::abs(step - encoder_rate_[i] * to_seconds(dt)) > surprise_bound) return false;
+    if (have_encoder_rate_ && std::abs(step - encoder_rate_[i] * to_seconds(dt)) > max_encoder_surprise(dt, encoder_rate_[i]))
+      return false;
   }
   return true;
 }
 
-void FalconDriver::take_report(const FalconReport& r, Nanos now, bool rate) {
-  have_encoder_rate_ = rate && have_last_encoder_ && now - last_encoder_time_ >= kMinRateInterval;
-  if (have_encoder_rate_) {
-    const double dt = to_seconds(now - last_encoder_time_);
-    for (std::size_t i = 0; i < 3; ++i) encoder_rate_[i] = (double(r.encoder[i]) - double(state_.encoder[i])) / dt;
+void FalconDriver::take_report(const FalconReport& r, Nanos sampled, bool rate) {
+  // the rate over at least kMinRateInterval, from the report that began it
+  if (!rate || !have_last_encoder_) {
+    have_rate_anchor_ = false;
+    have_encoder_rate_ = false;
+  }
+  if (!have_rate_anchor_) {
+    have_rate_anchor_ = true;
+    rate_anchor_time_ = sampled;
+    rate_anchor_encoder_ = r.encoder;
+  } else if (sampled - rate_anchor_time_ >= kMinRateInterval) {
+    rate_interval_s_ = to_seconds(sampled - rate_anchor_time_);
+    for (std::size_t i = 0; i < 3; ++i)
+      encoder_rate_[i] = (double(r.encoder[i]) - double(rate_anchor_encoder_[i])) / rate_interval_s_;
+    have_encoder_rate_ = true;
+    rate_anchor_time_ = sampled;
+    rate_anchor_encoder_ = r.encoder;
   }
   state_.encoder = r.encoder;
   state_.homed = r.homed;
   have_last_encoder_ = true;
-  last_encoder_time_ = now;
-  if (!latched_) update_pose(now);
+  last_encoder_time_ = sampled;
+  if (!latched_) update_pose(sampled);
 }
 
-void FalconDriver::update_pose(Nanos now) {
+void FalconDriver::update_pose(Nanos sampled) {
   for (int i = 0; i < 3; ++i) state_.theta_rad[i] = encoder_to_angle_rad(model_, state_.encoder[i]);
   const FkResult fk = forward_kinematics(model_, state_.theta_rad, fk_state_, options_.fk);
   if (fk.status != FkStatus::converged) {
@@ -270,14 +288,14 @@ void FalconDriver::update_pose(Nanos now) {
   state_.position_m = mechanism_to_device(model_, fk.position_m);
   state_.dx_dtheta = fk.dx_dtheta;
   state_.position_valid = true;
-  if (have_last_pose_ && now > last_pose_time_) {
-    const double dt = to_seconds(now - last_pose_time_);
+  if (!have_last_pose_) {
+    state_.velocity_m_s.setZero();
+  } else if (sampled > last_pose_time_) {
+    const double dt = to_seconds(sampled - last_pose_time_);
     const double alpha = low_pass_factor(dt, options_.velocity_cutoff_hz);
     state_.velocity_m_s += alpha * ((state_.position_m - previous) / dt - state_.velocity_m_s);
-  } else {
-    state_.velocity_m_s.setZero();
-  }
-  last_pose_time_ = now;
+  }  // else two reports of one sampling time: no interval to difference over
+  last_pose_time_ = sampled;
   have_last_pose_ = true;
 }
 
@@ -315,6 +333,8 @@ bool FalconDriver::rendering() const {
 
 DeviceStatus FalconDriver::send(const FalconCommand& command) {
   const FalconPacket packet = encode_command(command);
+  last_command_time_ = last_read_time_;
+  command_sent_ = true;
   const DeviceStatus status = device_status(transport_.write(packet).status);
   if (status == DeviceStatus::disconnected) mark_disconnected("was unplugged (the USB device is gone)");
   if (status == DeviceStatus::error) {

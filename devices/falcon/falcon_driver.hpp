@@ -42,14 +42,18 @@ struct FalconDriverOptions {
   //    arm at 1.5 m/s stopped within 5 ms).
   // A report is implausible when a count moved more than the top speed allows
   // since the last accepted report, or strays from the constant-velocity
-  // prediction by more than half the top acceleration times dt^2, plus 3
-  // counts of quantisation: 7 counts at 1 kHz, so a flipped bit worth 8 counts
-  // or more (0.5 mm at the grip) is caught; smaller ones pass. It is held
-  // instead of used, and the next report is judged by the speed alone. The
-  // bound grows with the time since the last accepted report, so a true jump
-  // (a counter that froze and caught up) is taken after a few held ticks; one
-  // that stays implausible for implausible_in_row_to_fault reports (a wrapped
-  // counter) latches a fault.
+  // prediction by more than half the top acceleration times dt^2, plus the
+  // rate times dt (the newest report may answer the command before the one
+  // it is timed by: the reply takes about half a millisecond, longer than a
+  // period at 4 kHz), plus the rate's own quantisation (2 counts over the at
+  // least 0.5 ms it is taken over), plus 3 counts: 9 counts at rest at 1 kHz,
+  // so a flipped bit worth 16 counts or more (0.7 mm at the grip) is caught at
+  // rest; smaller ones, and larger ones while the grip moves fast, pass. It is
+  // held instead of used, and the next report is judged by the speed alone.
+  // The bound grows with the time since the last accepted report, so a true
+  // jump (a counter that froze and caught up) is taken after a few held
+  // ticks; one that stays implausible for implausible_in_row_to_fault reports
+  // (a wrapped counter) latches a fault.
   double arm_top_speed_rad_s = 100.0;
   double arm_top_acceleration_rad_s2 = 5.0e3;
   // implausible reports in a row (steps, or an axis unhomed while running)
@@ -151,13 +155,13 @@ class FalconDriver {
   DeviceStatus send(const FalconCommand& command);
   void mark_disconnected(const char* reason);
   // `rate`: the step from the last accepted report is a velocity to predict by
-  void take_report(const FalconReport& report, Nanos now, bool rate);
-  bool plausible(const FalconReport& report, Nanos now) const;
+  void take_report(const FalconReport& report, Nanos sampled, bool rate);
+  bool plausible(const FalconReport& report, Nanos sampled) const;
   // the most counts an encoder can move in `dt`, and the most it can stray
   // from the constant-velocity prediction
   double max_encoder_step(Nanos dt) const;
-  double max_encoder_surprise(Nanos dt) const;
-  void update_pose(Nanos now);
+  double max_encoder_surprise(Nanos dt, double rate_counts_s) const;
+  void update_pose(Nanos sampled);
   bool rendering() const;
 
   const FalconModel& model_;
@@ -171,13 +175,26 @@ class FalconDriver {
   bool have_last_encoder_ = false;
   bool have_encoder_rate_ = false;
   Nanos last_encoder_time_{0};
-  std::array<double, 3> encoder_rate_{};  // counts per second between the last two accepted
+  std::array<double, 3> encoder_rate_{};  // counts per second over rate_interval_s_, to the last accepted
+  double rate_interval_s_ = 1e-3;
+  // the accepted report the next rate is taken from (at least kMinRateInterval before it)
+  bool have_rate_anchor_ = false;
+  Nanos rate_anchor_time_{0};
+  std::array<std::int16_t, 3> rate_anchor_encoder_{};
   int implausible_in_row_ = 0;
   std::uint32_t latched_ = 0;  // kDeviceFaultEncoderLatched, kDeviceFaultHomingLost
   Nanos last_pose_time_{0};
   bool have_last_pose_ = false;
   bool homing_ = false;
   bool stale_reports_ = false;  // activated: the next read's reports are from before the loop
+  // When a report's encoders were sampled. The Falcon answers each command
+  // with one report of its encoders as the command arrives, so the newest
+  // report read answers the last command sent, and was sampled about then,
+  // not when it is read: after the loop stalls, the first report read is as
+  // old as the stall. Poses and rates are timed by the command they answer.
+  Nanos last_read_time_{0};
+  Nanos last_command_time_{0};
+  bool command_sent_ = false;
   std::atomic<bool> cancel_{false};
 };
 

@@ -350,6 +350,39 @@ TEST_F(DriverTest, FlippedBitsOnTheWireAreHeldInsteadOfRendered) {
   EXPECT_GT(before.worst_force_step_N, 5.0);
 }
 
+// The Falcon answers each command with its encoders as the command arrives:
+// after the loop stalls, the first report read was sampled before the stall,
+// and the next one 10 ms after it. Timed by when they are read, the first
+// looks like a grip that stopped and the second like a jump: a report held
+// as implausible and a velocity several times the hand's. Timed by the
+// command they answer, the velocity follows the hand through the stall.
+TEST_F(DriverTest, AReportAfterAStallIsTimedByTheCommandItAnswers) {
+  make();
+  bring_up();
+  run_ticks(500);
+  const auto speed_error = [&] {
+    return std::abs(driver->state().velocity_m_s.norm() - emulator->mechanism().velocity_mech_m_s().norm());
+  };
+  double worst_before = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    run_ticks(1);
+    worst_before = std::max(worst_before, speed_error());
+  }
+  double worst_after = 0.0, speed = 0.0;
+  for (int stall = 0; stall < 10; ++stall) {
+    clock.advance(milliseconds(10));  // the loop sends and reads nothing
+    for (int k = 0; k < 100; ++k) {
+      run_ticks(1);
+      worst_after = std::max(worst_after, speed_error());
+      speed = std::max(speed, emulator->mechanism().velocity_mech_m_s().norm());
+    }
+  }
+  EXPECT_EQ(driver->state().rejected_reports, 0u);
+  ASSERT_GT(speed, 0.05) << "the hand moves the grip";
+  EXPECT_LT(worst_after, 2.0 * worst_before + 0.01)
+      << "the velocity's error through ten 10 ms stalls, against " << worst_before << " m/s without";
+}
+
 TEST_F(DriverTest, AFrozenCounterThatCatchesUpIsHeldAFewTicksThenTaken) {
   make();
   bring_up();
