@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,8 +14,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -321,6 +324,44 @@ TEST_F(Cli, AClosedStdoutDoesNotKillARun) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_THAT(read_text(dir / "err.txt"), HasSubstr("cannot write the output"));
   EXPECT_EQ(lines_of(dir / "out" / "falcon_run.csv"), 2001) << "the header and every tick";
+}
+
+// A disk slower than the real-time loop, made of a pipe that nobody reads for
+// the first 11 s: the ring's 2^15 rows fill in 8.2 s of a 4 kHz run, the rows
+// after that are lost, and the run says how many and exits 2; what reached
+// the pipe is whole lines, every one of them counted.
+TEST_F(Cli, ARealClockRunFasterThanItsDiskReportsTheRowsItLost) {
+  const auto out = dir / "out";
+  std::filesystem::create_directories(out);
+  const auto csv = out / "falcon_run.csv";
+  ASSERT_EQ(mkfifo(csv.c_str(), 0600), 0);
+  std::size_t lines = 0;
+  bool whole = true;
+  std::thread reader([&] {
+    std::ifstream in(csv);  // opens when the recorder does, before homing
+    std::this_thread::sleep_for(std::chrono::seconds(11));
+    std::string line;
+    while (std::getline(in, line)) {
+      ++lines;
+      whole = whole && !in.eof();  // a last line without its newline is a cut row
+    }
+  });
+  const Result r = run("run --device emulated --clock real --rate 4000 --duration 12 --out " + out.string());
+  reader.join();
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(whole);
+  // "N of M rows could not be recorded": M - N rows and the header reached the pipe
+  const auto at = r.output.find(" rows could not be recorded to '" + csv.string());
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const auto line_start = r.output.rfind('\n', at) + 1;
+  std::istringstream words(r.output.substr(line_start, at - line_start));
+  std::vector<std::string> w{std::istream_iterator<std::string>(words), {}};
+  ASSERT_GE(w.size(), 3u) << r.output;
+  ASSERT_EQ(w[w.size() - 2], "of") << r.output;
+  const std::uint64_t lost = std::stoull(w[w.size() - 3]), total = std::stoull(w.back());
+  EXPECT_GT(lost, 0u);
+  EXPECT_NEAR(double(total), 48000.0, 2400.0) << "12 s at 4 kHz, less the periods a late loop skips\n" << r.output;
+  EXPECT_EQ(lines, total - lost + 1) << "the header and every row not counted lost";
 }
 
 // This machine (and CI) has no Falcon: the listing says so and how to check.
