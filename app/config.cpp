@@ -41,15 +41,15 @@ Status load_config(const std::filesystem::path& path, Config& config) {
   // a table that is neither one read above nor a scene's: say which there are
   for (const std::string& key : r.root_keys()) {
     if (const auto dot = key.find('.'); dot != std::string::npos) {
-      return Status::error("configuration '" + path.string() + "': \"" + key +
-                           "\" is one quoted key, not a path; write it as [" + key.substr(0, dot) + "] " +
-                           key.substr(dot + 1) + " = ...");
+      return Status::error("configuration '" + path.string() + "': \"" + printable(key) +
+                           "\" is one quoted key, not a path; write it as [" + printable(key.substr(0, dot)) + "] " +
+                           printable(key.substr(dot + 1)) + " = ...");
     }
     if (!r.tables_read().count(key) && !scenes::find_scene(key)) {
       std::string tables;
       for (const std::string& t : r.tables_read()) tables += " [" + t + "]";
       for (const std::string& n : scenes::scene_names()) tables += " [" + n + "]";
-      return Status::error("configuration '" + path.string() + "': unknown table or key '" + key +
+      return Status::error("configuration '" + path.string() + "': unknown table or key '" + printable(key) +
                            "'; the tables are" + tables);
     }
   }

@@ -37,7 +37,7 @@ Status load_preset(const std::filesystem::path& path, const scenes::Scene& scene
   std::string name;
   r.string("scene", name);
   if (r.ok() && name != scene.name())
-    return Status::error(path.string() + ": the preset is for the scene '" + name + "', not '" + scene.name() +
+    return Status::error(path.string() + ": the preset is for the scene '" + printable(name) + "', not '" + scene.name() +
                          "'; switch scenes first");
   const ParamReadings read = read_params(r, scene.name() + ".", scene.params(), true);
   engine::ForceLimits l = limits;

@@ -73,7 +73,7 @@ ParamReadings read_params(TomlReader& r, const std::string& prefix, const std::v
       if (!r.string(path, name, &present) || !present) continue;
       const auto it = std::find(p.choices.begin(), p.choices.end(), name);
       if (it == p.choices.end()) {
-        r.refuse(path + " must be " + choices_text(p) + " (got \"" + name + "\")");
+        r.refuse(path + " must be " + choices_text(p) + " (got \"" + printable(name) + "\")");
         continue;
       }
       read.emplace_back(i, static_cast<double>(it - p.choices.begin()));

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace falconry::app {
 
@@ -9,6 +10,21 @@ std::string shortest(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+      continue;
+    }
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "\\u%04X", u);
+    out += buf;
+  }
+  return out;
 }
 
 TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string()) {
@@ -27,7 +43,7 @@ TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string())
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     status_ = Status::error("configuration '" + file_ + "', line " + std::to_string(where.line) + ", column " +
-                            std::to_string(where.column) + ": " + std::string(e.description()));
+                            std::to_string(where.column) + ": " + printable(e.description()));
   }
 }
 
@@ -146,7 +162,7 @@ bool TomlReader::only_asked() {
     }
   };
   walk(walk, root_, "");
-  if (!unknown.empty()) return fail("unknown key '" + unknown + "'");
+  if (!unknown.empty()) return fail("unknown key '" + printable(unknown) + "'");
   return true;
 }
 

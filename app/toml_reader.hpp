@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 #include <toml++/toml.h>
 
@@ -16,6 +17,9 @@ namespace falconry::app {
 
 // the shortest decimal that reads back as v ("0.05", "6000", "2.5e-05")
 std::string shortest(double v);
+// text from a file, fit to quote in a message: each control character as the
+// TOML escape that writes it (a NUL as \u0000), so a terminal shows it
+std::string printable(std::string_view text);
 
 class TomlReader {
  public:

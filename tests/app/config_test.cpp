@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <fstream>
 #include <tuple>
 
@@ -128,6 +130,33 @@ TEST_F(ConfigTest, BrokenFilesSayWhereAndLoseNothing) {
   const Status missing = load_config(dir / "nope.toml", c);
   ASSERT_FALSE(missing);
   EXPECT_THAT(missing.message(), HasSubstr("does not exist"));
+}
+
+// what a file says is quoted back escaped: a NUL or an escape character in a
+// key or a name would otherwise reach the terminal raw (the fuzzer found a
+// preset's scene name quoted with its NUL)
+TEST_F(ConfigTest, AControlCharacterFromTheFileIsQuotedEscaped) {
+  Config c;
+  const auto printable = [](const std::string& m) {
+    return std::none_of(m.begin(), m.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; });
+  };
+  const Status key = load_config(file("[falcon]\n\"fw\\u001b[31m\" = 1\n"), c);
+  ASSERT_FALSE(key);
+  EXPECT_THAT(key.message(), HasSubstr("unknown key 'falcon.fw\\u001B[31m'"));
+  EXPECT_TRUE(printable(key.message())) << key.message();
+  const Status root = load_config(file("\"x\\u0000y\" = 1\n"), c);
+  ASSERT_FALSE(root);
+  EXPECT_THAT(root.message(), HasSubstr("'x\\u0000y'"));
+  EXPECT_TRUE(printable(root.message())) << root.message();
+  const Status choice = load_config(file("[needle.teleoperation]\nscheme = \"a\\u0007\"\n"), c);
+  ASSERT_FALSE(choice);
+  EXPECT_THAT(choice.message(), HasSubstr("(got \"a\\u0007\")"));
+  EXPECT_TRUE(printable(choice.message())) << choice.message();
+  // toml++'s own words quote the character it stopped at
+  const Status syntax = load_config(file("[safety]\nmax_torque_Nm = tru\x1b\n"), c);
+  ASSERT_FALSE(syntax);
+  EXPECT_THAT(syntax.message(), HasSubstr("line 2"));
+  EXPECT_TRUE(printable(syntax.message())) << syntax.message();
 }
 
 }  // namespace

@@ -51,6 +51,7 @@ TEST(Presets, RoundTripAndRefuseBadFilesWithoutChangingAnything) {
   bad("scene = \"ball-beam\"\n", "ball-beam");
   bad("scene = \"wall\"\n[safety]\nmax_force_N = 100.0\n", "max_force_N");
   bad("scene = \"wall\"\n[wall\n", "preset");
+  bad("scene = \"wa\\u0000ll\"\n", "for the scene 'wa\\u0000ll'");
   fs::remove(p);
 }
 
