@@ -362,6 +362,41 @@ TEST(HapticRuntime, TheSixDofDeviceIsAtZeroWhileItsWristIsSilentAndRecoversWitho
   EXPECT_NEAR(r.last.force_N.x(), 1.0, 1e-6);
 }
 
+// A fault that needs the user's clear (the wrist's overcurrent) outlasts a
+// loop stall: the stall's ramp-in is not a clear. After the user's clear the
+// torque ramps in again.
+TEST(HapticRuntime, AnOvercurrentStaysLatchedThroughALoopStallUntilTheUserClearsIt) {
+  SimulatedClock clock;
+  EmulatedFalcon f(clock, hold_after_homing());
+  WristParams params;
+  WristEmulator wrist_emulator(params, clock);
+  WristDriver wrist(params, wrist_emulator);
+  FalconWristDevice device(f.driver, wrist, params, image());
+  ASSERT_TRUE(device.start(clock));
+  bool tripped = false, stalled = false;
+  FunctionTask task([&](const DeviceSample&, double t_s, double) {
+    if (t_s >= 0.8 && !tripped) tripped = wrist_emulator.faults().overcurrent = true;
+    if (t_s >= 1.0 && !stalled) {
+      stalled = true;
+      clock.advance(std::chrono::milliseconds(20));  // the next period is 21 ms
+    }
+    return Wrench{Vec3(1.0, 0.0, 0.0), Vec3(0.02, 0.0, 0.0)};
+  });
+  HapticRuntime rt(clock, device, task);
+  rt.start();
+  run_until(rt, 1.8);
+  const HapticSnapshot latched = rt.latest();
+  EXPECT_TRUE(latched.device_faults & kDeviceFaultWristOvercurrent) << "0.8 s after the stall";
+  EXPECT_EQ(latched.torque_Nm, Vec3::Zero());
+  rt.clear_fault();
+  run_until(rt, 2.5);
+  const HapticSnapshot cleared = rt.latest();
+  rt.stop();
+  EXPECT_EQ(rt.guard().stall_count(), 1u);
+  EXPECT_EQ(cleared.device_faults & kDeviceFaultWristOvercurrent, 0u);
+  EXPECT_NEAR(cleared.torque_Nm.x(), 0.02, 1e-6) << "the torque back after the clear and its ramp";
+}
+
 TEST(HapticRuntime, ADisconnectedDeviceEndsTheLoopAtZeroAndSaysSo) {
   SimulatedClock clock;
   ScriptedDevice device([](int) { return true; },
