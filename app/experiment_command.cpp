@@ -11,6 +11,7 @@
 
 #include "app/session.hpp"
 #include "engine/plot.hpp"
+#include "engine/recorder.hpp"
 #include "engine/teleoperation.hpp"
 #include "scenes/ball_beam/ball_beam.hpp"
 #include "scenes/needle/needle.hpp"
@@ -74,7 +75,7 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
         << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
         << s.operator_joint_torque_Nm.z() << ',' << v.balance_s << ',' << v.falls << '\n';
     }
-    if (!f) return Status::error("writing " + csv.string() + " failed (disk full?)");
+    if (Status s = engine::close_csv(f, csv, rows.size()); !s) return s;
   }
   const auto png = folder / "ball_beam_torques.png";
   if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;

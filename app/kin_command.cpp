@@ -267,10 +267,10 @@ std::string kin_answer(const KinModels& models, const std::string& line) {
   return out.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-int run_kin(const KinModels& models, std::istream& in, std::ostream& out) {
+int run_kin(const KinModels& models, std::istream& in, std::ostream& out, bool (*stop)()) {
   int errors = 0;
   std::string line;
-  while (std::getline(in, line)) {
+  while (out && !(stop && stop()) && std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string reply = line.find_first_not_of(" \t") == std::string::npos
                                   ? std::string("{\"error\":\"an empty line: each line must be one JSON object\"}")

@@ -22,7 +22,8 @@ struct KinModels {
 // Answers one request line (without its newline).
 std::string kin_answer(const KinModels& models, const std::string& line);
 
-// Reads lines until end of input; returns the number of lines that got an error.
-int run_kin(const KinModels& models, std::istream& in, std::ostream& out);
+// Reads lines until end of input, until `out` fails (its reader went away) or
+// until `stop` says so (a signal); returns the number of lines that got an error.
+int run_kin(const KinModels& models, std::istream& in, std::ostream& out, bool (*stop)() = nullptr);
 
 }  // namespace falconry::app

@@ -162,9 +162,10 @@ int falconry_main(int argc, char** argv) {
       std::cerr << "falconry: " << s.message() << '\n';
       return 2;
     }
-    const int bad = app::run_kin(models, std::cin, std::cout);
-    if (bad) std::cerr << "falconry: " << bad << " lines got an error answer\n";
-    return written(0);
+    const int bad = app::run_kin(models, std::cin, std::cout, app::interrupted);
+    if (app::interrupted()) std::cerr << "falconry: kin stopped by a signal; every line read was answered\n";
+    if (bad) std::cerr << "falconry: " << bad << (bad == 1 ? " line" : " lines") << " got an error answer\n";
+    return written(bad ? 2 : 0);
   }
   if (devices_cmd->parsed()) return written(app::run_devices(std::cout, std::cerr));
   if (params_cmd->parsed()) return written(app::run_params(params_toml, std::cout, std::cerr));

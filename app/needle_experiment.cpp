@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "engine/plot.hpp"
+#include "engine/recorder.hpp"
 #include "scenes/needle/needle.hpp"
 
 namespace falconry::app {
@@ -96,7 +97,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
         << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
         << '\n';
     }
-    if (!f) return Status::error("writing " + csv.string() + " failed (disk full?)");
+    if (Status s = engine::close_csv(f, csv, rows.size()); !s) return s;
   }
 
   using engine::kPalette;

@@ -122,6 +122,7 @@ std::string fault_text(std::uint32_t f) {
   if (f & engine::kFaultKinematics) s += " kinematics";
   if (f & engine::kFaultLoopStall) s += " loop-stall";
   if (f & engine::kFaultSaturated) s += " saturated";
+  if (f & engine::kFaultLimited) s += " at-limit";
   if (f & engine::kFaultSlave) s += " slave-out-of-reach(holding)";
   if (f & engine::kFaultDevice) s += " device-error(zero force: clear fault to retry)";
   return s.empty() ? " none" : s;
@@ -264,12 +265,16 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     std::snprintf(path, sizeof path, "%s", st.record_path.c_str());
     if (ImGui::InputText("csv", path, sizeof path)) st.record_path = path;
     if (!session.recording()) {
-      if (ImGui::Button("record")) {
+      const bool start = ImGui::Button("record");
+      remember(st, "record");
+      if (start) {
         std::string error;
         st.message = session.start_recording(st.record_path, error) ? "recording to " + st.record_path : error;
       }
     } else {
-      if (ImGui::Button("stop recording")) {
+      const bool stop = ImGui::Button("stop recording");
+      remember(st, "stop_recording");
+      if (stop) {
         const std::uint64_t rows = session.recorded_rows();
         session.stop_recording();
         st.message = "wrote " + std::to_string(rows) + " rows to " + st.record_path;

@@ -32,7 +32,7 @@ struct PanelState {
   std::string scene;
   std::string device;
   std::string preset_path = "falconry-preset.toml";
-  std::string record_path = "falconry-out/recording.csv";
+  std::string record_path = "falconry-out/recording.csv";  // the window starts it in its --out folder
   std::string message;  // the last action's result
   bool screenshot_requested = false;
   // the switch button only asks: the window switches between frames, when

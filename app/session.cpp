@@ -75,6 +75,8 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   // may be the same USB device): the loop first, then the rig (its hand may
   // call into the old scene), then the scene
   close();
+  // what the old one did is said before it goes (the window's exit report is the last one's)
+  if (runtime_) ended_reports_ += "the " + scene_name_ + " on " + device_name_ + ", before the switch:\n" + report();
   runtime_.reset();
   keeper_.reset();
   recording_status_ = Status::ok();
@@ -298,6 +300,12 @@ bool Session::start_recording(const std::filesystem::path& csv, std::string& err
   if (recorder_ || keeper_) {
     error = "already recording";
     return false;
+  }
+  if (csv.has_parent_path()) {
+    if (Status folder = make_output_folder(csv.parent_path()); !folder) {
+      error = folder.message();
+      return false;
+    }
   }
   Status s;
   auto r = std::make_unique<engine::Recorder>(csv, scenes::session_fields(*kind_, *scene_), s);

@@ -84,6 +84,8 @@ class Session {
   // after the loop: what happened, for the end of a run (real-time grant,
   // loop figures, each Falcon's counters, the guard's)
   std::string report() const;
+  // the reports of the sessions a switch ended, in order (empty without one)
+  const std::string& ended_reports() const { return ended_reports_; }
   // after the loop: the device stopped answering during the run
   bool ended_disconnected() const;
 
@@ -126,6 +128,7 @@ class Session {
 
   SessionOptions options_;
   std::string scene_name_, device_name_;
+  std::string ended_reports_;
   // in this order, so they go in reverse: the loop, then the rig (whose hand
   // may call into the scene), then the scene
   const scenes::SceneKind* kind_ = nullptr;

@@ -109,6 +109,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   PanelState panel;
   panel.scene = o.scene;
   panel.device = o.device;
+  panel.record_path = (o.config.out / "recording.csv").string();
   panel.map_widgets = !o.ui_map.empty();
   int code = 0;
   if (!session.open(o.scene, o.device, error)) {
@@ -192,7 +193,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     out << " (" << s->params_applied << " sets taken)\n";
   }
   session.close();
-  out << session.report() << "exit: " << frame << " frames; " << session.exit_line() << '\n' << std::flush;
+  out << session.ended_reports() << session.report() << "exit: " << frame << " frames; " << session.exit_line() << '\n' << std::flush;
   return code;
 }
 

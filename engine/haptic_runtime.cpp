@@ -92,7 +92,10 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   // after a stall the devices' own watchdogs have cut their motors; their
   // drivers clear a watchdog's latch when replies resume (a user's clear is
   // for the faults that need one), and the guard ramps the force in again
+  const std::uint64_t stalls = guard_.stall_count(), limited = guard_.limited_count();
   Wrench out = guard_.filter(wanted, t.now, period, loop_.period());
+  const std::uint32_t guard_faults = (guard_.stall_count() != stalls ? kFaultLoopStall : 0u) |
+                                     (guard_.limited_count() != limited ? kFaultLimited : 0u);
   // zero force on a device fault; when the device is well again (it answers
   // after a silence, a transfer goes through) the force ramps in from zero
   if (read != DeviceStatus::ok) {
@@ -128,9 +131,10 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
                                (status == DeviceStatus::disconnected ? kFaultDisconnected : 0u) |
                                (status == DeviceStatus::error ? kFaultDevice : 0u) |
                                (guard_.fault_latched() ? kFaultNonFiniteWrench : 0u) |
-                               (o.saturated ? kFaultSaturated : 0u) | task_.faults();
-  // a fault that was not there the tick before is a new one
-  if (faults & ~last_faults_ & ~kFaultSaturated) ++fault_count_;
+                               (o.saturated ? kFaultSaturated : 0u) | guard_faults | task_.faults();
+  // a fault that was not there the tick before is a new one (a limit reached
+  // is not a fault: it is counted on its own)
+  if (faults & ~last_faults_ & ~(kFaultSaturated | kFaultLimited)) ++fault_count_;
   last_faults_ = faults;
   s.faults = faults;
   s.fault_count = fault_count_;

@@ -107,19 +107,27 @@ void Recorder::drain() {
   file_.flush();
 }
 
+Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept) {
+  f.close();
+  if (kept) *kept = rows;
+  if (f) return Status::ok();
+  // the stream stopped mid-row: cut the file after its last whole line, and count what is there
+  const std::uint64_t whole = keep_whole_lines(csv);
+  if (kept) *kept = whole;
+  return Status::error("writing '" + csv.string() + "' failed (disk full?): it holds the first " +
+                       std::to_string(whole) + " of " + std::to_string(rows) + " rows, each whole");
+}
+
 Status Recorder::stop() {
   if (stopped_) return Status::ok();
   stopped_ = true;
   stopping_.store(true, std::memory_order_release);
   writer_.join();
-  file_.close();
-  if (!path_.empty() && !file_) {
-    // the stream stopped mid-row: cut the file after its last whole line,
-    // and count what is there
-    const std::uint64_t rows = keep_whole_lines(path_);
-    written_.store(rows);
-    return Status::error("writing '" + path_.string() + "' failed (disk full?): it holds the first " +
-                         std::to_string(rows) + " rows, each whole");
+  if (!path_.empty()) {
+    std::uint64_t kept = 0;
+    const Status s = close_csv(file_, path_, written_.load(), &kept);
+    written_.store(kept);
+    if (!s) return s;
   }
   if (ring_->dropped()) {
     return Status::error(std::to_string(ring_->dropped()) + " of " + std::to_string(written_.load() + ring_->dropped()) +

@@ -23,6 +23,11 @@ namespace falconry::engine {
 // number of rows left, the header not counted.
 std::uint64_t keep_whole_lines(const std::filesystem::path& csv);
 
+// Closes a CSV of `rows` rows written through `f`; when a write failed, cuts
+// it after its last whole line and says how many of the rows it holds
+// (`kept`, when given, counts them either way).
+Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept = nullptr);
+
 class Recorder {
  public:
   // 2^15 rows: half a minute at 1 kHz of slack for a stalled disk

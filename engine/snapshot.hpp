@@ -21,13 +21,17 @@ namespace falconry::engine {
 inline constexpr std::uint32_t kFaultNonFiniteWrench = 1u << 0;
 inline constexpr std::uint32_t kFaultDisconnected = 1u << 1;
 inline constexpr std::uint32_t kFaultKinematics = 1u << 2;
+// the tick came more than [safety] stall_ticks periods after the last: the force ramps in again
 inline constexpr std::uint32_t kFaultLoopStall = 1u << 3;
+// a motor command beyond the device's range, scaled down to it
 inline constexpr std::uint32_t kFaultSaturated = 1u << 4;
 // the scene's own: a slave arm asked for a pose it cannot reach (and holding)
 inline constexpr std::uint32_t kFaultSlave = 1u << 5;
 // the device said error: a transfer failed, or it reports a latched fault of
 // its own (the wrist's watchdog or overcurrent); output is zero while it lasts
 inline constexpr std::uint32_t kFaultDevice = 1u << 6;
+// the wrench was cut to the force or torque limit ([safety] max_force_N, max_torque_Nm)
+inline constexpr std::uint32_t kFaultLimited = 1u << 7;
 
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 16;

@@ -31,14 +31,8 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result run(const std::string& args, const std::string& stdin_text = "") {
-  std::string command = std::string(FALCONRY_BINARY) + " " + args + " 2>&1";
-  std::filesystem::path input;
-  if (!stdin_text.empty()) {
-    input = std::filesystem::temp_directory_path() / (std::string("falconry_cli_stdin_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::ofstream(input) << stdin_text;
-    command += " < " + input.string();
-  }
+// a shell command's output (stdout and stderr) and exit code
+Result run_shell(const std::string& command) {
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -47,6 +41,22 @@ Result run(const std::string& args, const std::string& stdin_text = "") {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+Result run(const std::string& args, const std::string& stdin_text = "") {
+  std::string command = std::string(FALCONRY_BINARY) + " " + args + " 2>&1";
+  std::filesystem::path input;
+  if (!stdin_text.empty()) {
+    input = std::filesystem::temp_directory_path() / (std::string("falconry_cli_stdin_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::ofstream(input) << stdin_text;
+    command += " < " + input.string();
+  }
+  return run_shell(command);
+}
+
+// the command run after `shell` (limits, traps) in the same shell
+Result run_limited(const std::string& shell, const std::string& args) {
+  return run_shell(shell + " exec " + std::string(FALCONRY_BINARY) + " " + args + " 2>&1");
 }
 
 class Cli : public ::testing::Test {
@@ -150,10 +160,10 @@ TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
 
 TEST_F(Cli, KinAnswersALineWithBadBytesAndTheNextOne) {
   const Result r = run("kin", "{\"device\":\"f\xff\"}\n{\"device\":\"falcon\",\"encoders\":[0,0,0]}\n");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("\"error\""));
   EXPECT_THAT(r.output, HasSubstr("\"converged\":true"));
-  EXPECT_THAT(r.output, HasSubstr("1 lines got an error answer"));
+  EXPECT_THAT(r.output, HasSubstr("1 line got an error answer"));
 }
 
 std::string read_text(const std::filesystem::path& p) {
@@ -364,6 +374,26 @@ TEST_F(Cli, ARealClockRunFasterThanItsDiskReportsTheRowsItLost) {
   EXPECT_EQ(lines, total - lost + 1) << "the header and every row not counted lost";
 }
 
+// An experiment's own CSV on a disk that fills (a file size limit of 50 kB,
+// SIGXFSZ ignored so the write fails as on a full disk): whole lines only,
+// the count of rows kept, exit 2 (it said "wrote 600 rows" and exited 0 with
+// a cut last line)
+TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
+  for (const auto& [args, csv] : {std::pair<std::string, std::string>{"experiment ball-beam --duration 0.6", "ball_beam.csv"},
+                                  {"experiment needle --penetrations 1", "needle.csv"}}) {
+    const auto out = dir / csv;
+    const Result r = run_limited("ulimit -f 100; trap '' XFSZ;", args + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    const std::string text = read_text(out / csv);
+    ASSERT_FALSE(text.empty()) << args;
+    EXPECT_EQ(text.back(), '\n') << args << ": the last line is whole";
+    const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
+    EXPECT_GT(rows, 0u) << args;
+    EXPECT_THAT(r.output, HasSubstr("failed (disk full?): it holds the first " + std::to_string(rows) + " of ")) << args;
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("wrote "))) << args;
+  }
+}
+
 // This machine (and CI) has no Falcon: the listing says so and how to check.
 TEST_F(Cli, DevicesWithoutAFalconSaysWhatToCheck) {
   const Result r = run("devices");
@@ -373,9 +403,29 @@ TEST_F(Cli, DevicesWithoutAFalconSaysWhatToCheck) {
 
 TEST_F(Cli, KinAnswersLineByLine) {
   const Result r = run("kin", "{\"device\":\"falcon\",\"encoders\":[0,0,0]}\nbad\n");
-  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2) << "a line was bad input";
+  EXPECT_THAT(r.output, HasSubstr("1 line got an error answer"));
   EXPECT_THAT(r.output, HasSubstr("\"converged\":true"));
   EXPECT_THAT(r.output, HasSubstr("{\"error\":"));
+}
+
+// kin under a stream of requests that never ends: a signal stops it (it
+// ignored SIGINT, SIGTERM and SIGHUP and ran until killed), and so does a
+// reader that goes away (`| head -1` spun forever at full CPU)
+TEST_F(Cli, KinUnderAnEndlessStreamStopsForASignalAndForAClosedReader) {
+  const std::string request = "'{\"device\":\"falcon\",\"encoders\":[0,0,0]}'";
+  const std::string bin = std::string("timeout -s KILL 30 '") + FALCONRY_BINARY + "'";
+  for (const char* sig : {"INT", "TERM", "HUP"}) {
+    const Result r = run_shell("yes " + request + " | timeout --preserve-status -s " + sig + " 1 " + bin +
+                               " kin 2>&1 >/dev/null");
+    EXPECT_EQ(r.exit_code, 0) << sig << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("kin stopped by a signal")) << sig;
+  }
+  const Result head = run_shell("yes " + request + " | { " + bin + " kin 2>'" + (dir / "err").string() +
+                                "'; echo $? > '" + (dir / "rc").string() + "'; } | head -1");
+  EXPECT_THAT(head.output, HasSubstr("\"converged\":true"));
+  EXPECT_EQ(read_text(dir / "rc"), "2\n") << "the output was lost: " << read_text(dir / "err");
+  EXPECT_THAT(read_text(dir / "err"), HasSubstr("cannot write the output"));
 }
 
 }  // namespace

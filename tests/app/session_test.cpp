@@ -117,8 +117,14 @@ TEST(Session, TheBallAndBeamOnTheRealClockStopsCleanly) {
   EXPECT_FALSE(session->start_recording(temp("too_early.csv"), recording_error)) << "not before it runs";
   ASSERT_EQ(session->wait_started(), SessionPhase::kRunning) << session->message();
   run_for(*session, 0.3);
+  EXPECT_EQ(session->ended_reports(), "");
   ASSERT_TRUE(session->open("wall", "emulated", error)) << "switching scenes on the same device: " << error;
   ASSERT_EQ(session->wait_started(), SessionPhase::kRunning) << session->message();
+  // the switched-from run's report is kept for the exit, not dropped
+  const std::string& ended = session->ended_reports();
+  EXPECT_EQ(ended.rfind("the ball-beam on emulated, before the switch:\n", 0), 0u) << ended;
+  EXPECT_NE(ended.find("\nloop: "), std::string::npos) << ended;
+  EXPECT_NE(ended.find("\nsafety: "), std::string::npos) << ended;
   run_for(*session, 0.3);
   session->close();
   EXPECT_FALSE(session->running()) << "the loop's thread has joined";
@@ -137,7 +143,10 @@ TEST(Session, RecordingWhileRunningWritesEveryTickBetweenStartAndStop) {
   ASSERT_TRUE(session.open("wall", "emulated", error)) << error;
   ASSERT_EQ(session.wait_started(), SessionPhase::kRunning);
   run_until(session, 0.1);
-  const fs::path csv = temp("recording.csv");
+  // in a folder that does not exist yet (the window's default is <out>/recording.csv)
+  const fs::path folder = temp("recording_folder");
+  fs::remove_all(folder);
+  const fs::path csv = folder / "recording.csv";
   ASSERT_TRUE(session.start_recording(csv, error)) << error;
   const double t0 = run_until(session, 0.0).t_s;
   run_until(session, t0 + 0.5);
@@ -150,7 +159,11 @@ TEST(Session, RecordingWhileRunningWritesEveryTickBetweenStartAndStop) {
   while (std::getline(f, line)) ticks.push_back(std::stod(line.substr(0, line.find(','))));
   ASSERT_GT(ticks.size(), 400u);
   for (std::size_t i = 1; i < ticks.size(); ++i) ASSERT_NEAR(ticks[i] - ticks[i - 1], 0.001, 1e-6) << "no tick lost at " << i;
-  fs::remove(csv);
+  fs::remove_all(folder);
+  // a folder that cannot be made is refused with its reason, and nothing records
+  EXPECT_FALSE(session.start_recording("/proc/self/fd/x/recording.csv", error));
+  EXPECT_NE(error.find("/proc/self/fd/x"), std::string::npos) << error;
+  EXPECT_FALSE(session.recording());
 }
 
 // the tick column of a recording, checked consecutive from 0; its row count

@@ -397,6 +397,35 @@ TEST(HapticRuntime, AnOvercurrentStaysLatchedThroughALoopStallUntilTheUserClears
   EXPECT_NEAR(cleared.torque_Nm.x(), 0.02, 1e-6) << "the torque back after the clear and its ramp";
 }
 
+// The CSV shows, tick by tick, what the report counts: a wrench cut to its
+// limit (not a fault) and a loop stall (a fault, once)
+TEST(HapticRuntime, EachTickSaysWhetherItsWrenchWasLimitedOrItCameAfterAStall) {
+  SimulatedClock clock;
+  ScriptedDevice device([](int) { return true; });
+  bool stalled = false;
+  FunctionTask push([&](const DeviceSample&, double t_s, double) {
+    if (t_s >= 1.0 && !stalled) {
+      stalled = true;
+      clock.advance(std::chrono::milliseconds(20));
+    }
+    return Wrench{Vec3(t_s < 0.5 ? 1.0 : 20.0, 0, 0), Vec3::Zero()};  // then beyond 8.9 N
+  });
+  HapticRuntime rt(clock, device, push);
+  int limited_ticks = 0, stall_ticks = 0;
+  HapticSnapshot last;
+  for (const HapticSnapshot& s : run_and_keep(rt, 1.5)) {
+    const bool limited = s.faults & kFaultLimited;
+    EXPECT_EQ(limited, s.t_s >= 0.5) << "tick " << s.tick;
+    limited_ticks += limited;
+    stall_ticks += (s.faults & kFaultLoopStall) != 0;
+    last = s;
+  }
+  EXPECT_EQ(stall_ticks, 1);
+  EXPECT_EQ(last.fault_count, 1u) << "the stall; a limit is not a fault";
+  EXPECT_EQ(std::uint64_t(limited_ticks), rt.guard().limited_count());
+  EXPECT_EQ(rt.guard().stall_count(), 1u);
+}
+
 TEST(HapticRuntime, ADisconnectedDeviceEndsTheLoopAtZeroAndSaysSo) {
   SimulatedClock clock;
   ScriptedDevice device([](int) { return true; },

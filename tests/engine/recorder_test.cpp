@@ -87,7 +87,7 @@ TEST(Recorder, AWriteThatFailsMidRowLeavesOnlyWholeLinesAndSaysHowMany) {
   const Status stopped = full.stop();
   ASSERT_FALSE(stopped);
   EXPECT_THAT(stopped.message(), HasSubstr("disk full"));
-  EXPECT_THAT(stopped.message(), HasSubstr("holds the first 0 rows"));
+  EXPECT_THAT(stopped.message(), HasSubstr("holds the first 0 of 20000 rows"));
   EXPECT_EQ(full.written(), 0u);
 }
 
