@@ -102,7 +102,13 @@ int falconry_main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return cli.exit(e);
+    if (e.get_exit_code() == 0) {  // --help: the text must reach its reader
+      const int code = cli.exit(e);
+      std::cout.flush();
+      if (std::cout) return code;
+      std::cerr << "falconry: cannot write the help (is the disk full, or the pipe closed?)\n";
+      return 2;
+    }
     std::cerr << "falconry: " << e.what() << "\nrun 'falconry --help' for the options\n";
     return 2;
   }
@@ -142,6 +148,18 @@ int falconry_main(int argc, char** argv) {
       refuse({"--scene", "--frames", "--no-panel", "--ui-map", "--screenshot", "--headless"},
              "is not for 'run' (one Falcon and the virtual wall, in real time); drop it"))
     return 2;
+  if (experiment_cmd->parsed() &&
+      refuse({"--scene", "--clock", "--frames", "--no-panel", "--ui-map", "--screenshot", "--headless"},
+             "is not for 'experiment' (its name is its scene; it runs headless, on simulated time with the scripted "
+             "operator and on real time with a human); drop it"))
+    return 2;
+  for (const auto* cmd : {kin_cmd, params_cmd, devices_cmd}) {
+    if (cmd->parsed() &&
+        refuse({"--device", "--scene", "--firmware", "--serial", "--duration", "--rate", "--haptic-cpu", "--out",
+                "--clock", "--spin", "--headless", "--frames", "--no-panel", "--ui-map", "--screenshot"},
+               ("is not for '" + cmd->get_name() + "'; drop it").c_str()))
+      return 2;
+  }
   if (headless && refuse({"--ui-map", "--screenshot"}, "is for the window; a headless run writes every frame"))
     return 2;
   // the written output must reach its reader
@@ -217,6 +235,9 @@ int falconry_main(int argc, char** argv) {
     w.screenshot = screenshot;
     const int code = app::run_window(w, std::cout, std::cerr);
     if (code != app::kNoDisplay) return written(code);
+    if (refuse({"--ui-map", "--screenshot"}, "is for the window, and there is no display (DISPLAY is not set); "
+                                             "a headless run writes every frame"))
+      return 2;
     std::cout << "no display: running headless (frames and data go to " << run.config.out.string() << ")\n";
   }
   app::HeadlessOptions h;

@@ -204,6 +204,8 @@ bool Session::run_to_end(std::string& error) {
     return false;
   }
   while (running() && !interrupted()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // a signal that comes once the loop has ended by itself stopped nothing
+  cut_short_ = running();
   close();
   if (!recording_status_) {
     error = recording_status_.message();
@@ -239,7 +241,7 @@ int Session::run_and_report(std::ostream& out, std::ostream& err) {
   // a signal between homing and the first row stopped it before it began too
   const bool began = phase() == SessionPhase::kStopped && (!keeper_ || keeper_->written() > 0);
   out << report() << exit_line() << '\n';
-  if (interrupted()) {
+  if (interrupted() && (cut_short_ || !began)) {
     out << (began ? "stopped early by a signal: every row up to then is kept\n"
                   : "stopped by a signal before the run began\n");
   }

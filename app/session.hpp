@@ -129,6 +129,7 @@ class Session {
   SessionOptions options_;
   std::string scene_name_, device_name_;
   std::string ended_reports_;
+  bool cut_short_ = false;  // run_to_end: a signal ended the loop before its duration
   // in this order, so they go in reverse: the loop, then the rig (whose hand
   // may call into the scene), then the scene
   const scenes::SceneKind* kind_ = nullptr;

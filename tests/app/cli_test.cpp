@@ -151,7 +151,11 @@ TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
                                   std::string("run --scene needle --duration 1"),
                                   std::string("experiment ball-beam --penetrations 3"),
                                   std::string("--headless --screenshot x.png --frames 3"),
-                                  std::string("--config /dev/null params"), std::string("--config / kin")}) {
+                                  std::string("--config /dev/null params"), std::string("--config / kin"),
+                                  // what a command does not use is refused, not ignored
+                                  std::string("--scene needle experiment ball-beam"),
+                                  std::string("--clock real experiment ball-beam"), std::string("--duration 5 kin"),
+                                  std::string("--rate 600 params"), std::string("--frames 3 devices")}) {
     const Result r = run(args + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
     EXPECT_THAT(r.output, HasSubstr("falconry: ")) << args;
@@ -392,6 +396,13 @@ TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
     EXPECT_THAT(r.output, HasSubstr("failed (disk full?): it holds the first " + std::to_string(rows) + " of ")) << args;
     EXPECT_THAT(r.output, ::testing::Not(HasSubstr("wrote "))) << args;
   }
+}
+
+TEST_F(Cli, HelpThatCannotBeWrittenIsAnError) {
+  const Result full = run_shell(std::string("'") + FALCONRY_BINARY + "' --help 2>&1 >/dev/full");
+  EXPECT_EQ(full.exit_code, 2);
+  EXPECT_THAT(full.output, HasSubstr("cannot write the help"));
+  EXPECT_EQ(run("--help").exit_code, 0);
 }
 
 // This machine (and CI) has no Falcon: the listing says so and how to check.
