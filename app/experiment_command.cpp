@@ -163,7 +163,10 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
       << " operator" << (needle ? ", " + o.scheme + " scheme" : std::string()) << ", " << seconds << " s of "
       << so.clock << " time\n"
       << std::flush;
-  if (const int code = session.run_and_report(out, err)) return code;
+  const int code = session.run_and_report(out, err);
+  // the figures come from the rows kept in memory: a session.csv that could
+  // not be written is reported above, and does not cost the results
+  if (session.kept().empty()) return code ? code : 2;
   const Status s = needle ? write_needle_results(o.config.out, session.kept(), out)
                           : write_ball_beam_results(o.config.out, session.kept(),
                                                     choice.kind == DeviceKind::kFalconWrist, out);
@@ -171,7 +174,7 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
-  return 0;
+  return code;
 }
 
 }  // namespace falconry::app

@@ -398,6 +398,18 @@ TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
   }
 }
 
+// an experiment's session.csv (opt-in) that fills the disk is reported, and
+// the results, from the rows kept in memory, are written all the same (they
+// were skipped)
+TEST_F(Cli, AnExperimentsSessionCsvThatFillsTheDiskDoesNotCostTheResults) {
+  const Result r = run_limited("ulimit -f 600; trap '' XFSZ;",
+                               "experiment ball-beam --duration 0.6 --session-csv --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("session.csv' failed (disk full?): it holds the first "));
+  EXPECT_EQ(lines_of(dir / "ball_beam.csv"), 601) << "the header and every tick";
+  EXPECT_TRUE(std::filesystem::exists(dir / "ball_beam_torques.png"));
+}
+
 TEST_F(Cli, HelpThatCannotBeWrittenIsAnError) {
   const Result full = run_shell(std::string("'") + FALCONRY_BINARY + "' --help 2>&1 >/dev/full");
   EXPECT_EQ(full.exit_code, 2);
