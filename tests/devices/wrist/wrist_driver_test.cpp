@@ -191,6 +191,29 @@ TEST_F(WristTest, ASilenceShorterThanTheTimeoutRecoversWithoutTheUser) {
   EXPECT_GT(emulator.current_A()[0], 0.0);
 }
 
+// a controller that answers 1.5 ms late, longer than a period, is late but
+// never silent: every tick from the second on has a state, the current follows
+TEST(WristSlowReply, ALateStateIsNeverASilence) {
+  WristParams params;
+  SimulatedClock clock;
+  WristEmulatorOptions options;
+  options.reply_latency = std::chrono::microseconds(1500);
+  WristEmulator emulator(params, clock, options);
+  WristDriver driver(params, emulator);
+  ASSERT_TRUE(driver.configure());
+  ASSERT_TRUE(driver.activate());
+  for (int k = 0; k < 2000; ++k) {
+    clock.advance(milliseconds(1));
+    driver.read(clock.now());
+    driver.write(Vec3(0.05, 0, 0));
+  }
+  const WristState& s = driver.state();
+  EXPECT_EQ(s.silences, 0u);
+  EXPECT_EQ(s.device_faults, 0u);
+  EXPECT_TRUE(s.connected());
+  EXPECT_GT(emulator.current_A()[0], 0.0) << "the torque reaches the motor";
+}
+
 TEST_F(WristTest, SaturatedTorqueKeepsItsDirection) {
   bring_up();
   run(1, Vec3(1.0, -0.5, 0.0));
