@@ -15,14 +15,15 @@ Status load_config(const std::filesystem::path& path, Config& config) {
   // read into a copy: a file that fails half-way changes nothing
   Config next = config;
   std::string firmware, out;
+  bool out_given = false;
   double cpu = next.haptic_cpu;
   double device_timeout_ms = 1e-6 * double(next.device_timeout.count());
   const bool ok =
       r.string("falcon.firmware", firmware) && r.string("falcon.serial", next.serial) &&
       r.string("falcon.serial_2", next.serial_2) && r.string("wrist.serial", next.wrist_serial) &&
-      r.number("loop.rate_hz", next.rate_hz, engine::kMinRateHz, engine::kMaxRateHz) && r.number("loop.haptic_cpu", cpu, -1.0, 1023.0) &&
+      r.number("loop.rate_hz", next.rate_hz, engine::kMinRateHz, engine::kMaxRateHz) && r.number("loop.haptic_cpu", cpu, -1.0, kMaxCpu) &&
       r.number("loop.device_timeout_ms", device_timeout_ms, 5.0, 60000.0) &&
-      r.number("run.duration_s", next.duration_s, 0.001, 86400.0) && r.string("run.out", out) &&
+      r.number("run.duration_s", next.duration_s, kMinDurationS, kMaxDurationS) && r.string("run.out", out, &out_given) &&
       true;
   if (!ok) return r.status();
   const auto& limits = engine::force_limit_params();
@@ -61,6 +62,8 @@ Status load_config(const std::filesystem::path& path, Config& config) {
     std::filesystem::path fw(firmware);
     next.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
   }
+  if (out_given && out.find_first_not_of(" \t") == std::string::npos)
+    return Status::error("configuration '" + path.string() + "': run.out needs a path (got '" + out + "')");
   if (!out.empty()) next.out = out;
   config = next;
   return Status::ok();

@@ -16,6 +16,14 @@
 
 namespace falconry::app {
 
+// the bounds of [run] duration_s and --duration (a day), of what a run that
+// keeps every tick in memory may last (a headless run, an experiment: five
+// minutes), and of [loop] haptic_cpu and --haptic-cpu
+inline constexpr double kMinDurationS = 0.001;
+inline constexpr double kMaxDurationS = 86400.0;
+inline constexpr double kMaxKeptDurationS = 300.0;
+inline constexpr int kMaxCpu = 1023;
+
 struct Config {
   // [falcon]
   std::filesystem::path firmware;  // Novint's image; relative paths are from the config file

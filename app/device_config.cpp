@@ -48,11 +48,15 @@ Status load_falcon_wrist(const std::filesystem::path& path, WristParams& params)
       r.number("offset_z_m", p.offset_z_m, -0.5, 0.5) && r.number("motor.gear_ratio", p.gear_ratio, 1.0, 1000.0) &&
       r.number("motor.gear_efficiency", p.gear_efficiency, 0.05, 1.0) &&
       r.number("motor.torque_constant_Nm_A", p.torque_constant_Nm_A, 1e-4, 10.0) &&
-      r.number("motor.max_current_A", p.max_current_A, 0.0, 30.0) &&
+      r.number("motor.max_current_A", p.max_current_A, 0.01, 30.0) &&
       r.number("motor.counts_per_motor_rev", p.counts_per_motor_rev, 1.0, 1e7) &&
       r.vec3("joints.min_rad", p.joint_min_rad, -M_PI, M_PI) && r.vec3("joints.max_rad", p.joint_max_rad, -M_PI, M_PI) &&
       r.vec3("joints.home_rad", p.home_rad, -M_PI, M_PI) && r.only_asked();
   if (!ok) return r.status();
+  if (p.counts_per_motor_rev != std::floor(p.counts_per_motor_rev)) {
+    return Status::error("configuration '" + path.string() + "': motor.counts_per_motor_rev must be a whole number (got " +
+                         shortest(p.counts_per_motor_rev) + ")");
+  }
   if (!(p.joint_min_rad.array() < p.joint_max_rad.array()).all()) {
     return Status::error("configuration '" + path.string() + "': joints.min_rad must be below joints.max_rad");
   }

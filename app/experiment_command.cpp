@@ -123,8 +123,8 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     seconds = needle_plan_seconds(o.plan) + 0.5;
   }
   // every tick is kept in memory for the plot: about 0.8 kB each
-  if (!(seconds > 0.0 && seconds <= 300.0)) {
-    err << "falconry: --duration must be more than 0 and at most 300 s for an experiment\n";
+  if (!(seconds > 0.0 && seconds <= kMaxKeptDurationS)) {
+    err << "falconry: --duration must be more than 0 and at most " << kMaxKeptDurationS << " s for an experiment\n";
     return 2;
   }
   if (Status s = make_output_folder(o.config.out); !s) {

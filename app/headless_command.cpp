@@ -24,8 +24,8 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     return 2;
   }
   // every tick of the run is kept in memory to render from: at most 5 minutes
-  if (o.frames < 1 || o.frames / o.fps > 300.0) {
-    err << "falconry: --frames must be 1 to " << static_cast<int>(300.0 * o.fps) << " (5 minutes at " << o.fps
+  if (o.frames < 1 || o.frames / o.fps > kMaxKeptDurationS) {
+    err << "falconry: --frames must be 1 to " << static_cast<int>(kMaxKeptDurationS * o.fps) << " (5 minutes at " << o.fps
         << " frames/s; got " << o.frames << ")\n";
     return 2;
   }

@@ -221,7 +221,8 @@ json answer(const KinModels& m, const json& request) {
   if (device == "dual-falcon") return dual_falcon(m, request);
   if (device == "falcon-wrist") return falcon_wrist(m, request);
   if (device != "falcon") {
-    throw BadRequest("unknown device \"" + device + "\"; one of \"falcon\", \"dual-falcon\", \"falcon-wrist\"");
+    // quoted as JSON writes it: a control character (a NUL) escaped, not cutting the message
+    throw BadRequest("unknown device " + json(device).dump() + "; one of \"falcon\", \"dual-falcon\", \"falcon-wrist\"");
   }
   const bool has_enc = request.contains("encoders");
   const bool has_pos = request.contains("position_m");

@@ -39,11 +39,12 @@ int falconry_main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--firmware", firmware, "Novint's firmware image (needed for a real Falcon)");
   cli.add_option("--serial", serial, "which Falcon, by USB serial number (default: the first)");
-  cli.add_option("--duration", duration_s, "seconds to run")->check(CLI::Range(0.001, 86400.0));
+  cli.add_option("--duration", duration_s, "seconds to run (an experiment: at most " + std::to_string(static_cast<int>(app::kMaxKeptDurationS)) + ")")
+      ->check(CLI::Range(app::kMinDurationS, app::kMaxDurationS));
   cli.add_option("--rate", rate_hz, "haptic rate in Hz")->check(CLI::Range(engine::kMinRateHz, engine::kMaxRateHz));
   int haptic_cpu = -2;
   cli.add_option("--haptic-cpu", haptic_cpu, "pin the haptic thread to this CPU (-1: do not pin)")
-      ->check(CLI::Range(-1, 1023));
+      ->check(CLI::Range(-1, app::kMaxCpu));
   cli.add_option("--out", out_dir, "folder for the run's CSV");
   cli.add_option("--clock", run.clock, "real, or simulated (emulated device only: runs as fast as it can)")
       ->check(CLI::IsMember({"real", "simulated"}))
@@ -54,7 +55,10 @@ int falconry_main(int argc, char** argv) {
   bool headless = false;
   cli.add_flag("--headless", headless, "no window: render frames to PNG through OSMesa (the default without a display)");
   int frames = 0;
-  cli.add_option("--frames", frames, "frames to render, then stop (headless default 90; window: until closed)")
+  const int max_headless_frames = static_cast<int>(app::kMaxKeptDurationS * app::HeadlessOptions{}.fps);
+  cli.add_option("--frames", frames,
+                 "frames to render, then stop (headless: default 90, at most " + std::to_string(max_headless_frames) +
+                     "; window: until closed)")
       ->check(CLI::Range(1, 100000));
   bool no_panel = false;
   cli.add_flag("--no-panel", no_panel, "headless frames without the panel drawn in");
@@ -194,6 +198,11 @@ int falconry_main(int argc, char** argv) {
   if (rate_hz > 0) run.config.rate_hz = rate_hz;
   if (haptic_cpu >= -1) run.config.haptic_cpu = haptic_cpu;
   if (!out_dir.empty()) run.config.out = out_dir;
+  // a CPU asked for (flag or configuration) that this machine does not give is bad input, before any device moves
+  if (std::string why; run.config.haptic_cpu >= 0 && !engine::cpu_available(run.config.haptic_cpu, why)) {
+    std::cerr << "falconry: " << why << " (--haptic-cpu, or [loop] haptic_cpu)\n";
+    return 2;
+  }
   if (run_cmd->parsed()) return written(app::run_falcon(run, std::cout, std::cerr));
   if (experiment_cmd->parsed()) {
     experiment.config = run.config;

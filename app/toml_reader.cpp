@@ -2,7 +2,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 
 namespace falconry::app {
 
@@ -13,6 +16,10 @@ std::string shortest(double v) {
 }
 
 std::string printable(std::string_view text) {
+  // a key or a name of a few hundred bytes says what it is; the rest is counted
+  constexpr std::size_t kShown = 200;
+  const std::size_t cut = text.size() > kShown ? text.size() - kShown : 0;
+  if (cut) text = text.substr(0, kShown);
   std::string out;
   for (const char c : text) {
     const auto u = static_cast<unsigned char>(c);
@@ -24,18 +31,33 @@ std::string printable(std::string_view text) {
     std::snprintf(buf, sizeof buf, "\\u%04X", u);
     out += buf;
   }
+  if (cut) out += "... (" + std::to_string(cut) + " bytes more)";
   return out;
 }
 
 TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string()) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
+  const auto st = std::filesystem::status(path, ec);
+  if (st.type() == std::filesystem::file_type::not_found) {
     status_ = Status::error("configuration file '" + file_ + "' does not exist");
     return;
   }
+  if (ec) {  // a loop of links, a name too long, a folder that cannot be searched
+    status_ = Status::error("configuration file '" + file_ + "' cannot be reached: " + ec.message());
+    return;
+  }
   // a folder, a device or a pipe is not a configuration file (it would read as empty)
-  if (!std::filesystem::is_regular_file(path, ec)) {
+  if (st.type() != std::filesystem::file_type::regular) {
     status_ = Status::error("configuration '" + file_ + "' is not a file: give the path of a TOML file");
+    return;
+  }
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxFileBytes) {
+    status_ = Status::error("configuration '" + file_ + "' is " + std::to_string(size) +
+                            " bytes: a configuration file is at most " + std::to_string(kMaxFileBytes) + " bytes");
+    return;
+  }
+  if (std::ifstream probe(path); !probe) {
+    status_ = Status::error("configuration file '" + file_ + "' cannot be read: " + std::strerror(errno));
     return;
   }
   try {

@@ -3,6 +3,7 @@
 // names the file, the key and what is allowed. Keys that nothing reads are errors.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -23,6 +24,9 @@ std::string printable(std::string_view text);
 
 class TomlReader {
  public:
+  // larger is not a configuration file (Falconry's own are a few kB)
+  static constexpr std::uintmax_t kMaxFileBytes = 1 << 20;
+
   // Parses the file; status() says why when it cannot.
   explicit TomlReader(const std::filesystem::path& path);
 

@@ -56,6 +56,23 @@ bool pin_to_cpu(int cpu, std::string& error) {
   return true;
 }
 
+bool cpu_available(int cpu, std::string& error) {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) {
+    error = std::strerror(errno);
+    return false;
+  }
+  if (cpu >= 0 && cpu < CPU_SETSIZE && CPU_ISSET(cpu, &set)) return true;
+  std::string cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (!CPU_ISSET(c, &set)) continue;
+    if (!cpus.empty()) cpus += ' ';
+    cpus += std::to_string(c);
+  }
+  error = "there is no CPU " + std::to_string(cpu) + " to pin the haptic thread to; this process may run on CPU " + cpus;
+  return false;
+}
+
 bool avoid_cpu(int cpu, std::string& error) {
   cpu_set_t set;
   if (sched_getaffinity(0, sizeof set, &set) != 0) {

@@ -36,6 +36,8 @@ struct RealtimeStatus {
 // Pins the calling thread to one CPU (a haptic thread away from the renderer's).
 // False and `error` when the CPU does not exist or pinning is refused.
 bool pin_to_cpu(int cpu, std::string& error);
+// whether this process may run on `cpu`; when not, `error` lists those it may run on
+bool cpu_available(int cpu, std::string& error);
 // Keeps the calling thread, and the threads it starts from now on (Mesa's
 // llvmpipe workers among them), off one CPU: the renderer's side of the above.
 bool avoid_cpu(int cpu, std::string& error);

@@ -155,7 +155,9 @@ TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
                                   // what a command does not use is refused, not ignored
                                   std::string("--scene needle experiment ball-beam"),
                                   std::string("--clock real experiment ball-beam"), std::string("--duration 5 kin"),
-                                  std::string("--rate 600 params"), std::string("--frames 3 devices")}) {
+                                  std::string("--rate 600 params"), std::string("--frames 3 devices"),
+                                  // a CPU this machine does not have, before any device moves
+                                  std::string("run --device emulated --haptic-cpu 1023")}) {
     const Result r = run(args + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
     EXPECT_THAT(r.output, HasSubstr("falconry: ")) << args;

@@ -132,6 +132,29 @@ TEST_F(ConfigTest, BrokenFilesSayWhereAndLoseNothing) {
   EXPECT_THAT(missing.message(), HasSubstr("does not exist"));
 }
 
+// what is not a readable configuration file of a sensible size is refused
+// with the reason, and a blank output folder as --out refuses one
+TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
+  Config c;
+  const auto loop = dir / "loop.toml";
+  std::filesystem::create_symlink(loop, loop);
+  const Status looped = load_config(loop, c);
+  ASSERT_FALSE(looped);
+  EXPECT_THAT(looped.message(), HasSubstr("cannot be reached: Too many levels of symbolic links"));
+  const Status huge = load_config(file("# " + std::string(2u << 20, 'x') + "\n"), c);
+  ASSERT_FALSE(huge);
+  EXPECT_THAT(huge.message(), HasSubstr("a configuration file is at most 1048576 bytes"));
+  const Status blank = load_config(file("[run]\nout = \"  \"\n"), c);
+  ASSERT_FALSE(blank);
+  EXPECT_THAT(blank.message(), HasSubstr("run.out needs a path"));
+  // a long unknown key is quoted in part, and counted
+  const Status long_key = load_config(file("[falcon]\n" + std::string(5000, 'k') + " = 1\n"), c);
+  ASSERT_FALSE(long_key);
+  EXPECT_LT(long_key.message().size(), 400u);
+  EXPECT_THAT(long_key.message(), HasSubstr("... (4807 bytes more)"));
+  EXPECT_EQ(c.out, Config{}.out) << "nothing changed";
+}
+
 // what a file says is quoted back escaped: a NUL or an escape character in a
 // key or a name would otherwise reach the terminal raw (the fuzzer found a
 // preset's scene name quoted with its NUL)

@@ -57,7 +57,18 @@ TEST(DeviceConfig, BadFilesSayWhatIsWrongAndChangeNothing) {
   s = load_falcon_wrist(path, p);
   ASSERT_FALSE(s);
   EXPECT_THAT(s.message(), HasSubstr("below"));
+  // a wrist that carries no current renders nothing; a counter counts whole counts
+  std::ofstream(path) << "[motor]\nmax_current_A = 0.0\n";
+  s = load_falcon_wrist(path, p);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("motor.max_current_A = 0 is outside 0.01 to 30"));
+  std::ofstream(path) << "[motor]\ncounts_per_motor_rev = 1.5\n";
+  s = load_falcon_wrist(path, p);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("counts_per_motor_rev must be a whole number (got 1.5)"));
   EXPECT_EQ(p.gear_ratio, before.gear_ratio);
+  EXPECT_EQ(p.max_current_A, before.max_current_A);
+  EXPECT_EQ(p.counts_per_motor_rev, before.counts_per_motor_rev);
   devices::DualFalconGeometry g;
   std::ofstream(path) << "[falcon3]\ncentre_m = [0, 0, 0]\n";
   s = load_dual_falcon(path, g);

@@ -135,6 +135,15 @@ TEST(KinCommand, BadLinesGetAnErrorAndTheRunGoesOn) {
   EXPECT_TRUE(replies[7]["converged"].get<bool>()) << "the last, good line is still answered";
 }
 
+// a device name with a NUL in it (JSON's \u0000) cut the error there, and the
+// list of devices with it
+TEST(KinCommand, AnUnknownDeviceIsQuotedWhole) {
+  const json reply = json::parse(kin_answer(models(), "{\"device\":\"to\\u0000aster\"}"));
+  const std::string error = reply["error"].get<std::string>();
+  EXPECT_NE(error.find("unknown device \"to\\u0000aster\""), std::string::npos) << error;
+  EXPECT_NE(error.find("\"falcon-wrist\""), std::string::npos) << error;
+}
+
 TEST(KinCommand, EveryLineIsAnsweredWhateverItsBytes) {
   // raw bytes the error would quote: é, a lone continuation byte, a NUL, 0xff
   std::istringstream in(std::string("{\xc3\xa9}\n{\x80}\n{\"device\":\"fal") + '\0' + "con\"}\n\xff\xfe\n" +
