@@ -47,37 +47,28 @@ TEST(DeviceConfig, ShippedWristFileLoads) {
 
 TEST(DeviceConfig, BadFilesSayWhatIsWrongAndChangeNothing) {
   const auto path = std::filesystem::temp_directory_path() / "falconry_device_config_test.toml";
+  // the file's text, loaded by `load`, is refused with `expect` in its message
+  const auto refused = [&](const std::string& text, const std::string& expect, auto load) {
+    std::ofstream(path) << text;
+    const Status s = load(path);
+    EXPECT_FALSE(s) << text;
+    EXPECT_THAT(s.message(), HasSubstr(expect)) << text;
+  };
   devices::WristParams p;
   const devices::WristParams before = p;
-  std::ofstream(path) << "[motor]\ngear_ratio = 0.1\n";
-  Status s = load_falcon_wrist(path, p);
-  ASSERT_FALSE(s);
-  EXPECT_THAT(s.message(), HasSubstr("motor.gear_ratio"));
-  std::ofstream(path) << "[joints]\nmin_rad = [1, 1, 1]\nmax_rad = [0, 0, 0]\n";
-  s = load_falcon_wrist(path, p);
-  ASSERT_FALSE(s);
-  EXPECT_THAT(s.message(), HasSubstr("below"));
+  const auto wrist = [&](const std::filesystem::path& f) { return load_falcon_wrist(f, p); };
+  refused("[motor]\ngear_ratio = 0.1\n", "motor.gear_ratio", wrist);
+  refused("[joints]\nmin_rad = [1, 1, 1]\nmax_rad = [0, 0, 0]\n", "below", wrist);
   // a wrist that carries no current renders nothing; a counter counts whole counts
-  std::ofstream(path) << "[motor]\nmax_current_A = 0.0\n";
-  s = load_falcon_wrist(path, p);
-  ASSERT_FALSE(s);
-  EXPECT_THAT(s.message(), HasSubstr("motor.max_current_A = 0 is outside 0.01 to 30"));
-  std::ofstream(path) << "[motor]\ncounts_per_motor_rev = 1.5\n";
-  s = load_falcon_wrist(path, p);
-  ASSERT_FALSE(s);
-  EXPECT_THAT(s.message(), HasSubstr("counts_per_motor_rev must be a whole number (got 1.5)"));
+  refused("[motor]\nmax_current_A = 0.0\n", "motor.max_current_A = 0 is outside 0.01 to 30", wrist);
+  refused("[motor]\ncounts_per_motor_rev = 1.5\n", "counts_per_motor_rev must be a whole number (got 1.5)", wrist);
   EXPECT_EQ(p.gear_ratio, before.gear_ratio);
   EXPECT_EQ(p.max_current_A, before.max_current_A);
   EXPECT_EQ(p.counts_per_motor_rev, before.counts_per_motor_rev);
   devices::DualFalconGeometry g;
-  std::ofstream(path) << "[falcon3]\ncentre_m = [0, 0, 0]\n";
-  s = load_dual_falcon(path, g);
-  ASSERT_FALSE(s);
-  EXPECT_THAT(s.message(), HasSubstr("unknown key 'falcon3.centre_m'"));
-  std::ofstream(path) << "[falcon1]\nextension_m = [0, 0]\n";
-  s = load_dual_falcon(path, g);
-  ASSERT_FALSE(s);
-  EXPECT_THAT(s.message(), HasSubstr("array of 3 numbers"));
+  const auto stylus = [&](const std::filesystem::path& f) { return load_dual_falcon(f, g); };
+  refused("[falcon3]\ncentre_m = [0, 0, 0]\n", "unknown key 'falcon3.centre_m'", stylus);
+  refused("[falcon1]\nextension_m = [0, 0]\n", "array of 3 numbers", stylus);
   std::filesystem::remove(path);
 }
 
