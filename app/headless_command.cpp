@@ -94,6 +94,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     FrameOptions fo;
     fo.panel_width = o.panel ? static_cast<float>(kFramePanelWidth) : 0.0f;
     fo.view = camera.view();
+    panel.replay_t_s = rows[row].t_s;
     draw_frame(*platform, renderer, session, panel, &rows[row], fo);
     char name[64];
     std::snprintf(name, sizeof name, "frame_%04d.png", k);

@@ -169,8 +169,11 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
 
   // --- status ---
   if (ImGui::CollapsingHeader("Device status", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::Text("%s: %s", to_string(session.phase()), session.message().c_str());
-    if (DeviceRig* rig = session.rig(); rig && session.phase() == SessionPhase::kRunning) {
+    // a headless frame is drawn from the run's rows once the run is over: it says so, and when
+    const bool replay = st.replay_t_s >= 0.0;
+    if (replay) ImGui::Text("replay of the run at t = %.2f s: %s", st.replay_t_s, session.message().c_str());
+    else ImGui::Text("%s: %s", to_string(session.phase()), session.message().c_str());
+    if (DeviceRig* rig = session.rig(); rig && !replay && session.phase() == SessionPhase::kRunning) {
       for (const auto& f : rig->falcons())
         ImGui::Text("%s: %s, firmware %s, homed %c%c%c", f.name.c_str(), f.phase.c_str(), f.firmware ? "yes" : "no",
                     f.homed[0] ? '1' : '-', f.homed[1] ? '2' : '-', f.homed[2] ? '3' : '-');

@@ -34,6 +34,7 @@ struct PanelState {
   std::string preset_path = "falconry-preset.toml";
   std::string record_path = "falconry-out/recording.csv";  // the window starts it in its --out folder
   std::string message;  // the last action's result
+  double replay_t_s = -1.0;  // >= 0: a headless frame of a finished run, at this time of it
   bool screenshot_requested = false;
   // the switch button only asks: the window switches between frames, when
   // nothing of this frame (the snapshot it shows) is still in use
