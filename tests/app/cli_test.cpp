@@ -55,6 +55,13 @@ Result run(const std::string& args, const std::string& stdin_text = "") {
 }
 
 // the command run after `shell` (limits, traps) in the same shell
+#if defined(__SANITIZE_THREAD__)
+// ThreadSanitizer's runtime, under a file size limit, faults (SIGBUS) as the
+// process starts, before any of Falconry runs: the tests that set one skip there
+#define FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT() GTEST_SKIP() << "ThreadSanitizer does not start under ulimit -f"
+#else
+#define FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT() (void)0
+#endif
 Result run_limited(const std::string& shell, const std::string& args) {
   return run_shell(shell + " exec " + std::string(FALCONRY_BINARY) + " " + args + " 2>&1");
 }
@@ -385,6 +392,7 @@ TEST_F(Cli, ARealClockRunFasterThanItsDiskReportsTheRowsItLost) {
 // the count of rows kept, exit 2 (it said "wrote 600 rows" and exited 0 with
 // a cut last line)
 TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
+  FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT();
   for (const auto& [args, csv] : {std::pair<std::string, std::string>{"experiment ball-beam --duration 0.6", "ball_beam.csv"},
                                   {"experiment needle --penetrations 1", "needle.csv"}}) {
     const auto out = dir / csv;
@@ -404,6 +412,7 @@ TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
 // the results, from the rows kept in memory, are written all the same (they
 // were skipped)
 TEST_F(Cli, AnExperimentsSessionCsvThatFillsTheDiskDoesNotCostTheResults) {
+  FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT();
   const Result r = run_limited("ulimit -f 600; trap '' XFSZ;",
                                "experiment ball-beam --duration 0.6 --session-csv --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
