@@ -62,7 +62,12 @@ Status load_config(const std::filesystem::path& path, Config& config) {
     std::filesystem::path fw(firmware);
     next.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
   }
-  if (out_given && out.find_first_not_of(" \t") == std::string::npos)
+  for (const auto& [key, value] : {std::pair<const char*, const std::string&>{"run.out", out}, {"falcon.firmware", firmware}}) {
+    if (has_control_character(value))
+      return Status::error("configuration '" + path.string() + "': " + key + " = \"" + printable(value) +
+                           "\" holds a control character; give a path without one");
+  }
+  if (out_given && out.find_first_not_of(' ') == std::string::npos)
     return Status::error("configuration '" + path.string() + "': run.out needs a path (got '" + out + "')");
   if (!out.empty()) next.out = out;
   config = next;

@@ -1,8 +1,11 @@
 #include "app/experiment_command.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <memory>
@@ -19,6 +22,10 @@
 namespace falconry::app {
 
 namespace {
+
+// the ball and beam's files in its folder
+constexpr const char* kBallBeamCsv = "ball_beam.csv";
+constexpr const char* kBallBeamPlot = "ball_beam_torques.png";
 
 Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector<engine::HapticSnapshot>& rows,
                             bool wrist) {
@@ -58,9 +65,10 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
 
 Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                                bool wrist, std::ostream& out) {
-  const auto csv = folder / "ball_beam.csv";
+  const auto csv = folder / kBallBeamCsv;
   {
     std::ofstream f(csv);
+    if (!f) return Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
     f << "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
          "virtual_tau_z_Nm,device_tau_x_Nm,device_tau_y_Nm,device_tau_z_Nm,tau4_Nm,tau5_Nm,tau6_Nm,hand_tau_x_Nm,"
          "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,balance_s,falls\n"
@@ -77,12 +85,13 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
     }
     if (Status s = engine::close_csv(f, csv, rows.size()); !s) return s;
   }
-  const auto png = folder / "ball_beam_torques.png";
-  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;
+  out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
   const scenes::BallBeamView last = engine::read_view<scenes::BallBeamView>(rows.back());
   out << "result: " << last.falls << " falls; this round " << last.balance_s << " s; best finished round "
       << last.best_s << " s\n";
-  out << "wrote " << rows.size() << " rows to " << csv.string() << "\nwrote " << png.string() << '\n';
+  const auto png = folder / kBallBeamPlot;
+  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;
+  out << "wrote " << png.string() << '\n';
   return Status::ok();
 }
 
@@ -130,6 +139,16 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   if (Status s = make_output_folder(o.config.out); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
+  }
+  // an output name taken by a folder or a device fails only after the run: say so before it
+  const std::array<const char*, 2> needle_outputs{kNeedleCsv, kNeedlePlot}, ball_beam_outputs{kBallBeamCsv, kBallBeamPlot};
+  for (const char* name : needle ? needle_outputs : ball_beam_outputs) {
+    std::error_code ec;
+    const auto path = o.config.out / name;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+      err << "falconry: '" << path.string() << "' is there and is not a file; move it or choose another --out\n";
+      return 2;
+    }
   }
   SessionOptions so;
   so.config = o.config;

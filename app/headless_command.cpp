@@ -52,6 +52,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   so.scripted = true;  // the scene's own player: on the ball and beam, one who keeps the ball on the plate
   so.duration = from_seconds(o.frames / o.fps);
   so.keep_every = 1;
+  so.record_csv = o.config.out / (o.scene + "_run.csv");  // the run's rows under the run's name
   Session session(so);
   if (!session.open(o.scene, o.device, error)) {
     err << "falconry: " << error << '\n';
@@ -62,18 +63,9 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
       << gl::version() << ")\n"
       << std::flush;
   const int code = session.run_and_report(out, err);
-  // the run's rows under the run's name, however it ended
-  const auto csv = o.config.out / (o.scene + "_run.csv");
-  if (std::filesystem::exists(o.config.out / "session.csv")) {
-    std::error_code ec;
-    std::filesystem::rename(o.config.out / "session.csv", csv, ec);
-    if (ec) {
-      err << "falconry: cannot name the run's data " << csv.string() << ": " << ec.message() << '\n';
-      return 2;
-    }
-  }
-  if (code) return code;
+  // the frames are drawn from the rows kept in memory: a CSV that failed does not cost them
   const auto& rows = session.kept();
+  if (rows.empty()) return code ? code : 2;
 
   engine::OrbitCamera camera;
   session.scene()->home_camera(camera);
@@ -109,8 +101,8 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   if (written > 0) out << " (" << written / seconds << " frames/s rendered and written)";
   if (written < o.frames) out << ", stopped early by a signal: " << o.frames - written << " frames not written";
   out << '\n';
-  out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
-  return 0;
+  out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
+  return code;
 }
 
 }  // namespace falconry::app

@@ -253,6 +253,9 @@ std::string non_finite(const json& j, const std::string& where) {
 std::string kin_answer(const KinModels& models, const std::string& line) {
   json out;
   try {
+    // the JSON reader stops at a NUL, and would take what came before it for the whole line
+    if (const auto nul = line.find('\0'); nul != std::string::npos)
+      throw BadRequest("not valid JSON: a NUL byte at byte " + std::to_string(nul + 1) + " of the line");
     out = answer(models, json::parse(line));
     if (const std::string field = non_finite(out, ""); !field.empty()) {
       out = json{{"error", "\"" + field +
@@ -268,12 +271,37 @@ std::string kin_answer(const KinModels& models, const std::string& line) {
   return out.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+namespace {
+
+// the next line of `in`, of at most kMaxKinLineBytes (the rest of a longer one
+// is skipped, not kept: an endless line must not take all memory); false at
+// the end of input
+bool read_line(std::istream& in, std::string& line, bool& too_long) {
+  line.clear();
+  too_long = false;
+  std::streambuf* buf = in.rdbuf();
+  bool any = false;
+  for (int c = buf->sbumpc(); c != std::char_traits<char>::eof(); c = buf->sbumpc()) {
+    any = true;
+    if (c == '\n') return true;
+    if (line.size() < kMaxKinLineBytes) line.push_back(static_cast<char>(c));
+    else too_long = true;
+  }
+  in.setstate(std::ios::eofbit);
+  return any;
+}
+
+}  // namespace
+
 int run_kin(const KinModels& models, std::istream& in, std::ostream& out, bool (*stop)()) {
   int errors = 0;
   std::string line;
-  while (out && !(stop && stop()) && std::getline(in, line)) {
+  bool too_long = false;
+  while (out && !(stop && stop()) && read_line(in, line, too_long)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string reply = line.find_first_not_of(" \t") == std::string::npos
+    const std::string reply = too_long ? "{\"error\":\"a line longer than " + std::to_string(kMaxKinLineBytes) +
+                                             " bytes: each line must be one JSON request\"}"
+                              : line.find_first_not_of(" \t") == std::string::npos
                                   ? std::string("{\"error\":\"an empty line: each line must be one JSON object\"}")
                                   : kin_answer(models, line);
     if (reply.rfind("{\"error\"", 0) == 0) ++errors;

@@ -3,6 +3,7 @@
 // run goes on.
 #pragma once
 
+#include <cstddef>
 #include <iosfwd>
 #include <string>
 
@@ -18,6 +19,9 @@ struct KinModels {
   devices::DualFalconGeometry dual = devices::seed_dual_falcon_geometry();
   devices::WristParams wrist;
 };
+
+// a request is a few hundred bytes; a longer line gets an error answer
+inline constexpr std::size_t kMaxKinLineBytes = 1 << 16;
 
 // Answers one request line (without its newline).
 std::string kin_answer(const KinModels& models, const std::string& line);

@@ -13,6 +13,7 @@
 #include "app/headless_command.hpp"
 #include "app/kin_command.hpp"
 #include "app/window_app.hpp"
+#include "core/text.hpp"
 #include "app/params_command.hpp"
 #include "scenes/registry.hpp"
 #include "app/run_command.hpp"
@@ -113,13 +114,19 @@ int falconry_main(int argc, char** argv) {
       std::cerr << "falconry: cannot write the help (is the disk full, or the pipe closed?)\n";
       return 2;
     }
-    std::cerr << "falconry: " << e.what() << "\nrun 'falconry --help' for the options\n";
+    std::cerr << "falconry: " << printable(e.what()) << "\nrun 'falconry --help' for the options\n";
     return 2;
   }
 
-  for (const char* flag : {"--out", "--config"}) {
-    const std::string value = flag == std::string("--out") ? out_dir : config_path;
-    if (cli.count(flag) && value.find_first_not_of(" \t") == std::string::npos) {
+  for (const auto& [flag, value] : {std::pair<const char*, const std::string&>{"--out", out_dir},
+                                     {"--config", config_path}, {"--firmware", firmware}}) {
+    if (!cli.count(flag)) continue;
+    if (has_control_character(value)) {
+      std::cerr << "falconry: " << flag << " '" << printable(value)
+                << "' holds a control character; give a path without one\n";
+      return 2;
+    }
+    if (value.find_first_not_of(" ") == std::string::npos) {
       std::cerr << "falconry: " << flag << " needs a path (got '" << value << "')\n";
       return 2;
     }

@@ -1,7 +1,9 @@
 #include "app/needle_experiment.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -72,9 +74,10 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   for (std::size_t p = 0; p < spans.size(); ++p)
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) index[i] = static_cast<int>(p + 1);
 
-  const auto csv = folder / "needle.csv";
+  const auto csv = folder / kNeedleCsv;
   {
     std::ofstream f(csv);
+    if (!f) return Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
     f << "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
          "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
          "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
@@ -99,6 +102,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     }
     if (Status s = engine::close_csv(f, csv, rows.size()); !s) return s;
   }
+  out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
 
   using engine::kPalette;
   using engine::PlotPanel;
@@ -159,9 +163,9 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   }
   deep.series = {depth};
   timeline.series = {force, display};
-  const auto png = folder / "needle_force_depth.png";
+  const auto png = folder / kNeedlePlot;
   if (Status s = write_png(png, engine::render_plot({sensed, shown, deep, timeline}, 1200, 1600)); !s) return s;
-  out << "wrote " << rows.size() << " rows to " << csv.string() << "\nwrote " << png.string() << '\n';
+  out << "wrote " << png.string() << '\n';
   return Status::ok();
 }
 

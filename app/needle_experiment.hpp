@@ -15,6 +15,10 @@
 namespace falconry::app {
 
 // the rows' CSV and the force-against-depth picture
+// the files it writes in its folder
+inline constexpr const char* kNeedleCsv = "needle.csv";
+inline constexpr const char* kNeedlePlot = "needle_force_depth.png";
+
 Status write_needle_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                             std::ostream& out);
 

@@ -106,7 +106,8 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
   // the loop ends at the duration, on a signal, or when the device stops answering
   const int code = session.run_and_report(out, err);
   out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
-  if (code) return code;
+  // the plot comes from the rows kept in memory: a CSV that failed does not cost it
+  if (session.kept().empty()) return code ? code : 2;
   const auto png = cfg.out / "falcon_run.png";
   if (Status s = write_plot(png, session.kept()); !s) {
     err << "falconry: " << s.message() << '\n';
@@ -118,7 +119,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
            "and the power supply, then start again\n";
     return 2;
   }
-  return 0;
+  return code;
 }
 
 int run_devices(std::ostream& out, std::ostream& err) {

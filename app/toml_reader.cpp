@@ -15,26 +15,6 @@ std::string shortest(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string printable(std::string_view text) {
-  // a key or a name of a few hundred bytes says what it is; the rest is counted
-  constexpr std::size_t kShown = 200;
-  const std::size_t cut = text.size() > kShown ? text.size() - kShown : 0;
-  if (cut) text = text.substr(0, kShown);
-  std::string out;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7f) {
-      out += c;
-      continue;
-    }
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "\\u%04X", u);
-    out += buf;
-  }
-  if (cut) out += "... (" + std::to_string(cut) + " bytes more)";
-  return out;
-}
-
 TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string()) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);

@@ -13,14 +13,12 @@
 
 #include "core/eigen_types.hpp"
 #include "core/status.hpp"
+#include "core/text.hpp"
 
 namespace falconry::app {
 
 // the shortest decimal that reads back as v ("0.05", "6000", "2.5e-05")
 std::string shortest(double v);
-// text from a file, fit to quote in a message: each control character as the
-// TOML escape that writes it (a NUL as \u0000), so a terminal shows it
-std::string printable(std::string_view text);
 
 class TomlReader {
  public:

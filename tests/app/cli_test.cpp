@@ -278,7 +278,7 @@ INSTANTIATE_TEST_SUITE_P(
         SignalCase{"run_int", {"run", "--device", "emulated", "--duration", "60"}, "falcon_run.csv", {"falcon_run.csv"}, SIGINT},
         SignalCase{"run_term", {"run", "--device", "emulated", "--duration", "60"}, "falcon_run.csv", {"falcon_run.csv"}, SIGTERM},
         SignalCase{"run_hup", {"run", "--device", "emulated", "--duration", "60"}, "falcon_run.csv", {"falcon_run.csv"}, SIGHUP},
-        SignalCase{"headless_term", {"--headless", "--clock", "real", "--frames", "3000", "--no-panel"}, "session.csv",
+        SignalCase{"headless_term", {"--headless", "--clock", "real", "--frames", "3000", "--no-panel"}, "wall_run.csv",
                    {"wall_run.csv"}, SIGTERM},
         SignalCase{"experiment_hup", {"experiment", "ball-beam", "--session-csv", "--duration", "60"}, "session.csv",
                    {"session.csv"}, SIGHUP}),
@@ -419,6 +419,54 @@ TEST_F(Cli, AnExperimentsSessionCsvThatFillsTheDiskDoesNotCostTheResults) {
   EXPECT_THAT(r.output, HasSubstr("session.csv' failed (disk full?): it holds the first "));
   EXPECT_EQ(lines_of(dir / "ball_beam.csv"), 601) << "the header and every tick";
   EXPECT_TRUE(std::filesystem::exists(dir / "ball_beam_torques.png"));
+}
+
+// a headless run's and run's CSV that fill the disk are named as they are
+// (headless blamed a session.csv it then renamed), and the frames and the plot,
+// drawn from the rows kept in memory, are written all the same (they were skipped)
+TEST_F(Cli, ARunsCsvThatFillsTheDiskIsNamedAndDoesNotCostItsPictures) {
+  FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT();
+  struct Case {
+    std::string args, csv, picture;
+  };
+  for (const Case& c : {Case{"--headless --frames 10", "wall_run.csv", "frame_0009.png"},
+                        Case{"run --device emulated --clock simulated --duration 2", "falcon_run.csv", "falcon_run.png"}}) {
+    const auto out = dir / c.csv;
+    const Result r = run_limited("ulimit -f 100; trap '' XFSZ;", c.args + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr((out / c.csv).string() + "' failed (disk full?): it holds the first ")) << c.args;
+    const std::string text = read_text(out / c.csv);
+    ASSERT_FALSE(text.empty()) << c.args;
+    EXPECT_EQ(text.back(), '\n') << c.args;
+    EXPECT_TRUE(std::filesystem::exists(out / c.picture)) << c.args << ": " << r.output;
+  }
+}
+
+// a control character on the command line is quoted escaped, in Falconry's
+// own messages and in the option parser's; a path with one is refused
+TEST_F(Cli, AControlCharacterOnTheCommandLineIsQuotedEscaped) {
+  const Result path = run("--headless --frames 1 --out \"$(printf 'a\\033b')\"");
+  EXPECT_EQ(path.exit_code, 2) << path.output;
+  EXPECT_THAT(path.output, HasSubstr("--out 'a\\u001Bb' holds a control character"));
+  const Result option = run("--device \"$(printf 'x\\033[31m')\"");
+  EXPECT_EQ(option.exit_code, 2) << option.output;
+  EXPECT_THAT(option.output, HasSubstr("x\\u001B[31m"));
+  for (const Result& r : {path, option}) EXPECT_EQ(r.output.find('\033'), std::string::npos) << r.output;
+}
+
+// an experiment's output name taken by a folder is refused before the run
+// (it ran the whole experiment, then said "disk full?")
+TEST_F(Cli, AnExperimentsOutputTakenByAFolderIsRefusedBeforeTheRun) {
+  for (const auto& [args, name] : {std::pair<std::string, std::string>{"experiment ball-beam --duration 1", "ball_beam.csv"},
+                                   {"experiment needle --penetrations 1", "needle_force_depth.png"}}) {
+    std::filesystem::create_directories(dir / name / "inside");
+    const Result r = run(args + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    const std::string taken = (dir / name).string() + "' is there and is not a file";
+    EXPECT_THAT(r.output, HasSubstr(taken)) << args;
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("loop: "))) << args << ": before the run";
+    std::filesystem::remove_all(dir / name);
+  }
 }
 
 TEST_F(Cli, HelpThatCannotBeWrittenIsAnError) {

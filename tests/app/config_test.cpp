@@ -144,6 +144,9 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
   const Status huge = load_config(file("# " + std::string(2u << 20, 'x') + "\n"), c);
   ASSERT_FALSE(huge);
   EXPECT_THAT(huge.message(), HasSubstr("a configuration file is at most 1048576 bytes"));
+  const Status nul = load_config(file("[run]\nout = \"q\\u0000z\"\n"), c);
+  ASSERT_FALSE(nul);
+  EXPECT_THAT(nul.message(), HasSubstr("run.out = \"q\\u0000z\" holds a control character"));
   const Status blank = load_config(file("[run]\nout = \"  \"\n"), c);
   ASSERT_FALSE(blank);
   EXPECT_THAT(blank.message(), HasSubstr("run.out needs a path"));

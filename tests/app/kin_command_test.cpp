@@ -20,6 +20,15 @@ const devices::FalconModel& model() { return models().falcon; }
 
 json ask(const std::string& line) { return json::parse(kin_answer(models(), line)); }
 
+// each line of kin's output, parsed (each must be valid JSON)
+std::vector<json> replies_of(const std::string& text) {
+  std::istringstream lines(text);
+  std::string line;
+  std::vector<json> replies;
+  while (std::getline(lines, line)) replies.push_back(json::parse(line));
+  return replies;
+}
+
 TEST(KinCommand, EncodersGiveAnglesAndPositionInBothFrames) {
   const json r = ask(R"({"device":"falcon","encoders":[0,0,0]})");
   ASSERT_TRUE(r["converged"].get<bool>()) << r.dump();
@@ -124,15 +133,28 @@ TEST(KinCommand, BadLinesGetAnErrorAndTheRunGoesOn) {
       "{\"device\":\"falcon\",\"encoders\":[0,0,0]}\n");
   std::ostringstream out;
   EXPECT_EQ(run_kin(models(), in, out), 7);
-  std::istringstream lines(out.str());
-  std::string line;
-  std::vector<json> replies;
-  while (std::getline(lines, line)) replies.push_back(json::parse(line));
+  const std::vector<json> replies = replies_of(out.str());
   ASSERT_EQ(replies.size(), 8u);
   for (int i = 0; i < 7; ++i) EXPECT_TRUE(replies[i].contains("error")) << replies[i].dump();
   EXPECT_NE(replies[1]["error"].get<std::string>().find("array of 3"), std::string::npos);
   EXPECT_NE(replies[2]["error"].get<std::string>().find("toaster"), std::string::npos);
   EXPECT_TRUE(replies[7]["converged"].get<bool>()) << "the last, good line is still answered";
+}
+
+// a NUL ended the line for the JSON reader (`{...}\0junk` was answered as
+// valid), and a line had no length limit (an endless one took all memory)
+TEST(KinCommand, ANulByteOrAnOverlongLineIsAnErrorAndTheNextLineIsAnswered) {
+  const std::string good = "{\"device\":\"falcon\",\"encoders\":[0,0,0]}";
+  std::istringstream in(good + std::string(1, '\0') + "junk\n" + std::string(kMaxKinLineBytes + 10, ' ') + good +
+                        "\n" + good + "\n");
+  std::ostringstream out;
+  EXPECT_EQ(run_kin(models(), in, out), 2);
+  const std::vector<json> replies = replies_of(out.str());
+  ASSERT_EQ(replies.size(), 3u) << out.str();
+  EXPECT_NE(replies[0]["error"].get<std::string>().find("a NUL byte at byte " + std::to_string(good.size() + 1) + " of"), std::string::npos) << replies[0];
+  EXPECT_NE(replies[1]["error"].get<std::string>().find("a line longer than 65536 bytes"), std::string::npos)
+      << replies[1];
+  EXPECT_TRUE(replies[2]["converged"].get<bool>());
 }
 
 // a device name with a NUL in it (JSON's \u0000) cut the error there, and the
@@ -150,10 +172,7 @@ TEST(KinCommand, EveryLineIsAnsweredWhateverItsBytes) {
                         "{\"device\":\"falcon\",\"encoders\":[0,0,0]}\n");
   std::ostringstream out;
   EXPECT_EQ(run_kin(models(), in, out), 4);
-  std::istringstream lines(out.str());
-  std::string line;
-  std::vector<json> replies;
-  while (std::getline(lines, line)) replies.push_back(json::parse(line));  // each a valid JSON line
+  const std::vector<json> replies = replies_of(out.str());
   ASSERT_EQ(replies.size(), 5u);
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(replies[i].contains("error")) << replies[i].dump();
   EXPECT_TRUE(replies[4]["converged"].get<bool>());

@@ -1,0 +1,18 @@
+// Text from outside (a file, the command line, the wire) made fit to quote in
+// a message.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace falconry {
+
+// each control character as the escape that writes it in TOML and JSON (a NUL
+// as \u0000, an escape as \u001B), so a terminal shows it instead of obeying
+// it; past 200 bytes the rest is counted, not shown
+std::string printable(std::string_view text);
+
+// whether `text` holds a control character (a path with one is refused)
+bool has_control_character(std::string_view text);
+
+}  // namespace falconry
