@@ -388,8 +388,10 @@ TEST(HapticRuntime, AnOvercurrentStaysLatchedThroughALoopStallUntilTheUserClears
   const HapticSnapshot latched = rt.latest();
   EXPECT_TRUE(latched.device_faults & kDeviceFaultWristOvercurrent) << "0.8 s after the stall";
   EXPECT_EQ(latched.torque_Nm, Vec3::Zero());
+  // the simulated loop runs on while this thread looks: time the clear by it
+  const double t_clear = rt.latest().t_s;
   rt.clear_fault();
-  run_until(rt, 2.5);
+  run_until(rt, t_clear + 0.7);  // the clear, then the 500 ms ramp
   const HapticSnapshot cleared = rt.latest();
   rt.stop();
   EXPECT_EQ(rt.guard().stall_count(), 1u);
