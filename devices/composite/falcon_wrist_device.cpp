@@ -23,7 +23,10 @@ DeviceStatus FalconWristDevice::read(Nanos now) {
   const DeviceStatus status = worst(falcon_.read(now), wrist_.read(now));
   const FalconState& f = falcon_.state();
   const WristState& w = wrist_.state();
-  sample_.valid = f.position_valid && w.connected();
+  // a pose only once both parts have reported: before the wrist's first state
+  // its joints read zero, 0.9 rad from its home (a scene's level taken then
+  // was tilted to its stop)
+  sample_.valid = f.position_valid && w.connected() && w.joints_valid;
   sample_.buttons = f.buttons;
   sample_.faults = f.faults | w.device_faults;
   parts_ok_ = status == DeviceStatus::ok;

@@ -28,6 +28,7 @@ void WristDriver::mark_disconnected() {
   if (state_.phase == WristPhase::disconnected) return;
   const bool driven = state_.phase == WristPhase::active || state_.phase == WristPhase::configured;
   state_.phase = WristPhase::disconnected;
+  state_.joints_valid = false;
   if (driven) {  // a last disabled command, if the bus still takes it
     WristCommandFrame off;
     off.seq = seq_++;
@@ -95,6 +96,7 @@ Status WristDriver::activate() {
                          " (configure it first)");
   }
   state_.phase = WristPhase::active;
+  state_.joints_valid = false;
   watch_.restart();
   clear_requested_ = true;  // start without faults left from before
   return Status::ok();
@@ -143,6 +145,7 @@ DeviceStatus WristDriver::read(Nanos now) {
       state_.q_rad[i] = wrist_angle_rad(params_, newest->encoder[i]);
       state_.measured_current_A[i] = newest->current_mA[i] / 1000.0;
     }
+    if (state_.phase == WristPhase::active) state_.joints_valid = true;
     if (!watch_.resumed() && now > last_state_time_ && state_.states > 1) {
       state_.qd_rad_s = (state_.q_rad - previous) / to_seconds(now - last_state_time_);
     } else {

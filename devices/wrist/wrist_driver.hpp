@@ -30,6 +30,9 @@ struct WristDriverOptions {
 struct WristState {
   WristPhase phase = WristPhase::opened;
   Vec3 q_rad = Vec3::Zero();
+  // a state has given q_rad since the wrist was activated (before, q_rad is
+  // not the joints': a pose made of it is no pose)
+  bool joints_valid = false;
   Vec3 qd_rad_s = Vec3::Zero();
   Vec3 measured_current_A = Vec3::Zero();
   std::uint16_t faults = 0;  // the device's fault bits of the last state

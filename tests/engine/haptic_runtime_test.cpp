@@ -428,6 +428,35 @@ TEST(HapticRuntime, EachTickSaysWhetherItsWrenchWasLimitedOrItCameAfterAStall) {
   EXPECT_EQ(rt.guard().stall_count(), 1u);
 }
 
+// The 6-DOF device has no pose until its wrist has reported its joints:
+// before, a sample was valid as soon as the Falcon had a position, with the
+// wrist's joints at zero, 0.9 rad from its home, and the ball and beam took
+// its level from that first sample (its plate then sat at its stop)
+TEST(HapticRuntime, TheSixDofDeviceHasNoPoseUntilItsWristHasReported) {
+  SimulatedClock clock;
+  EmulatedFalcon f(clock, hold_after_homing());
+  WristParams params;
+  WristEmulatorOptions slow;
+  slow.initial_q_rad = params.home_rad;                  // at rest at its home, as the rig starts it
+  slow.reply_latency = std::chrono::milliseconds(20);   // its first state comes 20 ms after the first command
+  WristEmulator wrist_emulator(params, clock, slow);
+  WristDriver wrist(params, wrist_emulator);
+  FalconWristDevice device(f.driver, wrist, params, image());
+  ASSERT_TRUE(device.start(clock));
+  int reads = 0;
+  while (reads < 200) {
+    clock.advance(std::chrono::milliseconds(1));
+    device.read(clock.now());
+    device.write(Vec3::Zero(), Vec3::Zero());
+    ++reads;
+    if (device.sample().valid) break;
+  }
+  ASSERT_TRUE(device.sample().valid);
+  EXPECT_GE(reads, 15) << "no pose before the wrist's first state";
+  EXPECT_LT(Eigen::AngleAxisd(device.sample().orientation).angle(), 1e-3)
+      << "the first pose is the wrist's home (identity), not its joints at zero";
+}
+
 TEST(HapticRuntime, ADisconnectedDeviceEndsTheLoopAtZeroAndSaysSo) {
   SimulatedClock clock;
   ScriptedDevice device([](int) { return true; },
