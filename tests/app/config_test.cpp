@@ -1,9 +1,8 @@
 #include "app/config.hpp"
+#include "core/text.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <algorithm>
 
 #include <fstream>
 #include <tuple>
@@ -24,6 +23,12 @@ class ConfigTest : public ::testing::Test {
     const auto p = dir / "c.toml";
     std::ofstream(p) << text;
     return p;
+  }
+  // the message of a file that must be refused (empty when it was not)
+  std::string refusal(const std::string& text, Config& c) {
+    const Status s = load_config(file(text), c);
+    EXPECT_FALSE(s) << text;
+    return s ? std::string() : s.message();
   }
 };
 
@@ -141,20 +146,15 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
   const Status looped = load_config(loop, c);
   ASSERT_FALSE(looped);
   EXPECT_THAT(looped.message(), HasSubstr("cannot be reached: Too many levels of symbolic links"));
-  const Status huge = load_config(file("# " + std::string(2u << 20, 'x') + "\n"), c);
-  ASSERT_FALSE(huge);
-  EXPECT_THAT(huge.message(), HasSubstr("a configuration file is at most 1048576 bytes"));
-  const Status nul = load_config(file("[run]\nout = \"q\\u0000z\"\n"), c);
-  ASSERT_FALSE(nul);
-  EXPECT_THAT(nul.message(), HasSubstr("run.out = \"q\\u0000z\" holds a control character"));
-  const Status blank = load_config(file("[run]\nout = \"  \"\n"), c);
-  ASSERT_FALSE(blank);
-  EXPECT_THAT(blank.message(), HasSubstr("run.out needs a path"));
+  EXPECT_THAT(refusal("# " + std::string(2u << 20, 'x') + "\n", c),
+              HasSubstr("a configuration file is at most 1048576 bytes"));
+  EXPECT_THAT(refusal("[run]\nout = \"q\\u0000z\"\n", c),
+              HasSubstr("run.out = \"q\\u0000z\" holds a control character"));
+  EXPECT_THAT(refusal("[run]\nout = \"  \"\n", c), HasSubstr("run.out needs a path"));
   // a long unknown key is quoted in part, and counted
-  const Status long_key = load_config(file("[falcon]\n" + std::string(5000, 'k') + " = 1\n"), c);
-  ASSERT_FALSE(long_key);
-  EXPECT_LT(long_key.message().size(), 400u);
-  EXPECT_THAT(long_key.message(), HasSubstr("... (4807 bytes more)"));
+  const std::string long_key = refusal("[falcon]\n" + std::string(5000, 'k') + " = 1\n", c);
+  EXPECT_LT(long_key.size(), 400u);
+  EXPECT_THAT(long_key, HasSubstr("... (4807 bytes more)"));
   EXPECT_EQ(c.out, Config{}.out) << "nothing changed";
 }
 
@@ -163,26 +163,18 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
 // preset's scene name quoted with its NUL)
 TEST_F(ConfigTest, AControlCharacterFromTheFileIsQuotedEscaped) {
   Config c;
-  const auto printable = [](const std::string& m) {
-    return std::none_of(m.begin(), m.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; });
+  struct Case {
+    std::string text, quoted;
   };
-  const Status key = load_config(file("[falcon]\n\"fw\\u001b[31m\" = 1\n"), c);
-  ASSERT_FALSE(key);
-  EXPECT_THAT(key.message(), HasSubstr("unknown key 'falcon.fw\\u001B[31m'"));
-  EXPECT_TRUE(printable(key.message())) << key.message();
-  const Status root = load_config(file("\"x\\u0000y\" = 1\n"), c);
-  ASSERT_FALSE(root);
-  EXPECT_THAT(root.message(), HasSubstr("'x\\u0000y'"));
-  EXPECT_TRUE(printable(root.message())) << root.message();
-  const Status choice = load_config(file("[needle.teleoperation]\nscheme = \"a\\u0007\"\n"), c);
-  ASSERT_FALSE(choice);
-  EXPECT_THAT(choice.message(), HasSubstr("(got \"a\\u0007\")"));
-  EXPECT_TRUE(printable(choice.message())) << choice.message();
-  // toml++'s own words quote the character it stopped at
-  const Status syntax = load_config(file("[safety]\nmax_torque_Nm = tru\x1b\n"), c);
-  ASSERT_FALSE(syntax);
-  EXPECT_THAT(syntax.message(), HasSubstr("line 2"));
-  EXPECT_TRUE(printable(syntax.message())) << syntax.message();
+  for (const Case& k : {Case{"[falcon]\n\"fw\\u001b[31m\" = 1\n", "unknown key 'falcon.fw\\u001B[31m'"},
+                        Case{"\"x\\u0000y\" = 1\n", "'x\\u0000y'"},
+                        Case{"[needle.teleoperation]\nscheme = \"a\\u0007\"\n", "(got \"a\\u0007\")"},
+                        // toml++'s own words quote the character it stopped at
+                        Case{"[safety]\nmax_torque_Nm = tru\x1b\n", "line 2"}}) {
+    const std::string message = refusal(k.text, c);
+    EXPECT_THAT(message, HasSubstr(k.quoted));
+    EXPECT_FALSE(has_control_character(message)) << message;
+  }
 }
 
 }  // namespace

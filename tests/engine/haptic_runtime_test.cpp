@@ -32,6 +32,18 @@ HandTrajectory hold_after_homing() { return falconry::testing::strokes_then_hold
 
 std::vector<std::uint8_t> image() { return falconry::testing::test_firmware(); }
 
+// The 6-DOF device: an emulated Falcon held still after homing, and an emulated wrist
+struct EmulatedSixDof {
+  explicit EmulatedSixDof(SimulatedClock& clock, const WristEmulatorOptions& options = {})
+      : f(clock, hold_after_homing()), wrist_emulator(params, clock, options), wrist(params, wrist_emulator),
+        device(f.driver, wrist, params, image()) {}
+  EmulatedFalcon f;
+  WristParams params;
+  WristEmulator wrist_emulator;
+  WristDriver wrist;
+  FalconWristDevice device;
+};
+
 void run_until(HapticRuntime& rt, double t_s) {
   while (rt.running() && rt.latest().t_s < t_s) std::this_thread::sleep_for(std::chrono::microseconds(200));
 }
@@ -160,17 +172,13 @@ TEST(HapticRuntime, TheStylusRendersATorqueWithBothFalcons) {
 
 TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
   SimulatedClock clock;
-  EmulatedFalcon f(clock, hold_after_homing());
-  WristParams params;
-  WristEmulator wrist_emulator(params, clock);
-  WristDriver wrist(params, wrist_emulator);
-  FalconWristDevice device(f.driver, wrist, params, image());
-  ASSERT_TRUE(device.start(clock));
+  EmulatedSixDof six(clock);
+  ASSERT_TRUE(six.device.start(clock));
   // a torque about the device's x, which is z of frame F: only joint 5 at the home pose
   FunctionTask task([](const DeviceSample&, double, double) {
     return Wrench{Vec3::Zero(), Vec3(0.02, 0.0, 0.0)};
   });
-  HapticRuntime rt(clock, device, task);
+  HapticRuntime rt(clock, six.device, task);
   rt.start();
   run_until(rt, 7.0);
   const HapticSnapshot s = rt.latest();
@@ -179,8 +187,8 @@ TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
   EXPECT_NEAR(s.joint_torque_Nm[4], 0.02, 1e-3) << "joint 5";
   EXPECT_NEAR(s.torque_Nm.x(), 0.02, 1e-9);
   EXPECT_EQ(s.motor_commands[0], 0) << "no force, no Falcon torque";
-  EXPECT_EQ(wrist_emulator.current_A(), Vec3::Zero()) << "stopping leaves the wrist at zero";
-  EXPECT_EQ(f.emulator.motor_torque_Nm(), Vec3::Zero());
+  EXPECT_EQ(six.wrist_emulator.current_A(), Vec3::Zero()) << "stopping leaves the wrist at zero";
+  EXPECT_EQ(six.f.emulator.motor_torque_Nm(), Vec3::Zero());
 }
 
 // a device whose positions are valid, and whose reads say ok, error or
@@ -343,21 +351,17 @@ TEST(HapticRuntime, TheStylusIsAtZeroWhileOneOfItsFalconsIsSilentAndRampsBackWhe
 
 TEST(HapticRuntime, TheSixDofDeviceIsAtZeroWhileItsWristIsSilentAndRecoversWithoutTheUser) {
   SimulatedClock clock;
-  EmulatedFalcon f(clock, hold_after_homing());
-  WristParams params;
-  WristEmulator wrist_emulator(params, clock);
-  WristDriver wrist(params, wrist_emulator);
-  FalconWristDevice device(f.driver, wrist, params, image());
-  ASSERT_TRUE(device.start(clock));
+  EmulatedSixDof six(clock);
+  ASSERT_TRUE(six.device.start(clock));
   FunctionTask task([&](const DeviceSample&, double t_s, double) {
-    wrist_emulator.faults().stalled = t_s >= 1.0 && t_s < 1.05;  // its 5 ms watchdog trips
+    six.wrist_emulator.faults().stalled = t_s >= 1.0 && t_s < 1.05;  // its 5 ms watchdog trips
     return Wrench{Vec3(1.0, 0.0, 0.0), Vec3(0.02, 0.0, 0.0)};
   });
-  HapticRuntime rt(clock, device, task);
+  HapticRuntime rt(clock, six.device, task);
   const Recovery r = watch_recovery(run_and_keep(rt, 2.0), 1.0, 1.05);
   expect_zero_then_ramp(r, 40);  // the Falcon too, while the wrist is silent
   EXPECT_LT(r.largest_force_step_after_N, 0.01) << "no step: 500 ms of ramp";
-  EXPECT_EQ(wrist.state().watchdog_clears, 1u) << "the watchdog's latch cleared by the driver";
+  EXPECT_EQ(six.wrist.state().watchdog_clears, 1u) << "the watchdog's latch cleared by the driver";
   EXPECT_NEAR(r.last.torque_Nm.x(), 0.02, 1e-6) << "torque again, without a clear from the user";
   EXPECT_NEAR(r.last.force_N.x(), 1.0, 1e-6);
 }
@@ -367,22 +371,18 @@ TEST(HapticRuntime, TheSixDofDeviceIsAtZeroWhileItsWristIsSilentAndRecoversWitho
 // torque ramps in again.
 TEST(HapticRuntime, AnOvercurrentStaysLatchedThroughALoopStallUntilTheUserClearsIt) {
   SimulatedClock clock;
-  EmulatedFalcon f(clock, hold_after_homing());
-  WristParams params;
-  WristEmulator wrist_emulator(params, clock);
-  WristDriver wrist(params, wrist_emulator);
-  FalconWristDevice device(f.driver, wrist, params, image());
-  ASSERT_TRUE(device.start(clock));
+  EmulatedSixDof six(clock);
+  ASSERT_TRUE(six.device.start(clock));
   bool tripped = false, stalled = false;
   FunctionTask task([&](const DeviceSample&, double t_s, double) {
-    if (t_s >= 0.8 && !tripped) tripped = wrist_emulator.faults().overcurrent = true;
+    if (t_s >= 0.8 && !tripped) tripped = six.wrist_emulator.faults().overcurrent = true;
     if (t_s >= 1.0 && !stalled) {
       stalled = true;
       clock.advance(std::chrono::milliseconds(20));  // the next period is 21 ms
     }
     return Wrench{Vec3(1.0, 0.0, 0.0), Vec3(0.02, 0.0, 0.0)};
   });
-  HapticRuntime rt(clock, device, task);
+  HapticRuntime rt(clock, six.device, task);
   rt.start();
   run_until(rt, 1.8);
   const HapticSnapshot latched = rt.latest();
@@ -434,26 +434,22 @@ TEST(HapticRuntime, EachTickSaysWhetherItsWrenchWasLimitedOrItCameAfterAStall) {
 // its level from that first sample (its plate then sat at its stop)
 TEST(HapticRuntime, TheSixDofDeviceHasNoPoseUntilItsWristHasReported) {
   SimulatedClock clock;
-  EmulatedFalcon f(clock, hold_after_homing());
-  WristParams params;
   WristEmulatorOptions slow;
-  slow.initial_q_rad = params.home_rad;                  // at rest at its home, as the rig starts it
-  slow.reply_latency = std::chrono::milliseconds(20);   // its first state comes 20 ms after the first command
-  WristEmulator wrist_emulator(params, clock, slow);
-  WristDriver wrist(params, wrist_emulator);
-  FalconWristDevice device(f.driver, wrist, params, image());
-  ASSERT_TRUE(device.start(clock));
+  slow.initial_q_rad = WristParams{}.home_rad;  // at rest at its home, as the rig starts it
+  slow.reply_latency = std::chrono::milliseconds(20);  // its first state comes 20 ms after the first command
+  EmulatedSixDof six(clock, slow);
+  ASSERT_TRUE(six.device.start(clock));
   int reads = 0;
   while (reads < 200) {
     clock.advance(std::chrono::milliseconds(1));
-    device.read(clock.now());
-    device.write(Vec3::Zero(), Vec3::Zero());
+    six.device.read(clock.now());
+    six.device.write(Vec3::Zero(), Vec3::Zero());
     ++reads;
-    if (device.sample().valid) break;
+    if (six.device.sample().valid) break;
   }
-  ASSERT_TRUE(device.sample().valid);
+  ASSERT_TRUE(six.device.sample().valid);
   EXPECT_GE(reads, 15) << "no pose before the wrist's first state";
-  EXPECT_LT(Eigen::AngleAxisd(device.sample().orientation).angle(), 1e-3)
+  EXPECT_LT(Eigen::AngleAxisd(six.device.sample().orientation).angle(), 1e-3)
       << "the first pose is the wrist's home (identity), not its joints at zero";
 }
 
