@@ -109,13 +109,20 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
-  if (o.operator_kind != "scripted" && o.operator_kind != "human") {
-    err << "falconry: --operator must be scripted or human (got '" << o.operator_kind << "')\n";
+  if (o.operator_kind != "scripted" && o.operator_kind != "still" && o.operator_kind != "human") {
+    err << "falconry: --operator must be scripted, still or human (got '" << o.operator_kind << "')\n";
     return 2;
   }
-  if (o.operator_kind == "scripted" && !choice.emulated) {
-    err << "falconry: a scripted operator can only hold an emulated device; use --operator human with '" << device
-        << "'\n";
+  const bool emulated_hand = o.operator_kind != "human";
+  if (emulated_hand && !choice.emulated) {
+    err << "falconry: a " << o.operator_kind << " operator can only hold an emulated device; use --operator human with '"
+        << device << "'\n";
+    return 2;
+  }
+  if (!emulated_hand && choice.emulated) {
+    err << "falconry: nobody holds an emulated device in a headless experiment; use --operator scripted or still "
+           "with '"
+        << device << "', or --operator human with a real device\n";
     return 2;
   }
   double seconds = o.duration_s;
@@ -152,11 +159,14 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   }
   SessionOptions so;
   so.config = o.config;
-  so.clock = o.operator_kind == "scripted" ? "simulated" : "real";
+  so.clock = emulated_hand ? "simulated" : "real";
   so.duration = from_seconds(seconds);
   so.keep_every = 1;
   so.write_csv = o.session_csv;  // the figures come from the rows kept in memory
-  if (o.operator_kind == "scripted") {
+  if (o.operator_kind == "still") {
+    // the hand holds the pose it takes over at: the device's centre, level
+    so.script = [](double) { return devices::HandPose(); };
+  } else if (o.operator_kind == "scripted") {
     if (needle) {
       const scenes::NeedlePlan plan = o.plan;
       // the session opened the needle scene: it is a NeedleScene

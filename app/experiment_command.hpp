@@ -19,7 +19,7 @@ struct ExperimentOptions {
   Config config;
   std::string experiment = "ball-beam";
   std::string device;  // empty: the experiment's own (ball-beam: emulated-falcon-wrist; needle: emulated-dual-falcon)
-  std::string operator_kind = "scripted";  // scripted (emulated devices) | human (a real device)
+  std::string operator_kind = "scripted";  // scripted | still (emulated devices) | human (a real device)
   double duration_s = 20.0;                // ball-beam; the needle run's length follows from its plan
   bool session_csv = false;                // also every tick's every column to session.csv (10-20 MB)
   // needle

@@ -76,8 +76,9 @@ int falconry_main(int argc, char** argv) {
   experiment_cmd->add_option("name", experiment.experiment, "which experiment")->required()
       ->check(CLI::IsMember({"ball-beam", "needle"}));
   experiment_cmd->add_option("--operator", experiment.operator_kind,
-                             "scripted (an emulated device held by a script) or human (a real device)")
-      ->check(CLI::IsMember({"scripted", "human"}))
+                             "scripted (an emulated device held by a script), still (an emulated device held at its start pose) or "
+                             "human (a real device)")
+      ->check(CLI::IsMember({"scripted", "still", "human"}))
       ->capture_default_str();
   experiment_cmd->add_option("--scheme", experiment.scheme,
                              "needle: uncoupled (admittance only, seed Fig. 6) or coupled (with the master/slave "

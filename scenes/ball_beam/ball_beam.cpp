@@ -21,6 +21,9 @@ constexpr double kG = 9.81;
 constexpr double kOmegaCutoffHz = 30.0;   // the hand's angular velocity filter
 constexpr double kTorqueCutoffHz = 40.0;  // the displayed torque's filter
 constexpr double kFallBelow_m = 0.15;    // the ball this far under the plate centre has fallen
+// a new ball drops once the plate has been within this of level this long (chosen)
+constexpr double kDropTilt_rad = 0.01;
+constexpr double kDropAfter_s = 0.3;
 
 Quaterniond clamp_angle(const Quaterniond& q, double max_rad) {
   const Eigen::AngleAxisd aa(q);
@@ -63,24 +66,23 @@ BallBeamScene::BallBeamScene(const BallBeamConfig& c) : TableScene(ball_beam_par
   const engine::Material ball{c.ball_friction, c.rolling_friction, c.restitution};
   ball_ = world_->add_sphere(c.ball_radius_m, c.ball_mass_kg, engine::BodyPose(plate_centre()),
                              engine::BodyKind::dynamic, ball);
-  new_ball(drop_point());
+  place_ball(Vec3::Zero());
 }
 
-Vec3 BallBeamScene::drop_point() const {
-  // 4 cm from the centre, each ball a golden angle round from the last: the
-  // player always has something to do, and every run is the same
-  const double a = 2.399963 * balls_;
-  return Vec3(0.04 * std::cos(a), 0.04 * std::sin(a), 0.0);
-}
 
 BallBeamScene::~BallBeamScene() = default;
 
 Vec3 BallBeamScene::plate_centre() const { return Vec3(0, 0, config_.plate_height_m); }
 
 void BallBeamScene::new_ball(const Vec3& offset) {
+  place_ball(offset);
+  waiting_ = false;
+  round_start_s_ = now_s_;
+}
+
+void BallBeamScene::place_ball(const Vec3& offset) {
   const Vec3 lift(0, 0, config_.plate_half_thickness_m + config_.ball_radius_m + 0.0005);
   world_->reset_body(ball_, engine::BodyPose(plate_centre() + plate_q_ * (offset + lift)));
-  ++balls_;
 }
 
 void BallBeamScene::set_plate(const Quaterniond& tilt) {
@@ -134,11 +136,9 @@ Vec3 BallBeamScene::grip_for_tilt(const Quaterniond& tilt) const {
 
 Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt_s) {
   now_s_ = t_s;
-  if (!homed_) {
-    home_ = s.orientation;
+  if (!started_) {
     last_hand_ = s.orientation;
-    round_start_s_ = t_s;
-    homed_ = true;
+    started_ = true;
   }
   // button 1 re-homes: the plate is level wherever the hand is now
   if ((s.buttons & 1) && !(last_buttons_ & 1)) home_ = s.orientation;
@@ -164,16 +164,29 @@ Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt
     target_q_ = clamp_angle(rotation_exp(hand_tilt), config_.max_tilt_rad);
     target_omega_ = omega;
   }
+  // a new ball waits over the centre until the plate has been level for a
+  // moment: a round starts on a plate the player has in hand,
+  // not in the middle of a swing (or of the device settling after homing)
+  if (waiting_) {
+    place_ball(Vec3::Zero());
+    const bool calm = Eigen::AngleAxisd(plate_q_).angle() < kDropTilt_rad;
+    level_since_s_ = calm ? std::min(level_since_s_, t_s) : t_s;
+    if (t_s - level_since_s_ >= kDropAfter_s) {
+      waiting_ = false;
+      round_start_s_ = t_s;
+    }
+  }
   step_world(dt_s);
 
-  // rounds: a ball under the plate has fallen; a new one starts at the centre
+  // rounds: a ball under the plate has fallen; the next one waits over the centre
   const Vec3 ball = world_->pose(ball_).position_m;
-  if (ball.z() < config_.plate_height_m - kFallBelow_m) {
+  if (!waiting_ && ball.z() < config_.plate_height_m - kFallBelow_m) {
     ++rounds_;
     last_round_s_ = t_s - round_start_s_;
     best_s_ = std::max(best_s_, last_round_s_);
-    new_ball(drop_point());
-    round_start_s_ = t_s;
+    waiting_ = true;
+    level_since_s_ = t_s;
+    place_ball(Vec3::Zero());
   }
 
   const Vec3 centring = -config_.centring_Nm_rad * hand_tilt - config_.centring_Nm_s_rad * omega;
@@ -187,7 +200,8 @@ void BallBeamScene::annotate(engine::HapticSnapshot& s) const {
   annotate_params(s);
   BallBeamView v;
   v.falls = rounds_;
-  v.balance_s = now_s_ - round_start_s_;
+  v.waiting = waiting_;
+  v.balance_s = waiting_ ? 0.0 : now_s_ - round_start_s_;
   v.best_s = best_s_;
   v.last_round_s = last_round_s_;
   const engine::BodyPose b = world_->pose(ball_);
@@ -239,7 +253,10 @@ void BallBeamScene::home_camera(engine::OrbitCamera& c) const {
 std::string BallBeamScene::overlay(const engine::HapticSnapshot& s) const {
   const BallBeamView v = engine::read_view<BallBeamView>(s);
   char line[128];
-  std::snprintf(line, sizeof line, "balance %.1f s   best %.1f s   falls %d", v.balance_s, v.best_s, v.falls);
+  if (v.waiting)
+    std::snprintf(line, sizeof line, "level the plate to drop a ball   best %.1f s   falls %d", v.best_s, v.falls);
+  else
+    std::snprintf(line, sizeof line, "balance %.1f s   best %.1f s   falls %d", v.balance_s, v.best_s, v.falls);
   return line;
 }
 

@@ -10,18 +10,21 @@ const std::vector<Param<BallBeamConfig>>& ball_beam_params() {
   constexpr Use setup = Use::setup;
   static const std::vector<P> table = {
       // what the hand feels: the panel's
-      {{"feel.torque_gain", "torque display gain", "", 0.0, 3.0, chosen,
-        "the ball's torque, times k, times this, is displayed"},
+      {{"feel.torque_gain", "torque display gain", "", 0.0, 3.0, seed,
+        "seed 001 displays the virtual torque itself: the ball's torque, times k, times this (1), is displayed"},
        FALCONRY_FIELD(BallBeamConfig, torque_gain)},
-      {{"feel.centring_Nm_rad", "centring spring", "N m/rad", 0.0, 0.3, chosen, "a spring toward the level plate"},
+      {{"feel.centring_Nm_rad", "centring spring", "N m/rad", 0.0, 0.3, chosen,
+        "a spring toward the level plate: off, as in seed 001 (a still hand keeps the ball without it)"},
        FALCONRY_FIELD(BallBeamConfig, centring_Nm_rad)},
-      {{"feel.centring_Nm_s_rad", "centring damper", "N m s/rad", 0.0, 0.02, chosen, "the centring spring's damper"},
+      {{"feel.centring_Nm_s_rad", "centring damper", "N m s/rad", 0.0, 0.02, chosen,
+        "the centring spring's damper: off, as the spring"},
        FALCONRY_FIELD(BallBeamConfig, centring_Nm_s_rad)},
       {{"device.rotation_k", "rotation scaling k", "", 0.5, 4.0, seed,
-        "seed 000, section 4: quaternion rotation scaling with a constant k of 2"},
+        "seed 001: the plate follows the device (1); seed 000's quaternion scaling turns it k times the hand"},
        FALCONRY_FIELD(BallBeamConfig, rotation_k)},
       {{"feel.mode", "displayed torque", "", 0.0, 1.0, chosen,
-        "contact, Bullet's contact wrench of the ball on the plate, with analytic (seed 001, eq. 21) as its check",
+        "analytic, seed 001's eq. (21) while the ball is on the plate; contact, Bullet's contact wrench, also "
+        "carries the ball's bounces and inertia (measured: on the stiff plate its chatter reached the wrist's hand)",
         Use::live, {"contact", "analytic"}},
        FALCONRY_FIELD(BallBeamConfig, mode)},
       // the ball
@@ -54,10 +57,11 @@ const std::vector<Param<BallBeamConfig>>& ball_beam_params() {
        FALCONRY_FIELD(BallBeamConfig, plate_mass_kg)},
       // the virtual coupling that turns the plate toward the hand, plate side
       {{"coupling.stiffness_Nm_rad", "plate coupling stiffness", "N m/rad", 0.01, 100.0, chosen,
-        "with the plate and a ball: about 3 Hz", setup},
+        "the plate follows the device: the heaviest ball torque (0.2 N m) tilts it 0.56 degrees off the hand's aim",
+        setup},
        FALCONRY_FIELD(BallBeamConfig, coupling_Nm_rad)},
       {{"coupling.damping_Nm_s_rad", "plate coupling damping", "N m s/rad", 0.0, 10.0, chosen,
-        "near critical damping", setup},
+        "near critical damping with the plate and a ball", setup},
        FALCONRY_FIELD(BallBeamConfig, coupling_Nm_s_rad)},
       // the room
       {{"room.half_size_m", "room half size", "m", 1.0, 20.0, chosen, "a 5 m square room with four walls (the seed's)",

@@ -27,21 +27,24 @@ struct BallBeamConfig {
   double plate_height_m = 1.0;  // its centre above the floor: a table's height
   double plate_mass_kg = 0.3;   // a light (balsa-like) plate: quick on its coupling
   // the virtual coupling that turns the plate toward the hand's (scaled)
-  // orientation, plate side: about 3 Hz with the plate and a ball, damped
-  // near critically (chosen)
-  double coupling_Nm_rad = 2.0;
-  double coupling_Nm_s_rad = 0.12;
+  // orientation, plate side: stiff enough that the plate follows the device
+  // (the heaviest ball torque, m g times the half size, 0.2 N m, tilts it
+  // 0.56 degrees from the hand's aim), damped near critically with the plate
+  // and a ball (chosen, measured: 2 N m/rad let the ball's own weight tilt
+  // the plate under a still hand, and it rolled off)
+  double coupling_Nm_rad = 20.0;
+  double coupling_Nm_s_rad = 1.0;
   double room_half_m = 2.5;
   double wall_height_m = 2.5;
   // how the device drives it
-  double rotation_k = 2.0;      // seed 000's constant law
+  double rotation_k = 1.0;
   double max_tilt_rad = 0.45;   // about 26 degrees
   double lever_m = 0.05;        // single Falcon: 5 cm of travel tilts it 1 rad
   // what the hand feels (gains in the panel; seeds here)
   double torque_gain = 1.0;
-  double centring_Nm_rad = 0.05;
-  double centring_Nm_s_rad = 0.002;
-  int mode = 0;  // 0: Bullet's contact wrench, 1: eq. (21)
+  double centring_Nm_rad = 0.0;
+  double centring_Nm_s_rad = 0.0;
+  int mode = 1;  // 0: Bullet's contact wrench, 1: eq. (21), the seed's
 };
 
 const std::vector<Param<BallBeamConfig>>& ball_beam_params();

@@ -1,6 +1,7 @@
 #include "scenes/ball_beam/ball_beam_player.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "core/rotation.hpp"
@@ -8,13 +9,19 @@
 
 namespace falconry::scenes {
 
-// A player who keeps the ball centred. Outer loop: a PD law on the ball's
-// place on the plate gives the acceleration wanted, hence the tilt that gives
-// it on a rolling ball (a = 5/7 g sin tilt). Inner loop: the displayed torque
-// pushes the hand, so the hand's aim is corrected by the integral of the
-// plate's tilt error, as a person leans into a load they feel. Gains chosen
-// for about a second to settle; the inner loop slower (6 to 15 /s): at 30 /s
-// it oscillated against the device's and the plate's lag.
+// A player who steers the ball round a circle on the plate, as seed 001's
+// operator keeps balancing and moving the ball: both tilt axes carry torque
+// all the time. The circle: 8 cm across the centre's radius, a lap every 5 s
+// (chosen: the ball a third of the way to the edge, and both joints' torques
+// oscillating in every 5 s window), reached on a 2 s spiral out from the
+// centre where the ball drops. Outer loop: a PD law on the ball's place
+// about the path, plus the path's own acceleration, gives the acceleration
+// wanted, hence the tilt that gives it on a rolling ball (a = 5/7 g sin
+// tilt). Inner loop: the displayed torque pushes the hand, so the hand's aim
+// is corrected by the integral of the plate's tilt error, as a person leans
+// into a load they feel. Gains chosen for about a second to settle; the
+// inner loop slower (6 to 15 /s): at 30 /s it oscillated against the
+// device's and the plate's lag.
 devices::PoseTrajectory ball_beam_player(BallBeamScene& scene) {
   struct Aim {
     Vec3 correction = Vec3::Zero();  // rotation vector added to the wanted tilt
@@ -23,11 +30,16 @@ devices::PoseTrajectory ball_beam_player(BallBeamScene& scene) {
   auto aim = std::make_shared<Aim>();
   return [&scene, aim](double t) {
     const Vec3 p = scene.ball_on_plate_m(), v = scene.ball_velocity_m_s();
-    const double kp = 1.6, kd = 2.5, roll = 5.0 / 7.0 * 9.81;
+    const double kp = 4.0, kd = 4.0, roll = 5.0 / 7.0 * 9.81;
+    constexpr double kRadius_m = 0.07, kLap_s = 8.0, kSpiral_s = 3.0;
+    const double w = 2.0 * M_PI / kLap_s, since = scene.round_s();
+    const double r = scene.ball_waiting() ? 0.0 : kRadius_m * std::min(1.0, since / kSpiral_s);
+    const Vec3 along(std::cos(w * since), std::sin(w * since), 0.0), across(-along.y(), along.x(), 0.0);
+    const Vec3 p_path = r * along, v_path = r * w * across, a_path = -w * w * p_path;
     // the wrist's hand (1.5 N m/rad) gives more under the torque it feels than
     // the stylus' two grips (about 3.4 N m/rad): it leans in faster
     const double ki = scene.degrees_of_freedom() == 6 ? 15.0 : 6.0;
-    const Vec3 a = -kp * p - kd * v;
+    const Vec3 a = a_path - kp * (p - p_path) - kd * (v - v_path);
     const double ty = std::clamp(a.x() / roll, -0.3, 0.3), tx = std::clamp(-a.y() / roll, -0.3, 0.3);
     const Eigen::Quaterniond tilt(Eigen::AngleAxisd(tx, Vec3::UnitX()) * Eigen::AngleAxisd(ty, Vec3::UnitY()));
     // each emulator calls this from its own substeps, a little out of step

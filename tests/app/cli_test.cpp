@@ -413,7 +413,8 @@ TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
 // were skipped)
 TEST_F(Cli, AnExperimentsSessionCsvThatFillsTheDiskDoesNotCostTheResults) {
   FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT();
-  const Result r = run_limited("ulimit -f 600; trap '' XFSZ;",
+  // 200 kB: the session's 290 kB does not fit, the results' 115 kB and 125 kB do
+  const Result r = run_limited("ulimit -f 400; trap '' XFSZ;",
                                "experiment ball-beam --duration 0.6 --session-csv --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("session.csv' failed (disk full?): it holds the first "));

@@ -3,6 +3,7 @@
 // input is exit code 2.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -28,7 +29,10 @@ using testing::temp;
 struct BallBeamRun {
   int rows = 0;
   double falls = -1;
+  double balance_s = 0;
   double max_off_centre_m = 0;
+  // the ball's torque on the plate about x and y, rms over each whole 5 s window
+  std::vector<std::array<double, 2>> window_rms_Nm;
 };
 
 BallBeamRun read_ball_beam_csv(const fs::path& csv) {
@@ -36,6 +40,7 @@ BallBeamRun read_ball_beam_csv(const fs::path& csv) {
   std::string line;
   std::getline(f, line);
   BallBeamRun r;
+  std::vector<std::array<double, 3>> sums;
   while (std::getline(f, line)) {
     std::vector<double> v;
     std::stringstream ss(line);
@@ -43,13 +48,21 @@ BallBeamRun read_ball_beam_csv(const fs::path& csv) {
     while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
     ++r.rows;
     r.falls = v.back();
+    r.balance_s = v[v.size() - 2];
     r.max_off_centre_m = std::max(r.max_off_centre_m, std::hypot(v[4], v[5]));
+    const auto window = static_cast<std::size_t>(v[0] / 5.0);
+    if (window >= sums.size()) sums.resize(window + 1, {0.0, 0.0, 0.0});
+    sums[window][0] += v[6] * v[6];
+    sums[window][1] += v[7] * v[7];
+    sums[window][2] += 1.0;
   }
+  for (const auto& w : sums)
+    if (w[2] > 4000) r.window_rms_Nm.push_back({std::sqrt(w[0] / w[2]), std::sqrt(w[1] / w[2])});
   return r;
 }
 
-TEST(BallBeamExperiment, TheScriptedOperatorKeepsTheBallOnThePlateFor20Seconds) {
-  for (const char* device : {"emulated-falcon-wrist", "emulated-dual-falcon"}) {
+TEST(BallBeamExperiment, TheScriptedOperatorSteersTheBallRoundThePlateFor20Seconds) {
+  for (const char* device : {"emulated-falcon-wrist", "emulated-dual-falcon", "emulated"}) {
     ExperimentOptions o;
     o.config.out = temp(std::string("ball_beam_") + device);
     fs::remove_all(o.config.out);
@@ -60,9 +73,35 @@ TEST(BallBeamExperiment, TheScriptedOperatorKeepsTheBallOnThePlateFor20Seconds) 
     const BallBeamRun r = read_ball_beam_csv(o.config.out / "ball_beam.csv");
     EXPECT_NEAR(r.rows, 20000, 2) << device;
     EXPECT_EQ(r.falls, 0.0) << device << ": the ball never fell\n" << out.str();
+    EXPECT_GT(r.balance_s, 18.0) << device << ": the first ball dropped within 2 s";
     EXPECT_LT(r.max_off_centre_m, 0.15) << device << ": and stayed well inside the 20 cm half-plate";
+    // seed 001's operator keeps the ball moving: both axes carry torque in
+    // every 5 s window after the first (a 7 cm circle gives about 50 mN m rms)
+    ASSERT_EQ(r.window_rms_Nm.size(), 4u);
+    for (std::size_t w = 1; w < r.window_rms_Nm.size(); ++w)
+      for (int axis = 0; axis < 2; ++axis)
+        EXPECT_GT(r.window_rms_Nm[w][static_cast<std::size_t>(axis)], 0.02)
+            << device << ": window " << w << ", about " << "xy"[axis];
     EXPECT_TRUE(fs::exists(o.config.out / "ball_beam_torques.png"));
     EXPECT_FALSE(fs::exists(o.config.out / "session.csv")) << "only with --session-csv";
+    fs::remove_all(o.config.out);
+  }
+}
+
+TEST(BallBeamExperiment, AStillHandKeepsTheBallOnTheLevelPlateForAMinute) {
+  for (const char* device : {"emulated-falcon-wrist", "emulated-dual-falcon", "emulated"}) {
+    ExperimentOptions o;
+    o.config.out = temp(std::string("ball_beam_still_") + device);
+    fs::remove_all(o.config.out);
+    o.device = device;
+    o.operator_kind = "still";
+    o.duration_s = 60.0;
+    std::ostringstream out, err;
+    ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
+    const BallBeamRun r = read_ball_beam_csv(o.config.out / "ball_beam.csv");
+    EXPECT_EQ(r.falls, 0.0) << device << "\n" << out.str();
+    EXPECT_GT(r.balance_s, 58.0) << device << ": the ball dropped on the level plate within 2 s";
+    EXPECT_LT(r.max_off_centre_m, 0.01) << device << ": and stayed near the centre where it dropped";
     fs::remove_all(o.config.out);
   }
 }
@@ -115,8 +154,8 @@ TEST(BallBeamExperiment, InAnalyticModeJoint4GetsNoTorqueWhileJoints5And6Do) {
   }
   EXPECT_GT(analytic, 5000);
   EXPECT_LT(max4, 1e-12) << "no vertical torque, and joint 4's axis is vertical (zero to rounding)";
-  EXPECT_GT(max5, 5e-4) << "the first ball starts on the x axis: joint 5 sees less, but not nothing";
-  EXPECT_GT(max6, 2e-3);
+  EXPECT_GT(max5, 0.02) << "the ball goes round the plate: both joints carry its torque";
+  EXPECT_GT(max6, 0.02);
 }
 
 TEST(BallBeamExperiment, BadInputIsExitCodeTwo) {
@@ -127,6 +166,10 @@ TEST(BallBeamExperiment, BadInputIsExitCodeTwo) {
   EXPECT_EQ(run_experiment(o, out, err), 2);
   EXPECT_NE(err.str().find("--operator human"), std::string::npos) << err.str();
   o.device = "emulated-falcon-wrist";
+  o.operator_kind = "human";  // nobody would hold it
+  EXPECT_EQ(run_experiment(o, out, err), 2);
+  EXPECT_NE(err.str().find("nobody holds an emulated device"), std::string::npos) << err.str();
+  o.operator_kind = "still";
   o.duration_s = -1;
   EXPECT_EQ(run_experiment(o, out, err), 2);
   fs::remove_all(o.config.out);

@@ -73,23 +73,34 @@ TEST(BallBeam, TheBallRollsTowardTheLoweredEdge) {
   EXPECT_LT(s.ball_on_plate_m().y(), y0 - 0.005);
 }
 
-TEST(BallBeam, AFallenBallEndsTheRoundAndANewOneIsPlaced) {
+TEST(BallBeam, AFallenBallEndsTheRoundAndTheNextWaitsForALevelPlate) {
   BallBeamScene s;
   s.attach(6);
   engine::HapticSnapshot snap;
   double t = 0.0;
-  (void)s.tick(held(Quaterniond::Identity()), t, kDt);  // home: level
   const Quaterniond tilted(AngleAxisd(0.25, Vec3::UnitY()));
+  for (int i = 0; i < 1000; ++i) (void)s.tick(held(tilted), t += kDt, kDt);
+  EXPECT_TRUE(s.ball_waiting()) << "no ball drops on a tilted plate";
+  for (int i = 0; i < 1000; ++i) (void)s.tick(held(Quaterniond::Identity()), t += kDt, kDt);
+  ASSERT_FALSE(s.ball_waiting()) << "the plate is level: the ball dropped";
+  EXPECT_LT(s.ball_on_plate_m().head<2>().norm(), 1e-3) << "at the centre";
   for (int i = 0; i < 4000 && s.rounds() == 0; ++i) (void)s.tick(held(tilted), t += kDt, kDt);
   ASSERT_EQ(s.rounds(), 1) << "the ball rolled off the lowered edge";
   s.annotate(snap);
   const BallBeamView view = engine::read_view<BallBeamView>(snap);
   EXPECT_EQ(view.falls, 1);
   EXPECT_GT(view.last_round_s, 0.3) << "the round lasted while the ball rolled";
-  EXPECT_LT(view.balance_s, 0.01) << "a new round started";
-  EXPECT_NEAR(std::hypot(s.ball_on_plate_m().x(), s.ball_on_plate_m().y()), 0.04, 0.005)
-      << "the new ball is dropped 4 cm from the centre";
+  EXPECT_TRUE(view.waiting) << "the next ball waits";
+  EXPECT_EQ(view.balance_s, 0.0);
   EXPECT_NE(s.overlay(snap).find("falls 1"), std::string::npos);
+  EXPECT_NE(s.overlay(snap).find("level the plate"), std::string::npos) << s.overlay(snap);
+  // swinging through level does not drop it: level for 0.3 s does
+  for (int i = 0; i < 20; ++i) (void)s.tick(held(Quaterniond::Identity()), t += kDt, kDt);
+  for (int i = 0; i < 500; ++i) (void)s.tick(held(tilted), t += kDt, kDt);
+  EXPECT_TRUE(s.ball_waiting());
+  for (int i = 0; i < 1000; ++i) (void)s.tick(held(Quaterniond::Identity()), t += kDt, kDt);
+  EXPECT_FALSE(s.ball_waiting());
+  EXPECT_EQ(s.rounds(), 1);
 }
 
 TEST(BallBeam, TheHandFeelsKTimesTheBallsTorqueAndNothingAboutTheVertical) {
@@ -97,6 +108,7 @@ TEST(BallBeam, TheHandFeelsKTimesTheBallsTorqueAndNothingAboutTheVertical) {
   c.centring_Nm_rad = 0.0;
   c.centring_Nm_s_rad = 0.0;
   c.mode = 1;
+  c.rotation_k = 2.0;  // seed 000's scaling: by virtual work the hand feels k times the torque
   BallBeamScene s(c);
   s.attach(6);
   s.new_ball(Vec3(0.1, 0.0, 0.0));
@@ -123,12 +135,14 @@ TEST(BallBeam, TheHandFeelsKTimesTheBallsTorqueAndNothingAboutTheVertical) {
   EXPECT_EQ(w.torque_Nm, Vec3::Zero());
 }
 
-TEST(BallBeam, ButtonOneReHomesThePlateWhereTheHandIs) {
-  BallBeamScene s(held_firmly());
+TEST(BallBeam, ThePlateIsLevelAtTheDevicesLevelAndButtonOneReHomesItWhereTheHandIs) {
+  BallBeamConfig c = held_firmly();
+  c.rotation_k = 2.0;
+  BallBeamScene s(c);
   s.attach(6);
   double t = 0.0;
-  (void)s.tick(held(Quaterniond::Identity()), t, kDt);  // the first sample is home
   const Quaterniond leaning(AngleAxisd(0.1, Vec3::UnitX()));
+  // the first sample is not home: the device's own level is
   for (int i = 0; i < 200; ++i) (void)s.tick(held(leaning), t += kDt, kDt);
   // k = 2: the plate leans twice as far
   EXPECT_NEAR(Eigen::AngleAxisd(s.plate_orientation()).angle(), 0.2, 0.01);
