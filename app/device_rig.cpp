@@ -93,7 +93,7 @@ std::string device_name(const DeviceChoice& c) {
 // Owns the parts; members are destroyed in reverse order: device, drivers, transports.
 struct DeviceRig::Parts {
   std::vector<std::unique_ptr<FalconTransport>> falcon_transports;
-  std::vector<const FalconEmulator*> emulators;  // the transports, when emulated
+  std::vector<FalconEmulator*> emulators;  // the transports, when emulated
   std::vector<std::unique_ptr<ScriptedHand>> grip_hands;
   std::unique_ptr<ByteStream> wrist_stream;
   std::unique_ptr<devices::WristHand> wrist_hand;
@@ -103,6 +103,10 @@ struct DeviceRig::Parts {
   DualFalconGeometry geometry;
   std::unique_ptr<HapticDevice> device;
 };
+
+void DeviceRig::press_buttons(std::uint8_t buttons) {
+  if (!parts_->emulators.empty()) parts_->emulators.front()->set_buttons(buttons);
+}
 
 DeviceRig::~DeviceRig() {
   if (device_) device_->stop();

@@ -4,6 +4,7 @@
 // devices by destroying one rig and building another.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -65,6 +66,9 @@ class DeviceRig {
   const DeviceChoice& choice() const { return options_.choice; }
   // the emulated operator, or nullptr for a real device
   devices::OperatorHand* hand() { return hand_.get(); }
+  // an emulated device's buttons, as held down now (the first Falcon's: a
+  // stylus reports either Falcon's); nothing on real devices
+  void press_buttons(std::uint8_t buttons);
   // what the emulated hand pushes with, for the record (nullptr for a real device)
   const devices::HandProbe* hand_probe() const { return probe_.get(); }
   // the device's virtual fixtures (the stylus' spherical constraint), for the runtime

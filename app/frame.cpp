@@ -17,7 +17,8 @@ void draw_frame(Platform& platform, engine::Renderer& renderer, Session& session
   // the scene left of the panel, in framebuffer pixels
   const int w = platform.width(), h = platform.height();
   const float pixels_per_point = static_cast<float>(w) / std::max(1.0f, platform.ui_width());
-  const int scene_w = std::max(1, w - static_cast<int>(o.panel_width * pixels_per_point));
+  const float panel_w = o.panel_width > 0.0f && panel.width > 0.0f ? panel.width : o.panel_width;
+  const int scene_w = std::max(1, w - static_cast<int>(panel_w * pixels_per_point));
   renderer.render(list, engine::render_view(o.view, scene_w, h), scene_w, h);
   ImGui_ImplOpenGL3_NewFrame();
   platform.new_ui_frame();

@@ -96,6 +96,12 @@ WindowInput GlfwPlatform::poll() {
   in.up = static_cast<float>(key(GLFW_KEY_E)) - static_cast<float>(key(GLFW_KEY_Q));
   in.ui_wants_mouse = ImGui::GetIO().WantCaptureMouse;
   in.ui_wants_keyboard = ImGui::GetIO().WantCaptureKeyboard;
+  if (!in.ui_wants_keyboard) {
+    const int keys[4] = {GLFW_KEY_1, GLFW_KEY_2, GLFW_KEY_3, GLFW_KEY_4};
+    for (int b = 0; b < 4; ++b)
+      if (key(keys[b])) in.device_buttons = static_cast<std::uint8_t>(in.device_buttons | (1u << b));
+    if (key(GLFW_KEY_SPACE)) in.device_buttons |= 1u;
+  }
   return in;
 }
 

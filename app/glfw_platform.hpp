@@ -3,6 +3,8 @@
 // (keys, mouse, wheel) between frames.
 #pragma once
 
+#include <cstdint>
+
 #include <memory>
 #include <string>
 
@@ -20,6 +22,8 @@ struct WindowInput {
   bool left = false, right = false, middle = false, shift = false, ctrl = false;
   // the walking camera's keys: W A S D Q E
   float forward = 0.0f, sideways = 0.0f, up = 0.0f;
+  // an emulated device's buttons, held down: keys 1 to 4 (Space is button 1 too)
+  std::uint8_t device_buttons = 0;
   bool ui_wants_mouse = false, ui_wants_keyboard = false;  // the panel has them
 };
 

@@ -38,9 +38,12 @@ bool combo(const char* label, std::string& value, const std::vector<std::string>
 bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
   ImGui::PushID(p.key.c_str());
   bool changed = false;
+  // the name and unit in full, on a line of their own (wrapped in a narrow panel)
+  ImGui::TextWrapped("%s", p.titled().c_str());
+  const bool label_hovered = ImGui::IsItemHovered();
   const float avail = ImGui::GetContentRegionAvail().x;
   if (p.is_choice()) {
-    ImGui::SetNextItemWidth(0.56f * avail + ImGui::GetStyle().ItemSpacing.x);
+    ImGui::SetNextItemWidth(0.78f * avail + ImGui::GetStyle().ItemSpacing.x);
     int index = static_cast<int>(p.clamp(value));
     if (ImGui::BeginCombo("##choice", p.choices[static_cast<std::size_t>(index)].c_str())) {
       for (std::size_t i = 0; i < p.choices.size(); ++i)
@@ -51,12 +54,12 @@ bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
       ImGui::EndCombo();
     }
   } else {
-    ImGui::SetNextItemWidth(0.34f * avail);
+    ImGui::SetNextItemWidth(0.5f * avail);
     const double min = p.min, max = p.max;
     changed |= ImGui::SliderScalar("##drag", ImGuiDataType_Double, &value, &min, &max, "%.4g",
                                    ImGuiSliderFlags_AlwaysClamp);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(0.22f * avail);
+    ImGui::SetNextItemWidth(0.28f * avail);
     double exact = value;
     if (ImGui::InputDouble("##exact", &exact, 0.0, 0.0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue)) {
       value = p.clamp(exact);
@@ -69,9 +72,7 @@ bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
     value = start;
     changed = true;
   }
-  ImGui::SameLine();
-  ImGui::TextUnformatted(p.titled().c_str());
-  if (ImGui::IsItemHovered()) {
+  if (label_hovered || ImGui::IsItemHovered()) {
     ImGui::SetTooltip("%s\nfrom %.6g to %.6g; started at %.6g\n%s%s%s", p.key.c_str(), p.min, p.max, start,
                       p.origin == Origin::seed ? "seed" : "chosen", p.note.empty() ? "" : ": ", p.note.c_str());
   }
@@ -151,13 +152,25 @@ void PlotHistory::ordered(const Series& series, std::vector<float>& out) const {
 
 void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* s, float width, float height,
                 float panel_width) {
-  ImGui::SetNextWindowPos(ImVec2(width - panel_width, 0.0f), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(panel_width, height), ImGuiCond_Always);
-  ImGui::Begin("Falconry", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  // on the right, the window's height; its left edge drags (from 300 points
+  // to most of the window), and the scene takes what is left
+  const float min_width = std::min(300.0f, width), max_width = std::max(min_width, 0.8f * width);
+  const float w = std::clamp(st.width > 0.0f ? st.width : panel_width, min_width, max_width);
+  ImGui::SetNextWindowPos(ImVec2(width - w, 0.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, height), ImGuiCond_Always);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(min_width, height), ImVec2(max_width, height));
+  ImGui::Begin("Falconry", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
+  st.width = ImGui::GetWindowWidth();
   if (st.map_widgets) {
     const ImVec2 p = ImGui::GetWindowPos();
-    st.widgets["panel"] = {p.x, p.y, panel_width, height};
+    st.widgets["panel"] = {p.x, p.y, st.width, height};
   }
+  // the sections scroll; the record line and the last message stay in view below them
+  const float wrap = ImGui::GetContentRegionAvail().x;
+  const float message_h =
+      st.message.empty() ? 0.0f : ImGui::CalcTextSize(st.message.c_str(), nullptr, false, wrap).y + ImGui::GetStyle().ItemSpacing.y;
+  const float footer_h = 2.0f * ImGui::GetFrameHeightWithSpacing() + ImGui::GetStyle().ItemSpacing.y + message_h;
+  ImGui::BeginChild("sections", ImVec2(0.0f, -footer_h));
 
   // --- scene and device ---
   if (ImGui::CollapsingHeader("Scene and device", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -165,17 +178,28 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     combo("device", st.device, device_names());
     if (ImGui::Button("switch")) st.switch_requested = true;
     remember(st, "switch");
+    if (DeviceRig* rig = session.rig(); rig && rig->hand() && session.scene()) {
+      ImGui::SetNextItemWidth(0.5f * ImGui::GetContentRegionAvail().x);
+      ImGui::SliderFloat("mouse sensitivity", &st.mouse_sensitivity, 0.1f, 10.0f, "%.2f x",
+                         ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+      remember(st, "mouse_sensitivity");
+      const scenes::MouseMapping m =
+          session.scene()->mouse(s ? s->params : session.published_params());
+      ImGui::TextWrapped("mouse: %.3f mm and %.2f degrees a pixel; keys 1 to 4 (Space: 1) press the device's buttons",
+                         1e3 * st.mouse_sensitivity * m.metres_per_px,
+                         180.0 / 3.14159265358979 * st.mouse_sensitivity * m.rad_per_px);
+    }
   }
 
   // --- status ---
   if (ImGui::CollapsingHeader("Device status", ImGuiTreeNodeFlags_DefaultOpen)) {
     // a headless frame is drawn from the run's rows once the run is over: it says so, and when
     const bool replay = st.replay_t_s >= 0.0;
-    if (replay) ImGui::Text("replay of the run at t = %.2f s: %s", st.replay_t_s, session.message().c_str());
-    else ImGui::Text("%s: %s", to_string(session.phase()), session.message().c_str());
+    if (replay) ImGui::TextWrapped("replay of the run at t = %.2f s: %s", st.replay_t_s, session.message().c_str());
+    else ImGui::TextWrapped("%s: %s", to_string(session.phase()), session.message().c_str());
     if (DeviceRig* rig = session.rig(); rig && !replay && session.phase() == SessionPhase::kRunning) {
       for (const auto& f : rig->falcons())
-        ImGui::Text("%s: %s, firmware %s, homed %c%c%c", f.name.c_str(), f.phase.c_str(), f.firmware ? "yes" : "no",
+        ImGui::TextWrapped("%s: %s, firmware %s, homed %c%c%c", f.name.c_str(), f.phase.c_str(), f.firmware ? "yes" : "no",
                     f.homed[0] ? '1' : '-', f.homed[1] ? '2' : '-', f.homed[2] ? '3' : '-');
     }
     if (s) {
@@ -183,12 +207,12 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       ImGui::Text("connected %s   buttons %c%c%c%c", (s->faults & engine::kFaultDisconnected) ? "no" : "yes",
                   (s->buttons & 1) ? 'A' : '-', (s->buttons & 2) ? 'B' : '-', (s->buttons & 4) ? 'C' : '-',
                   (s->buttons & 8) ? 'D' : '-');
-      ImGui::Text("loop %.1f Hz, period error p50 %.0f p99 %.0f p99.9 %.0f max %.0f us", l.achieved_rate_hz,
+      ImGui::TextWrapped("loop %.1f Hz, period error p50 %.0f p99 %.0f p99.9 %.0f max %.0f us", l.achieved_rate_hz,
                   us(l.period_error_p50), us(l.period_error_p99), us(l.period_error_p999), us(l.period_error_max));
-      ImGui::Text("compute p50 %.1f us, overruns %llu, ramp %.0f %%", us(l.compute_p50),
+      ImGui::TextWrapped("compute p50 %.1f us, overruns %llu, ramp %.0f %%", us(l.compute_p50),
                   static_cast<unsigned long long>(s->overruns), 100.0 * s->ramp);
-      ImGui::Text("faults:%s (%u so far)", fault_text(s->faults).c_str(), s->fault_count);
-      ImGui::Text("device faults:%s (%u so far)", devices::device_fault_text(s->device_faults).c_str(),
+      ImGui::TextWrapped("faults:%s (%u so far)", fault_text(s->faults).c_str(), s->fault_count);
+      ImGui::TextWrapped("device faults:%s (%u so far)", devices::device_fault_text(s->device_faults).c_str(),
                   s->device_fault_count);
       if (s->device_faults && ImGui::IsItemHovered()) {
         std::string tip;
@@ -262,8 +286,11 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     scatter(st.history);
   }
 
-  // --- record and screenshot ---
-  if (ImGui::CollapsingHeader("Record", ImGuiTreeNodeFlags_DefaultOpen)) {
+  ImGui::EndChild();
+  ImGui::Separator();
+
+  // --- record and screenshot, and the last message: always in view ---
+  {
     char path[256];
     std::snprintf(path, sizeof path, "%s", st.record_path.c_str());
     if (ImGui::InputText("csv", path, sizeof path)) st.record_path = path;
@@ -288,7 +315,10 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     ImGui::SameLine();
     ImGui::Checkbox("vsync", &st.vsync);
   }
-  if (!st.message.empty()) ImGui::TextWrapped("%s", st.message.c_str());
+  if (!st.message.empty()) {
+    ImGui::TextWrapped("%s", st.message.c_str());
+    remember(st, "message");
+  }
   ImGui::End();
 }
 
@@ -311,8 +341,12 @@ void draw_help(PanelState& st) {
   ImGui::TextUnformatted(
       "Emulated device (no hardware):\n"
       "  left-drag      move the grip in the view plane\n"
+      "                 (ball and beam: tilt the plate, 0.1 degrees a pixel)\n"
       "  right-drag     rotate the grip (6-DOF and 5-DOF)\n"
       "  wheel          push the grip away / pull it toward you\n"
+      "  1 2 3 4        hold the device's buttons (Space: button 1;\n"
+      "                 needle: the clutch, ball and beam: re-home)\n"
+      "  the panel's mouse sensitivity scales all of these\n"
       "Camera:\n"
       "  middle-drag    orbit     shift+middle-drag  pan\n"
       "  ctrl+wheel     zoom      C  orbit / walk camera\n"

@@ -40,6 +40,9 @@ struct PanelState {
   // nothing of this frame (the snapshot it shows) is still in use
   bool switch_requested = false;
   bool vsync = true;
+  float width = 0.0f;  // the panel's, as the user dragged it (0: the frame's default)
+  // the emulated hand's mouse: times the scene's resolution (0.1 to 10)
+  float mouse_sensitivity = 1.0f;
   bool show_help = false;
   PlotHistory history;
   // each named widget's rectangle (x, y, w, h) in window pixels, for UI tests

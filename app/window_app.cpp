@@ -14,6 +14,7 @@
 #include "engine/haptic_loop.hpp"
 #include "engine/render/gl.hpp"
 #include "engine/render/renderer.hpp"
+#include "core/rotation.hpp"
 
 namespace falconry::app {
 
@@ -48,18 +49,34 @@ struct Controls {
 
   Mat4f view() const { return walking ? walk.view() : orbit.view(); }
 
-  // left-drag moves the target in the view plane, the wheel in depth,
-  // right-drag turns it; middle-drag orbits (shift: pans) or looks (walking)
-  void steer(const WindowInput& in, float dt_s, bool have_hand) {
+  // left-drag moves the target in the view plane (or, where the scene asks,
+  // in the floor plane, tilting a 5/6-DOF tool the same way), the wheel in
+  // depth, right-drag turns it; middle-drag orbits (shift: pans) or looks
+  // (walking). `m` times `sensitivity`: the grip's travel and turn per pixel.
+  void steer(const WindowInput& in, float dt_s, bool have_hand, const scenes::MouseMapping& m, double sensitivity,
+             bool tool_turns) {
     const Mat4f v = view();
     const Vec3f right = v.block<1, 3>(0, 0).transpose(), up = v.block<1, 3>(1, 0).transpose(),
                 back = v.block<1, 3>(2, 0).transpose();
     if (!in.ui_wants_mouse) {
-      const float metres_per_px = 0.0012f * orbit.distance_m;
-      if (in.left) target.position_m += (metres_per_px * (in.cursor_dx * right - in.cursor_dy * up)).cast<double>();
+      const double metres_per_px = sensitivity * m.metres_per_px, rad_per_px = sensitivity * m.rad_per_px;
+      const Vec3 dx = in.cursor_dx * right.cast<double>(), dy = in.cursor_dy * up.cast<double>();
+      if (in.left && m.drag_tilts) {
+        // screen right is the view's right, screen up is away from the viewer, both on the floor
+        const Vec3 r = Vec3(right.x(), right.y(), 0.0).cast<double>().normalized(),
+                   away = Vec3(-back.x(), -back.y(), 0.0).cast<double>().normalized();
+        const Vec3 d = in.cursor_dx * r - in.cursor_dy * away;
+        // as the scene's lever: moving right lowers the right edge, away the far one
+        if (tool_turns)
+          target.orientation = (rotation_exp(rad_per_px * Vec3(-d.y(), d.x(), 0.0)) * target.orientation).normalized();
+        else
+          target.position_m += metres_per_px * d;
+      } else if (in.left) {
+        target.position_m += metres_per_px * (dx - dy);
+      }
       if (in.right)
-        target.orientation = (Eigen::AngleAxisd(0.01 * in.cursor_dx, up.cast<double>()) *
-                              Eigen::AngleAxisd(0.01 * in.cursor_dy, right.cast<double>()) * target.orientation)
+        target.orientation = (Eigen::AngleAxisd(rad_per_px * in.cursor_dx, up.cast<double>()) *
+                              Eigen::AngleAxisd(rad_per_px * in.cursor_dy, right.cast<double>()) * target.orientation)
                                  .normalized();
       if (in.middle) {
         if (walking) walk.look(-0.005f * in.cursor_dx, -0.005f * in.cursor_dy);
@@ -68,7 +85,7 @@ struct Controls {
       }
       if (in.wheel != 0.0) {
         if (in.ctrl || !have_hand) orbit.zoom(std::pow(0.9f, static_cast<float>(in.wheel)));
-        else target.position_m -= (0.004 * in.wheel) * back.cast<double>();  // away from the viewer
+        else target.position_m -= (16.0 * metres_per_px * in.wheel) * back.cast<double>();  // away from the viewer
       }
     }
     if (walking && !in.ui_wants_keyboard) {
@@ -148,10 +165,18 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     if (in.camera) controls.walking = !controls.walking;
     if (in.screenshot) panel.screenshot_requested = true;
     devices::OperatorHand* hand = session.rig() ? session.rig()->hand() : nullptr;
-    controls.steer(in, dt, hand != nullptr);
-    if (hand && !hand->scripted()) hand->set_target(controls.target);
+    const engine::HapticSnapshot* latest = session.latest();
+    const scenes::MouseMapping mapping =
+        session.scene() ? session.scene()->mouse(latest ? latest->params : session.published_params())
+                        : scenes::MouseMapping{};
+    const bool tool_turns = session.rig() && session.rig()->choice().kind != DeviceKind::kFalcon;
+    controls.steer(in, dt, hand != nullptr, mapping, panel.mouse_sensitivity, tool_turns);
+    if (hand && !hand->scripted()) {
+      hand->set_target(controls.target);
+      session.rig()->press_buttons(in.device_buttons);
+    }
 
-    const engine::HapticSnapshot* s = session.latest();
+    const engine::HapticSnapshot* s = latest;
     if (s) panel.history.add(*s);
     engine::DrawList target;
     if (hand)

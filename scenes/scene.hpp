@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,18 @@ namespace falconry::scenes {
 inline constexpr std::size_t kMaxSceneParams = engine::kSnapshotParams;
 using engine::ParamValues;
 
+// How the window's mouse drives an emulated device's hand in a scene: the
+// grip's travel and the tool's turn per pixel (times the panel's mouse
+// sensitivity). The default: 60 mm of workspace in 240 px, 0.29 degrees a
+// pixel (chosen).
+struct MouseMapping {
+  double metres_per_px = 2.5e-4;  // left-drag
+  double rad_per_px = 0.005;      // right-drag
+  // left-drag moves the grip in the floor plane (a 3-DOF device) and tilts
+  // the tool the same way (5 and 6 DOF): the ball and beam's plate
+  bool drag_tilts = false;
+};
+
 class Scene : public engine::HapticTask {
  public:
   virtual std::string name() const = 0;  // as on the command line
@@ -44,6 +57,8 @@ class Scene : public engine::HapticTask {
   // Colgate and Brown's condition for these gains at this sample period,
   // where the scene is a spring and damper the hand touches (the wall)
   virtual std::optional<engine::PassivityCheck> passivity(const ParamValues&, double /*period_s*/) const { return {}; }
+  // the mouse's resolution here at these (the snapshot's) live values (render thread)
+  virtual MouseMapping mouse(const ParamValues& /*live*/) const { return {}; }
   // before the loop starts: what the device can sense (3: position only)
   virtual void attach(int /*degrees_of_freedom*/) {}
 };
@@ -80,6 +95,12 @@ class TableScene : public Scene {
   // after apply(): what follows from the new values
   virtual void applied() {}
   void annotate_params(engine::HapticSnapshot& s) const { s.params = values(); }
+  // a live parameter's value in `v`, by its key (a key not in the table is a bug: NaN)
+  double live_value(const ParamValues& v, const std::string& key) const {
+    for (std::size_t i = 0; i < live_specs_.size() && i < v.size(); ++i)
+      if (live_specs_[i].key == key) return live_specs_[i].clamp(v[i]);
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 
   Config config_;
 

@@ -162,7 +162,7 @@ void FalconEmulator::on_command(const FalconCommand& command, Nanos now) {
   } else {
     frozen_ = false;
   }
-  report.buttons = buttons_;
+  report.buttons = buttons_.load(std::memory_order_relaxed);
   report.homed = homed_;
   if (faults_.reply_loss_probability > 0.0 &&
       std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < faults_.reply_loss_probability) {

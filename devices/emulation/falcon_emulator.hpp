@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <random>
 
@@ -65,7 +66,8 @@ class FalconEmulator final : public FalconTransport {
 
   void set_actor(GripActor* actor) { actor_ = actor; }
   EmulatorFaults& faults() { return faults_; }
-  void set_buttons(std::uint8_t buttons) { buttons_ = buttons & kButtonsMask; }
+  // any thread (the window's keys press an emulated device's buttons)
+  void set_buttons(std::uint8_t buttons) { buttons_.store(buttons & kButtonsMask, std::memory_order_relaxed); }
 
   // what a test or a UI can look at
   bool firmware_running() const { return mode_ == Mode::runtime; }
@@ -125,7 +127,7 @@ class FalconEmulator final : public FalconTransport {
   bool torque_on_ = false;
   std::uint64_t commands_ = 0;
   std::array<int, 7> control_calls_{};
-  std::uint8_t buttons_ = 0;
+  std::atomic<std::uint8_t> buttons_{0};
   std::array<bool, 3> homed_{};
   std::int16_t frozen_count_ = 0;
   bool frozen_ = false;

@@ -21,6 +21,9 @@ constexpr double kG = 9.81;
 constexpr double kOmegaCutoffHz = 30.0;   // the hand's angular velocity filter
 constexpr double kTorqueCutoffHz = 40.0;  // the displayed torque's filter
 constexpr double kFallBelow_m = 0.15;    // the ball this far under the plate centre has fallen
+// the mouse's resolution: a pixel tilts the plate 0.1 degrees (the bound;
+// a person balances a ball within a few degrees, so 30 px or more of play)
+constexpr double kMouseTilt_rad_per_px = 0.1 * M_PI / 180.0;
 // a new ball drops once the plate has been within this of level this long (chosen)
 constexpr double kDropTilt_rad = 0.01;
 constexpr double kDropAfter_s = 0.3;
@@ -244,6 +247,14 @@ void BallBeamScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) c
   const Vec3f tau(static_cast<float>(v.tau_ball_Nm[0]), static_cast<float>(v.tau_ball_Nm[1]),
                   static_cast<float>(v.tau_ball_Nm[2]));
   d.torque_arrow(centre + Vec3f(0, 0, 0.05f), tau, 0.15f, 0.1f, Colour(0.2f, 0.8f, 0.35f, 1));
+}
+
+MouseMapping BallBeamScene::mouse(const ParamValues& live) const {
+  MouseMapping m;
+  m.rad_per_px = kMouseTilt_rad_per_px / live_value(live, "device.rotation_k");
+  m.metres_per_px = kMouseTilt_rad_per_px * config_.lever_m;
+  m.drag_tilts = true;
+  return m;
 }
 
 void BallBeamScene::home_camera(engine::OrbitCamera& c) const {

@@ -79,6 +79,8 @@ class BallBeamScene final : public TableScene<BallBeamConfig> {
   void home_camera(engine::OrbitCamera& camera) const override;
   std::string overlay(const engine::HapticSnapshot& snapshot) const override;
   void attach(int degrees_of_freedom) override { dof_ = degrees_of_freedom; }
+  // a pixel of left-drag tilts the plate 0.1 degrees, through k or the lever
+  MouseMapping mouse(const ParamValues& live) const override;
 
   // --- haptic thread (and the scripted operator, which runs there) ---
   // the ball relative to the plate centre, in the level plate's axes
