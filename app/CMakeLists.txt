@@ -28,6 +28,7 @@ add_library(falconry_app STATIC
   experiment_command.cpp
   needle_experiment.cpp
   panel.cpp
+  mouse_drag.cpp
   headless_command.cpp
   window_app.cpp
   frame.cpp

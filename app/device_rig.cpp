@@ -182,7 +182,7 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
         return (1.0 - w) * homing_strokes(*since) + w * aim;
       };
       auto emulator = std::make_unique<FalconEmulator>(model(), clock);
-      p.grip_hands.push_back(std::make_unique<ScriptedHand>(model(), std::move(grip), start));
+      p.grip_hands.push_back(std::make_unique<ScriptedHand>(model(), std::move(grip), start, o.hand.grip));
       emulator->set_actor(p.grip_hands.back().get());
       p.emulators.push_back(emulator.get());
       p.falcon_transports.push_back(std::move(emulator));
@@ -193,7 +193,7 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       WristEmulatorOptions wo;
       wo.initial_q_rad = p.wrist_params.home_rad;
       auto wrist = std::make_unique<WristEmulator>(p.wrist_params, clock, wo);
-      p.wrist_hand = std::make_unique<devices::WristHand>(*hand, p.wrist_params, start);
+      p.wrist_hand = std::make_unique<devices::WristHand>(*hand, p.wrist_params, start, o.hand);
       wrist->set_actor(p.wrist_hand.get());
       p.wrist_stream = std::move(wrist);
     }

@@ -49,6 +49,7 @@ struct RigOptions {
   devices::SilencePolicy silence{};  // every part's: each Falcon, the wrist controller
   // the emulated operator: a script in headless runs, the mouse otherwise
   devices::PoseTrajectory script{};
+  devices::HandFeel hand = devices::soft_hand();  // how firmly it holds the device
 };
 
 class DeviceRig {

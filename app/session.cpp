@@ -92,6 +92,7 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   ro.serial_2 = options_.config.serial_2;
   ro.wrist_serial = options_.config.wrist_serial;
   ro.silence.timeout = options_.config.device_timeout;
+  ro.hand = options_.hand;
   ro.script = options_.script_for  ? options_.script_for(*new_scene)
               : options_.scripted ? kind->player(*new_scene)
                                   : options_.script;

@@ -41,6 +41,7 @@ struct SessionOptions {
   devices::PoseTrajectory script{};       // emulated operator: scripted (headless) or the mouse (empty)
   // or the scene's own scripted player (registered with it)
   bool scripted = false;
+  devices::HandFeel hand = devices::soft_hand();  // the emulated operator's grip
   // or a script of the caller's that watches the scene (it runs on the haptic thread, as the scene does)
   std::function<devices::PoseTrajectory(scenes::Scene&)> script_for{};
   // changes to a scene's settings after its file and the configuration are read (an experiment's flags)

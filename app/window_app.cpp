@@ -9,12 +9,12 @@
 
 #include "app/frame.hpp"
 #include "app/glfw_platform.hpp"
+#include "app/mouse_drag.hpp"
 #include "app/panel.hpp"
 #include "app/session.hpp"
 #include "engine/haptic_loop.hpp"
 #include "engine/render/gl.hpp"
 #include "engine/render/renderer.hpp"
-#include "core/rotation.hpp"
 
 namespace falconry::app {
 
@@ -60,20 +60,9 @@ struct Controls {
                 back = v.block<1, 3>(2, 0).transpose();
     if (!in.ui_wants_mouse) {
       const double metres_per_px = sensitivity * m.metres_per_px, rad_per_px = sensitivity * m.rad_per_px;
-      const Vec3 dx = in.cursor_dx * right.cast<double>(), dy = in.cursor_dy * up.cast<double>();
-      if (in.left && m.drag_tilts) {
-        // screen right is the view's right, screen up is away from the viewer, both on the floor
-        const Vec3 r = Vec3(right.x(), right.y(), 0.0).cast<double>().normalized(),
-                   away = Vec3(-back.x(), -back.y(), 0.0).cast<double>().normalized();
-        const Vec3 d = in.cursor_dx * r - in.cursor_dy * away;
-        // as the scene's lever: moving right lowers the right edge, away the far one
-        if (tool_turns)
-          target.orientation = (rotation_exp(rad_per_px * Vec3(-d.y(), d.x(), 0.0)) * target.orientation).normalized();
-        else
-          target.position_m += metres_per_px * d;
-      } else if (in.left) {
-        target.position_m += metres_per_px * (dx - dy);
-      }
+      if (in.left)
+        left_drag(target, m, sensitivity, tool_turns,
+                  ViewAxes{right.cast<double>(), up.cast<double>(), back.cast<double>()}, in.cursor_dx, in.cursor_dy);
       if (in.right)
         target.orientation = (Eigen::AngleAxisd(rad_per_px * in.cursor_dx, up.cast<double>()) *
                               Eigen::AngleAxisd(rad_per_px * in.cursor_dy, right.cast<double>()) * target.orientation)
@@ -122,6 +111,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   so.config = o.config;
   so.clock = o.clock;
   so.spin_us = o.spin_us;
+  so.hand = devices::firm_hand();  // the mouse's hand holds its aim (see HandFeel)
   Session session(so);
   PanelState panel;
   panel.scene = o.scene;

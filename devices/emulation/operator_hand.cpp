@@ -15,6 +15,17 @@ HandPose scripted_pose(double t) {
   return HandPose(circle(t), q);
 }
 
+HandFeel soft_hand() { return HandFeel{}; }
+
+HandFeel firm_hand() {
+  HandFeel f;
+  f.grip.stiffness_N_m = 1000.0;
+  f.grip.damping_N_s_m = 8.0;
+  f.wrist_Nm_rad = 5.0;
+  f.wrist_Nm_s_rad = 0.03;
+  return f;
+}
+
 OperatorHand::OperatorHand(PoseTrajectory script) : script_(std::move(script)), mouse_(HandPose()) {}
 
 void OperatorHand::set_target(const HandPose& pose) {

@@ -12,6 +12,7 @@
 
 #include "core/eigen_types.hpp"
 #include "devices/composite/falcon_wrist.hpp"
+#include "devices/emulation/scripted_hand.hpp"
 #include "devices/wrist/wrist_emulator.hpp"
 #include "core/exchange.hpp"
 
@@ -31,6 +32,23 @@ using PoseTrajectory = std::function<HandPose(double t_s)>;
 // pushing along -x (into the wall scene's wall) once a period, while the
 // orientation nods about y and swings about z.
 HandPose scripted_pose(double t_s);
+
+// How firmly the emulated operator holds the device: each Falcon grip's
+// spring-damper and the wrist's rotational one.
+//   soft: a relaxed grip (250 N/m, 4 N s/m; 1.5 N m/rad at the wrist): the
+//         scripted players' and the headless runs' hand;
+//   firm: a hand that holds its aim (1000 N/m, 8 N s/m; 5 N m/rad): the
+//         mouse's, whose user sees the plate sag but cannot feel it and lean
+//         in as a hand on the device does (chosen; measured: through the soft
+//         wrist hand the ball's torque tipped the plate faster than a player
+//         with a human's 200 ms reaction could catch it).
+struct HandFeel {
+  HandParams grip;
+  double wrist_Nm_rad = 1.5;
+  double wrist_Nm_s_rad = 0.01;
+};
+HandFeel soft_hand();
+HandFeel firm_hand();
 
 class OperatorHand {
  public:
@@ -58,12 +76,12 @@ class OperatorHand {
 // orientation, through the wrist's Jacobian to joint torques.
 class WristHand final : public JointActor {
  public:
-  WristHand(OperatorHand& hand, const WristParams& params, Nanos start)
-      : hand_(hand), params_(params), start_(start) {}
+  WristHand(OperatorHand& hand, const WristParams& params, Nanos start, const HandFeel& feel = soft_hand())
+      : stiffness_Nm_rad(feel.wrist_Nm_rad), damping_Nm_s_rad(feel.wrist_Nm_s_rad), hand_(hand), params_(params),
+        start_(start) {}
   Vec3 torque_Nm(Nanos t, const Vec3& q_rad, const Vec3& qd_rad_s) override;
-  // a firm grip on a pen-sized handle (chosen; a human wrist holds a few N m/rad)
-  double stiffness_Nm_rad = 1.5;
-  double damping_Nm_s_rad = 0.01;
+  double stiffness_Nm_rad;
+  double damping_Nm_s_rad;
   // the torque the hand last applied, device frame (what the seed's wrist force sensor reads)
   const Vec3& last_torque_Nm() const { return last_torque_Nm_; }
   const Vec3& last_joint_torque_Nm() const { return last_joint_torque_Nm_; }

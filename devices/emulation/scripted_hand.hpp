@@ -10,7 +10,7 @@
 namespace falconry::devices {
 
 struct HandParams {
-  double stiffness_N_m = 250.0;  // a relaxed grip (chosen; a firm one is ~1000)
+  double stiffness_N_m = 250.0;  // a relaxed grip (chosen; a firm one, firm_hand(), is 1000)
   double damping_N_s_m = 4.0;
   double max_force_N = 20.0;
 };

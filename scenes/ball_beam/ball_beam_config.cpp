@@ -71,7 +71,9 @@ const std::vector<Param<BallBeamConfig>>& ball_beam_params() {
        FALCONRY_FIELD(BallBeamConfig, wall_height_m)},
       // the device
       {{"device.lever_m", "single Falcon's lever", "m", 0.01, 0.5, chosen,
-        "a single Falcon tilts the plate 1 rad per 5 cm of travel", setup},
+        "a single Falcon tilts the plate 1 rad per 10 cm of travel: its workspace spans the plate's tilt (5 cm was "
+        "twice as touchy, and through a relaxed grip the ball's torque tipped the plate faster than a player "
+        "could catch it)", setup},
        FALCONRY_FIELD(BallBeamConfig, lever_m)},
   };
   return table;

@@ -39,7 +39,7 @@ struct BallBeamConfig {
   // how the device drives it
   double rotation_k = 1.0;
   double max_tilt_rad = 0.45;   // about 26 degrees
-  double lever_m = 0.05;        // single Falcon: 5 cm of travel tilts it 1 rad
+  double lever_m = 0.1;  // single Falcon: 10 cm of travel tilts it 1 rad
   // what the hand feels (gains in the panel; seeds here)
   double torque_gain = 1.0;
   double centring_Nm_rad = 0.0;

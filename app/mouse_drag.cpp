@@ -1,0 +1,23 @@
+#include "app/mouse_drag.hpp"
+
+#include "core/rotation.hpp"
+
+namespace falconry::app {
+
+void left_drag(devices::HandPose& target, const scenes::MouseMapping& m, double sensitivity, bool tool_turns,
+               const ViewAxes& view, double dx, double dy) {
+  const double metres_per_px = sensitivity * m.metres_per_px, rad_per_px = sensitivity * m.rad_per_px;
+  if (!m.drag_tilts) {
+    target.position_m += metres_per_px * (dx * view.right - dy * view.up);
+    return;
+  }
+  const Vec3 right = Vec3(view.right.x(), view.right.y(), 0.0).normalized(),
+             away = Vec3(-view.back.x(), -view.back.y(), 0.0).normalized();
+  const Vec3 d = dx * right - dy * away;
+  if (tool_turns)
+    target.orientation = (rotation_exp(rad_per_px * Vec3(-d.y(), d.x(), 0.0)) * target.orientation).normalized();
+  else
+    target.position_m += metres_per_px * d;
+}
+
+}  // namespace falconry::app

@@ -1,0 +1,24 @@
+// What a left-drag of the mouse does to the emulated hand's target, as the
+// window applies it: one function, so a test can play the window's mouse
+// exactly (whole pixels, the scene's resolution) without a window.
+#pragma once
+
+#include "core/eigen_types.hpp"
+#include "devices/emulation/operator_hand.hpp"
+#include "scenes/scene.hpp"
+
+namespace falconry::app {
+
+// the view's axes in the device frame: right and up on the screen, back toward the viewer
+struct ViewAxes {
+  Vec3 right = Vec3::UnitY(), up = Vec3::UnitZ(), back = Vec3::UnitX();
+};
+
+// A drag of (dx, dy) pixels (y down, as the screen counts): in the view plane,
+// or where the scene asks (drag_tilts) in the floor plane, screen up being
+// away from the viewer, turning a 5/6-DOF tool (`tool_turns`) as the plate's
+// lever would: right lowers the right edge, away the far one.
+void left_drag(devices::HandPose& target, const scenes::MouseMapping& mapping, double sensitivity, bool tool_turns,
+               const ViewAxes& view, double dx_px, double dy_px);
+
+}  // namespace falconry::app
