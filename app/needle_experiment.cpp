@@ -163,8 +163,20 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   }
   deep.series = {depth};
   timeline.series = {force, display};
+  // every signal the hand gets: the torque too (a buzz in it once went unseen)
+  PlotPanel torque{"displayed torque (the master)", "time [s]", "[mN m]", {}};
+  const char* axes[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    PlotSeries tk{axes[k], {}, {}, kPalette[static_cast<std::size_t>(k)]};
+    for (const engine::HapticSnapshot& s : rows) {
+      tk.x.push_back(s.t_s);
+      tk.y.push_back(1e3 * s.torque_Nm[k]);
+    }
+    torque.series.push_back(std::move(tk));
+  }
   const auto png = folder / kNeedlePlot;
-  if (Status s = write_png(png, engine::render_plot({sensed, shown, deep, timeline}, 1200, 1600)); !s) return s;
+  if (Status s = write_png(png, engine::render_plot({sensed, shown, deep, timeline, torque}, 1200, 1900)); !s)
+    return s;
   out << "wrote " << png.string() << '\n';
   return Status::ok();
 }

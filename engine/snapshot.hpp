@@ -34,7 +34,7 @@ inline constexpr std::uint32_t kFaultDevice = 1u << 6;
 inline constexpr std::uint32_t kFaultLimited = 1u << 7;
 
 // the scene's live gains, as the haptic thread uses them
-inline constexpr std::size_t kSnapshotParams = 16;
+inline constexpr std::size_t kSnapshotParams = 20;
 // room for the scene's view (its own trivially copyable struct)
 inline constexpr std::size_t kSceneViewBytes = 1024;
 

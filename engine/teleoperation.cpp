@@ -24,24 +24,24 @@ void AdmittanceController::step(const Vec3& x_m, const Eigen::Quaterniond& q_m, 
   q_ = (rotation_exp(dt * w_) * q_).normalized();
 }
 
-CouplingGains coupling_preset_uncoupled() { return CouplingGains{{0.0, 0.0}, {0.0, 0.0}}; }
+CouplingGains coupling_preset_uncoupled() { return CouplingGains{{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}; }
 
 CouplingGains coupling_preset_coupled() {
   // seed 000, Table 1: coupling damping <5.0, 1.2>, stiffness <170.0, 4.0>
-  return CouplingGains{{170.0, 4.0}, {5.0, 1.2}};
+  // on the slave; the master's damper: see the needle's coupling.master_damping_*
+  return CouplingGains{{170.0, 4.0}, {5.0, 1.2}, {5.0, 0.0}};
 }
 
 CouplingWrench coupling(const CouplingGains& g, const Vec3& x_master, const Vec3& v_master, const Vec3& x_slave,
                         const Vec3& v_slave, const Eigen::Quaterniond& q_master, const Vec3& w_master,
                         const Eigen::Quaterniond& q_slave, const Vec3& w_slave) {
   CouplingWrench c;
-  const Vec3 spring = g.stiffness.force * (x_master - x_slave) + g.damping.force * (v_master - v_slave);
-  const Vec3 twist = g.stiffness.moment * rotation_log(q_master * q_slave.conjugate()) +
-                     g.damping.moment * (w_master - w_slave);
-  c.master_force_N = -spring;
-  c.master_torque_Nm = -twist;
-  c.slave_force_N = -c.master_force_N;
-  c.slave_torque_Nm = -c.master_torque_Nm;
+  const Vec3 spring = g.stiffness.force * (x_master - x_slave), dv = v_master - v_slave;
+  const Vec3 twist = g.stiffness.moment * rotation_log(q_master * q_slave.conjugate()), dw = w_master - w_slave;
+  c.master_force_N = -(spring + g.displayed_damping.force * dv);
+  c.master_torque_Nm = -(twist + g.displayed_damping.moment * dw);
+  c.slave_force_N = spring + g.damping.force * dv;
+  c.slave_torque_Nm = twist + g.damping.moment * dw;
   return c;
 }
 

@@ -57,7 +57,8 @@ class AdmittanceController {
 
 struct CouplingGains {
   Gains stiffness;
-  Gains damping;
+  Gains damping;            // on the slave's side: into its admittance
+  Gains displayed_damping;  // on the master's side: what the device renders of the damper
 };
 
 // Table 1's two schemes as named presets. Uncoupled: no spring between master
@@ -68,7 +69,7 @@ CouplingGains coupling_preset_coupled();
 struct CouplingWrench {
   Vec3 master_force_N = Vec3::Zero();
   Vec3 master_torque_Nm = Vec3::Zero();
-  Vec3 slave_force_N = Vec3::Zero();  // always minus the master's
+  Vec3 slave_force_N = Vec3::Zero();  // minus the master's, but for the dampers' difference
   Vec3 slave_torque_Nm = Vec3::Zero();
 };
 
@@ -76,8 +77,13 @@ struct CouplingWrench {
 // K_c x_e + B_c v_e (seed 000 eq. for F_master) acts on the two sides with
 // opposite signs. The sign the paper leaves open is fixed so the coupling
 // pulls the two together: the master feels -(K_c x_e + B_c v_e) and the
-// slave's admittance input receives +(K_c x_e + B_c v_e) = -F_master.
+// slave's admittance input receives +(K_c x_e + B_c v_e).
 // Rotation: the same on log(q_master q_slave^-1) and the angular velocity difference.
+// The master's damper is its own gain (displayed_damping): B_c on the
+// master's differentiated, k-scaled rate is more than a device renders at
+// its loop rate (see the needle's coupling.master_damping_* parameters). A
+// spring on both sides and a damper on one, or a smaller one on the
+// master's, is still passive: the difference only dissipates.
 CouplingWrench coupling(const CouplingGains& g, const Vec3& x_master, const Vec3& v_master, const Vec3& x_slave,
                         const Vec3& v_slave, const Eigen::Quaterniond& q_master, const Vec3& w_master,
                         const Eigen::Quaterniond& q_slave, const Vec3& w_slave);

@@ -33,6 +33,10 @@ struct NeedleRun {
   int faults = 0;
   int coupled_rows = 0;
   double max_displayed_N = 0.0, max_speed_m_s = 0.0, end_displayed_N = 0.0;
+  double max_displayed_Nm = 0.0;
+  // the displayed torque's part above about 30 Hz (what is left after a 33 ms
+  // moving average), rms over the run: a buzz in the hand
+  double torque_buzz_Nm = 0.0;
   std::vector<Insertion> insertions;
 };
 
@@ -55,6 +59,22 @@ NeedleRun read_needle_csv(const fs::path& csv) {
     std::string cell;
     while (std::getline(ss, cell, ',')) v.push_back(cell == "coupled" ? 1.0 : cell == "uncoupled" ? 0.0 : std::stod(cell));
     rows.push_back(v);
+  }
+  {
+    std::vector<Vec3> t;
+    for (const auto& v : rows)
+      t.emplace_back(v[col.at("displayed_tx_Nm")], v[col.at("displayed_ty_Nm")], v[col.at("displayed_tz_Nm")]);
+    constexpr std::size_t kHalf = 16;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = kHalf; i + kHalf < t.size(); ++i) {
+      Vec3 mean = Vec3::Zero();
+      for (std::size_t j = i - kHalf; j <= i + kHalf; ++j) mean += t[j];
+      sum += (t[i] - mean / (2 * kHalf + 1)).squaredNorm();
+      ++n;
+      r.max_displayed_Nm = std::max(r.max_displayed_Nm, t[i].norm());
+    }
+    r.torque_buzz_Nm = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
   }
   for (const auto& v : rows) {
     ++r.rows;
@@ -129,6 +149,10 @@ TEST(NeedleExperiment, BothSchemesStayStableThrough20SecondsOfInsertionsAtTableO
     EXPECT_EQ(r.faults, 0) << scheme;
     EXPECT_EQ(r.coupled_rows, std::string(scheme) == "coupled" ? r.rows : 0) << scheme << ": from the first tick";
     EXPECT_LT(r.max_displayed_N, 2.5) << scheme << ": nothing grows";
+    // the coupled scheme's torque: Table 1's rotational damper on the
+    // master's rate buzzed at 67 Hz, 0.13-0.16 N m rms, at the 0.25 N m limit
+    EXPECT_LT(r.max_displayed_Nm, 0.1) << scheme << ": the torque stays well under the 0.25 N m limit";
+    EXPECT_LT(r.torque_buzz_Nm, 0.005) << scheme << ": and carries no buzz";
     EXPECT_LT(r.max_speed_m_s, 0.1) << scheme << ": the slave never lurches (the script moves at 6 and 15 mm/s)";
     EXPECT_LT(r.end_displayed_N, 0.1) << scheme << ": out of the phantom at the end, at rest";
     EXPECT_TRUE(fs::exists(o.config.out / "needle_force_depth.png"));
