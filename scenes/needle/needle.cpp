@@ -20,6 +20,9 @@ using Eigen::Quaterniond;
 namespace {
 
 constexpr double kRateCutoffHz = 30.0;  // the master's velocity and angular velocity filter
+// the scene takes its home once the master has been this slow this long (chosen)
+constexpr double kHomeStill_m_s = 0.005;
+constexpr double kHomeAfter_s = 0.2;
 constexpr int kGrid = 97;                // the skin's surface, vertices per side
 
 // a rod from a to b
@@ -76,7 +79,15 @@ Vec3 NeedleScene::hand_for_target(const Vec3& x_m) const {
 }
 
 Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
-  if (!homed_) home(s, false);
+  if (!homed_) {
+    // home once the master has been held still a moment: a hand still
+    // settling (an emulated one blending in after homing, a person taking
+    // hold) would otherwise set the home off where it comes to rest, and
+    // every site after it with it, toward the edge of the device's reach
+    still_s_ = s.velocity_m_s.norm() < kHomeStill_m_s ? still_s_ + dt : 0.0;
+    if (still_s_ < kHomeAfter_s) return Wrench{};
+    home(s, false);
+  }
   // button 1: the clutch. The master's pose now commands the pose the arm holds.
   const bool clutch = (s.buttons & 1) && !(last_buttons_ & 1);
   last_buttons_ = s.buttons;

@@ -106,6 +106,7 @@ class NeedleScene final : public TableScene<NeedleConfig> {
   engine::AdmittanceController admittance_;
   // haptic thread state
   bool homed_ = false;
+  double still_s_ = 0.0;  // how long the master has been still, before the home is taken
   int dof_ = 5;
   Eigen::Quaterniond tool_home_;  // the needle pointing down
   // the master's home, and the slave pose it commands: x_m = anchor + s (p - p_home),

@@ -62,14 +62,15 @@ Vec3 needle_site(const NeedleScene& scene, const NeedlePlan& p, int i) {
   const TissueConfig& t = scene.config().tissue;
   Vec3 site(t.centre_m.x(), t.centre_m.y(), t.surface_z_m);
   if (p.same_site) return site;
-  // rows of five along y, the rows along x, each centred on the phantom
-  const int n = std::min(p.penetrations, kGridSide * kGridSide);
+  // rows of five from the centre toward -y (left), the rows toward -x (away
+  // from the user): the stylus then moves each Falcon's grip away from the
+  // user-side edge of its spherical constraint (Falcon 1's +x, Falcon 2's +y
+  // in the device frame, about 10 mm from home), never toward it. A grid
+  // centred on the phantom took the third insertion over Falcon 2's edge.
   const int k = i % (kGridSide * kGridSide);
   const int row = k / kGridSide, col = k % kGridSide;
-  const int rows = (n + kGridSide - 1) / kGridSide;
-  const int in_row = std::min(kGridSide, n - row * kGridSide);
-  site.x() += (row - 0.5 * (rows - 1)) * p.spacing_m;
-  site.y() += (col - 0.5 * (in_row - 1)) * p.spacing_m;
+  site.x() -= row * p.spacing_m;
+  site.y() -= col * p.spacing_m;
   return site;
 }
 

@@ -11,10 +11,14 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
+#include "app/device_config.hpp"
 #include "app/experiment_command.hpp"
 #include "app/session.hpp"
+#include "engine/virtual_fixture.hpp"
 #include "scenes/needle/needle.hpp"
+#include "scenes/needle/needle_player.hpp"
 #include "tests/support/temp_path.hpp"
 
 namespace falconry::app {
@@ -158,6 +162,46 @@ TEST(NeedleExperiment, BothSchemesStayStableThrough20SecondsOfInsertionsAtTableO
     EXPECT_TRUE(fs::exists(o.config.out / "needle_force_depth.png"));
     fs::remove_all(o.config.out);
   }
+}
+
+// The sites are laid out so that no insertion takes a Falcon of the stylus
+// out of its spherical constraint (the shipped sphere: 13 mm of reach toward
+// the user from each Falcon's centre): the constraint is inactive throughout,
+// once the hand has come in from homing. A grid centred on the phantom took
+// the third insertion 0.5 mm over Falcon 2's edge for 4 s.
+TEST(NeedleExperiment, NoInsertionTakesAFalconOutOfItsSphere) {
+  devices::DualFalconGeometry geometry;
+  engine::SphericalConstraint sphere;
+  ASSERT_TRUE(load_dual_falcon(asset_path("devices/dual_falcon.toml"), geometry, &sphere));
+  scenes::NeedlePlan plan;
+  plan.penetrations = 7;  // a row of five and two of the next
+  SessionOptions so;
+  so.clock = "simulated";
+  so.request_realtime = false;
+  so.config.out = temp("needle_sphere");
+  so.keep_every = 1;
+  so.duration = from_seconds(scenes::needle_plan_seconds(plan));
+  so.script_for = [plan](scenes::Scene& scene) {
+    return scenes::needle_player(static_cast<scenes::NeedleScene&>(scene), plan);
+  };
+  so.adjust_settings = [](scenes::SceneSettings& s) { s.set(*s.find("teleoperation.scheme"), 1.0); };
+  Session session(so);
+  std::string error;
+  ASSERT_TRUE(session.open("needle", "emulated-dual-falcon", error)) << error;
+  ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << session.message();
+  while (session.running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  session.close();
+  int outside = 0, rows = 0;
+  double deepest = 0.0;
+  for (const engine::HapticSnapshot& s : session.kept()) {
+    if (s.t_s < plan.settle_s) continue;  // the hand coming in from the homing strokes
+    ++rows;
+    for (const Vec3& p : s.falcon_position_m) outside += !sphere.force_N(p).isZero();
+    deepest = std::max(deepest, engine::read_view_member(s, &scenes::NeedleView::depth_m));
+  }
+  EXPECT_GT(rows, 50000);
+  EXPECT_GT(deepest, 0.015) << "the insertions went in";
+  EXPECT_EQ(outside, 0) << "Falcon ticks outside their spheres";
 }
 
 TEST(NeedleExperiment, ASecondInsertionThroughTheSameHolePeaksLower) {

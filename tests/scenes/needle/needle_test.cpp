@@ -26,6 +26,17 @@ struct Master {
   Vec3 v = Vec3::Zero();
 };
 
+// the master held still at the origin until the scene has taken its home there
+void hold_still(NeedleScene& scene, double& t) {
+  for (int i = 0; i < 1000 && !scene.homed(); ++i) {
+    devices::DeviceSample s;
+    s.valid = true;
+    (void)scene.tick(s, t, kDt);
+    t += kDt;
+  }
+  ASSERT_TRUE(scene.homed());
+}
+
 // ticks the scene for `seconds` with the master moving as `at` says; `each` sees every tick's output
 void run(NeedleScene& scene, double& t, double seconds, const std::function<Master(double)>& at,
          const std::function<void(const Wrench&)>& each = {}) {
@@ -64,6 +75,7 @@ NeedleConfig quiet(TeleoperationScheme scheme = TeleoperationScheme::kUncoupled)
 TEST(Needle, TheArmHoldsTheNeedleOverThePhantomPointingDown) {
   NeedleScene scene(quiet());
   double t = 0;
+  hold_still(scene, t);  // the scene takes its home
   run(scene, t, 0.5, [](double) { return Master{}; });
   EXPECT_FALSE(scene.slave_fault());
   EXPECT_LT((scene.slave_tool().position_m - scene.needle_home_m()).norm(), 1e-6);
@@ -74,6 +86,7 @@ TEST(Needle, TheArmHoldsTheNeedleOverThePhantomPointingDown) {
 TEST(Needle, UncoupledTheMasterDisplaysTheSensorsForceAndTheSlaveYieldsByFOverK) {
   NeedleScene scene(quiet());
   double t = 0;
+  hold_still(scene, t);  // the scene takes its home
   Wrench last;
   // 18 mm down: 8 mm past the skin, which the slave's admittance gives way to
   run(scene, t, 4.0, press(0.018), [&](const Wrench& w) { last = w; });
@@ -92,6 +105,7 @@ TEST(Needle, CoupledTheMasterFeelsMinusTheSlavesCouplingForce) {
   NeedleScene scene(c);
   const double Kc = c.coupling.stiffness.force, Bc = c.coupling.damping.force;
   double t = 0, largest = 0.0, worst = 0.0;
+  hold_still(scene, t);  // the scene takes its home
   const auto at = press(0.015);
   for (int i = 0; i < 3000; ++i, t += kDt) {
     // the slave as the tick finds it (its coupling uses the measured tip)
@@ -125,6 +139,7 @@ TEST(Needle, AnInsertedNeedlePushedSidewaysOrTwistedGivesTheDeviceATorque) {
     NeedleScene scene(quiet());
     scene.attach(5);
     double t = 0;
+    hold_still(scene, t);  // the scene takes its home
     run(scene, t, 7.0, press(0.035));
     ASSERT_EQ(scene.tissue_force().layer, 1) << "the tip is in the wax";
     ASSERT_GT(scene.tissue_force().depth_m, 0.015);
@@ -153,6 +168,7 @@ TEST(Needle, AnInsertedNeedlePushedSidewaysOrTwistedGivesTheDeviceATorque) {
 TEST(Needle, AnUnreachableTargetHoldsTheArmRaisesAFaultAndTheArmTakesUpTheMasterAgain) {
   NeedleScene scene(quiet());
   double t = 0;
+  hold_still(scene, t);  // the scene takes its home
   run(scene, t, 0.2, [](double) { return Master{}; });
   // the master lifted at 10 cm/s to 60 cm: the arm's reach ends well before
   bool faulted = false;
@@ -194,9 +210,30 @@ TEST(Needle, AnUnreachableTargetHoldsTheArmRaisesAFaultAndTheArmTakesUpTheMaster
   EXPECT_NEAR(scene.slave_tool().position_m.z(), before.z() - 0.02, 1e-3) << "the arm tracks the master again";
 }
 
+// a hand still settling (an emulated one blending in after homing) does not
+// set the home: the scene waits until the master is held still, displaying
+// nothing, and takes its home where it came to rest
+TEST(Needle, TheHomeIsTakenWhereTheMasterComesToRest) {
+  NeedleScene scene(quiet());
+  double t = 0;
+  const Vec3 rest(0.004, -0.007, 0.002);
+  run(scene, t, 0.3, [&](double now) {
+    Master m;
+    m.v = Vec3(0.0, 0.03, 0.0);
+    m.p = rest + m.v * (now - 0.3);
+    return m;
+  }, [](const Wrench& w) { EXPECT_EQ(w.force_N, Vec3::Zero()) << "nothing displayed before the home"; });
+  EXPECT_FALSE(scene.homed()) << "moving at 30 mm/s";
+  run(scene, t, 0.3, [&](double) { Master m; m.p = rest; return m; });
+  ASSERT_TRUE(scene.homed()) << "still for 0.2 s";
+  EXPECT_LT((scene.master_target().position_m - scene.needle_home_m()).norm(), 1e-9)
+      << "the hand where it came to rest commands the needle's home";
+}
+
 TEST(Needle, AfterAFaultButtonOneClutchesTheMasterToWhereTheArmHolds) {
   NeedleScene scene(quiet());
   double t = 0;
+  hold_still(scene, t);  // the scene takes its home
   // a jump far out of reach: the arm, held to its joints' speed, lags and stops where it was
   run(scene, t, 1.0, [](double now) { Master m; m.p = Vec3(0, 0, now > 0.1 ? 0.6 : 0.0); return m; });
   ASSERT_TRUE(scene.slave_fault());
@@ -223,6 +260,7 @@ TEST(Needle, SwitchingSchemeWhileRunningBlendsWithoutAStep) {
     c.switch_s = switch_s;
     NeedleScene scene(c);
     double t = 0;
+    hold_still(scene, t);  // the scene takes its home
     run(scene, t, 0.6, press(0.01));
     ParamValues v = scene.values();
     EXPECT_EQ(scene.params()[0].key, "teleoperation.scheme");
@@ -247,6 +285,7 @@ TEST(Needle, TheSensorIsNoisyButFiltered) {
   NeedleConfig c;  // 0.01 N of noise, a 50 Hz filter
   NeedleScene scene(c);
   double t = 0, sum = 0, sum2 = 0;
+  hold_still(scene, t);  // the scene takes its home
   int n = 0;
   run(scene, t, 2.0, [](double) { return Master{}; }, [&](const Wrench&) {
     const double f = scene.sensor().force_N.x();
@@ -263,6 +302,7 @@ TEST(Needle, TheSensorIsNoisyButFiltered) {
 TEST(Needle, TheFrameShowsTheSkinDimpledUnderTheNeedleAndAHoleAfter) {
   NeedleScene scene(quiet());
   double t = 0;
+  hold_still(scene, t);  // the scene takes its home
   run(scene, t, 4.0, press(0.018));
   engine::HapticSnapshot s;
   scene.annotate(s);
