@@ -87,8 +87,11 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
   }
   out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
   const scenes::BallBeamView last = engine::read_view<scenes::BallBeamView>(rows.back());
-  out << "result: " << last.falls << " falls; this round " << last.balance_s << " s; best finished round "
-      << last.best_s << " s\n";
+  out << "result: " << last.falls << " falls; ";
+  if (last.waiting) out << "a new ball waiting for a level plate";
+  else out << "this round " << last.balance_s << " s";
+  if (last.falls > 0) out << "; best finished round " << last.best_s << " s";
+  out << '\n';
   const auto png = folder / kBallBeamPlot;
   if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;
   out << "wrote " << png.string() << '\n';

@@ -25,7 +25,7 @@ void draw_frame(Platform& platform, engine::Renderer& renderer, Session& session
   ImGui::NewFrame();
   if (o.panel_width > 0.0f) draw_panel(session, panel, s, platform.ui_width(), platform.ui_height(), o.panel_width);
   draw_help(panel);
-  if (s && session.scene()) draw_overlay(session.scene()->overlay(*s));
+  if (s && session.scene()) draw_overlay(session.scene()->overlay(*s), platform.ui_width() - (o.panel_width > 0.0f ? panel_w : 0.0f));
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }

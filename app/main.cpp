@@ -93,6 +93,18 @@ int falconry_main(int argc, char** argv) {
                            "needle: every insertion through the first one's hole (default: a new site each time)");
   experiment_cmd->add_flag("--session-csv", experiment.session_csv,
                            "also write every tick's every column to session.csv (10-20 MB; the figures do not need it)");
+  // falconry's own options work after a command's name too (fallthrough): say which
+  run_cmd->footer(
+      "falconry's options, before or after 'run':\n"
+      "  --device auto|emulated|falcon   --duration S   --rate HZ   --out DIR   --clock real|simulated\n"
+      "  --config FILE   --firmware FILE   --serial S   --spin US   --haptic-cpu N\n"
+      "(falconry --help says what each does)");
+  experiment_cmd->footer(
+      "falconry's options, before or after 'experiment':\n"
+      "  --device D (default: ball-beam emulated-falcon-wrist, needle emulated-dual-falcon)\n"
+      "  --duration S (ball-beam; the needle's plan sets its own)   --rate HZ   --out DIR   --config FILE\n"
+      "  --firmware FILE   --serial S (a real device, with --operator human)\n"
+      "(the clock follows the operator: simulated for scripted and still, real for human)");
   auto* devices_cmd = cli.add_subcommand("devices", "list connected Falcons and their firmware state");
   auto* params_cmd = cli.add_subcommand(
       "params", "every scene's parameters (keys, bounds, defaults, origins) as Markdown, or a scene's settings file");

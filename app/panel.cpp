@@ -64,6 +64,13 @@ bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
     if (ImGui::InputDouble("##exact", &exact, 0.0, 0.0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue)) {
       value = p.clamp(exact);
       changed = true;
+      // a refused value is said, not swallowed
+      if (value != exact) {
+        char why[200];
+        std::snprintf(why, sizeof why, "%s: %.6g is outside %.6g to %.6g; set to %.6g", p.key.c_str(), exact, p.min,
+                      p.max, value);
+        st.message = why;
+      }
     }
   }
   remember(st, "param." + p.key);
@@ -178,7 +185,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     combo("device", st.device, device_names());
     if (ImGui::Button("switch")) st.switch_requested = true;
     remember(st, "switch");
-    if (DeviceRig* rig = session.rig(); rig && rig->hand() && session.scene()) {
+    if (DeviceRig* rig = session.rig(); rig && rig->hand() && !rig->hand()->scripted() && session.scene()) {
       ImGui::SetNextItemWidth(0.5f * ImGui::GetContentRegionAvail().x);
       ImGui::SliderFloat("mouse sensitivity", &st.mouse_sensitivity, 0.1f, 10.0f, "%.2f x",
                          ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
@@ -209,8 +216,12 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
                   (s->buttons & 8) ? 'D' : '-');
       ImGui::TextWrapped("loop %.1f Hz, period error p50 %.0f p99 %.0f p99.9 %.0f max %.0f us", l.achieved_rate_hz,
                   us(l.period_error_p50), us(l.period_error_p99), us(l.period_error_p999), us(l.period_error_max));
-      ImGui::TextWrapped("compute p50 %.1f us, overruns %llu, ramp %.0f %%", us(l.compute_p50),
-                  static_cast<unsigned long long>(s->overruns), 100.0 * s->ramp);
+      if (session.simulated_clock())
+        ImGui::TextWrapped("simulated clock: the loop is not timed (it runs as fast as it can); ramp %.0f %%",
+                           100.0 * s->ramp);
+      else
+        ImGui::TextWrapped("compute p50 %.1f us, overruns %llu, ramp %.0f %%", us(l.compute_p50),
+                           static_cast<unsigned long long>(s->overruns), 100.0 * s->ramp);
       ImGui::TextWrapped("faults:%s (%u so far)", fault_text(s->faults).c_str(), s->fault_count);
       ImGui::TextWrapped("device faults:%s (%u so far)", devices::device_fault_text(s->device_faults).c_str(),
                   s->device_fault_count);
@@ -235,9 +246,25 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     for (std::size_t i = 0; i < params.size(); ++i) changed |= gain(st, params[i], v[i], start[i]);
     if (changed) session.publish_params(v);
     if (const auto pc = scene->passivity(v, 1.0 / session.rate_hz()); s && pc) {
-      if (pc->passive()) ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "passive at this rate (margin %.2f N s/m)", pc->margin_N_s_m);
-      else ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1), "NOT passive at this rate: needs %.1f N s/m, K <= %.0f N/m",
-                              pc->required_damping_N_s_m, pc->max_stiffness_N_m);
+      // Colgate and Schenkel's bound, with what it assumes and what to do
+      const double hz = session.rate_hz(), b = pc->physical_damping_N_s_m;
+      if (pc->passive())
+        ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1),
+                           "passive at %.0f Hz: KT/2 + |B| = %.2f N s/m, under b = %.1f N s/m (the hand's, assumed)",
+                           hz, pc->required_damping_N_s_m, b);
+      else if (pc->max_stiffness_N_m > 0.0)
+        ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1),
+                           "NOT passive at %.0f Hz: KT/2 + |B| = %.2f N s/m is over b = %.1f N s/m (the hand's, "
+                           "assumed): lower K under %.0f N/m, or B, or raise --rate",
+                           hz, pc->required_damping_N_s_m, b, pc->max_stiffness_N_m);
+      else
+        ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1),
+                           "NOT passive at %.0f Hz: the damping B alone is over b = %.1f N s/m (the hand's, assumed): "
+                           "lower B under %.1f N s/m",
+                           hz, b, b);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Colgate and Schenkel (1997): a wall K, B sampled every T is passive if b > KT/2 + |B|,\n"
+                          "b the damping of the hand on the device (the Falcon's own friction, a few tenths, left out)");
     }
     engine::ForceLimits l = session.limits();
     bool limits_changed = false;
@@ -322,21 +349,26 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
   ImGui::End();
 }
 
-void draw_overlay(const std::string& text) {
+void draw_overlay(const std::string& text, float scene_width) {
   if (text.empty()) return;
   ImGui::SetNextWindowPos(ImVec2(12, 12), ImGuiCond_Always);
+  // within the scene, left of the panel: a long line wraps
+  const float w = std::max(120.0f, scene_width - 24.0f);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(w, FLT_MAX));
   ImGui::SetNextWindowBgAlpha(0.55f);
   ImGui::Begin("##overlay", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
   ImGui::SetWindowFontScale(1.3f);
+  ImGui::PushTextWrapPos(w - 16.0f);
   ImGui::TextUnformatted(text.c_str());
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 
 void draw_help(PanelState& st) {
   if (!st.show_help) return;
-  ImGui::SetNextWindowPos(ImVec2(20, 20), ImGuiCond_Always);
+  ImGui::SetNextWindowPos(ImVec2(20, 70), ImGuiCond_Always);  // below the scene's score line
   ImGui::Begin("Help (F1)", &st.show_help, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::TextUnformatted(
       "Emulated device (no hardware):\n"
@@ -352,7 +384,8 @@ void draw_help(PanelState& st) {
       "  ctrl+wheel     zoom      C  orbit / walk camera\n"
       "  W A S D Q E    walk (walk camera)\n"
       "Keys:\n"
-      "  F1 this help   F12 screenshot   V vsync   Esc quit");
+      "  F1 this help   V vsync   Esc quit\n"
+      "  F12 screenshot: screenshot_N.png in the --out folder (the panel says where)");
   ImGui::End();
 }
 

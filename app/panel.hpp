@@ -60,7 +60,8 @@ void draw_panel(Session& session, PanelState& state, const engine::HapticSnapsho
                 float height, float panel_width);
 
 // the scene's line (a score) in the top-left corner
-void draw_overlay(const std::string& text);
+// `scene_width`: the window's width left of the panel (UI points)
+void draw_overlay(const std::string& text, float scene_width);
 
 // F1: keys and mouse
 void draw_help(PanelState& state);

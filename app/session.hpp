@@ -109,6 +109,7 @@ class Session {
   const engine::ForceLimits& started_limits() const { return options_.config.limits; }
   void clear_fault();
   double rate_hz() const { return options_.config.rate_hz; }
+  bool simulated_clock() const { return options_.clock == "simulated"; }
 
   bool start_recording(const std::filesystem::path& csv, std::string& error);
   void stop_recording();

@@ -78,7 +78,8 @@ struct Controls {
       }
     }
     if (walking && !in.ui_wants_keyboard) {
-      const float speed = 1.5f * dt_s;
+      // a few seconds across what the orbit looked at: a room, or a device's workspace
+      const float speed = std::max(0.05f, orbit.distance_m) * dt_s;
       walk.walk(speed * in.forward, speed * in.sideways, speed * in.up);
     }
     target.position_m = target.position_m.cwiseMax(-kWorkspace_m).cwiseMin(kWorkspace_m);
@@ -152,7 +153,15 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     }
     if (in.help) panel.show_help = !panel.show_help;
     if (in.vsync) panel.vsync = !panel.vsync;
-    if (in.camera) controls.walking = !controls.walking;
+    if (in.camera) {
+      controls.walking = !controls.walking;
+      // the walk starts where the orbit's eye is, looking where it looked
+      if (controls.walking) {
+        controls.walk.position = controls.orbit.eye();
+        controls.walk.yaw_rad = controls.orbit.yaw_rad + static_cast<float>(M_PI);
+        controls.walk.pitch_rad = -controls.orbit.pitch_rad;
+      }
+    }
     if (in.screenshot) panel.screenshot_requested = true;
     devices::OperatorHand* hand = session.rig() ? session.rig()->hand() : nullptr;
     const engine::HapticSnapshot* latest = session.latest();

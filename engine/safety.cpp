@@ -70,6 +70,7 @@ Wrench ForceGuard::filter(const Wrench& w, Nanos now, Nanos period, Nanos nomina
 
 PassivityCheck passivity(double K, double B, double T, double b) {
   PassivityCheck c;
+  c.physical_damping_N_s_m = b;
   c.required_damping_N_s_m = 0.5 * K * T + std::abs(B);
   c.margin_N_s_m = b - c.required_damping_N_s_m;
   c.max_stiffness_N_m = std::max(0.0, 2.0 * (b - std::abs(B)) / T);

@@ -64,14 +64,20 @@ class ForceGuard {
 // a virtual wall of stiffness K and damping B sampled at period T is passive
 // when the physical damping b (device plus hand) satisfies b > K T / 2 + |B|.
 struct PassivityCheck {
+  double physical_damping_N_s_m = 0.0;  // b, as assumed
   double required_damping_N_s_m = 0.0;  // K T / 2 + |B|
   double margin_N_s_m = 0.0;            // b minus that; < 0: may go unstable
-  double max_stiffness_N_m = 0.0;       // the K that would just be passive with this B
+  double max_stiffness_N_m = 0.0;       // the K that would just be passive with this B (0: none is, B >= b)
   bool passive() const { return margin_N_s_m > 0.0; }
 };
 
-// b: the damping the device and the hand add (N s/m); a relaxed grip gives a
-// few N s/m. Chosen default: 4 N s/m, the scripted hand's.
-PassivityCheck passivity(double stiffness_N_m, double damping_N_s_m, double period_s, double physical_damping_N_s_m = 4.0);
+// Colgate and Schenkel (1997): a virtual wall K, B sampled every T is passive
+// if b > K T / 2 + |B|, with b the damping of what touches it. b: the hand's,
+// assumed (chosen: 4 N s/m, a relaxed grip, the scripted hand's); the
+// Falcon's own joint friction adds a few tenths of N s/m (the emulator's
+// model: 2e-3 N m s/rad per joint), left out, on the safe side.
+inline constexpr double kAssumedHandDamping_N_s_m = 4.0;
+PassivityCheck passivity(double stiffness_N_m, double damping_N_s_m, double period_s,
+                         double physical_damping_N_s_m = kAssumedHandDamping_N_s_m);
 
 }  // namespace falconry::engine

@@ -264,10 +264,14 @@ void BallBeamScene::home_camera(engine::OrbitCamera& c) const {
 std::string BallBeamScene::overlay(const engine::HapticSnapshot& s) const {
   const BallBeamView v = engine::read_view<BallBeamView>(s);
   char line[128];
+  // the best round only once a round has ended
+  char best[48] = "";
+  if (v.falls > 0) std::snprintf(best, sizeof best, "   best %.1f s", v.best_s);
   if (v.waiting)
-    std::snprintf(line, sizeof line, "level the plate to drop a ball   best %.1f s   falls %d", v.best_s, v.falls);
+    std::snprintf(line, sizeof line, "level the plate to drop a ball (button 1 levels it here)%s   falls %d", best,
+                  v.falls);
   else
-    std::snprintf(line, sizeof line, "balance %.1f s   best %.1f s   falls %d", v.balance_s, v.best_s, v.falls);
+    std::snprintf(line, sizeof line, "balance %.1f s%s   falls %d", v.balance_s, best, v.falls);
   return line;
 }
 

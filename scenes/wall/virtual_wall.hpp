@@ -12,7 +12,7 @@ struct VirtualWallParams {
   Vec3 normal = Vec3::UnitX();       // points out of the wall, into free space (toward the user)
   double offset_m = -0.02;           // the plane is {p : normal . p = offset}
   double stiffness_N_m = 2000.0;     // under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz
-  double damping_N_s_m = 5.0;
+  double damping_N_s_m = 2.0;
 };
 
 struct WallContact {

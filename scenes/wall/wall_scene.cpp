@@ -22,7 +22,8 @@ const std::vector<Param<VirtualWallParams>>& wall_params() {
         "loop's rate"},
        FALCONRY_FIELD(VirtualWallParams, stiffness_N_m)},
       {{"damping_N_s_m", "damping", "N s/m", 0.0, 40.0, Origin::chosen,
-        "only while in contact and only against motion into the wall, so leaving it never feels sticky"},
+        "only while in contact and only against motion into the wall, so leaving it never feels sticky; it counts in "
+        "full against the passivity bound (b > KT/2 + |B|), so 2 leaves the shipped wall passive at 1 kHz (5 did not)"},
        FALCONRY_FIELD(VirtualWallParams, damping_N_s_m)},
       {{"offset_m", "wall position", "m", -0.05, 0.05, Origin::chosen,
         "the plane x = offset in the device frame (x toward the user), within the Falcon's reach"},

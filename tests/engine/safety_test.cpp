@@ -106,7 +106,10 @@ TEST(Passivity, ColgateAndBrownCondition) {
   EXPECT_FALSE(passivity(8000.0, 0.5, 1e-3, 4.0).passive());
   // a faster loop renders a stiffer wall
   EXPECT_TRUE(passivity(8000.0, 0.5, 0.25e-3, 4.0).passive());
-  EXPECT_FALSE(passivity(100.0, 5.0, 1e-3, 4.0).passive()) << "damping needs physical damping too";
+  const PassivityCheck too_damped = passivity(100.0, 5.0, 1e-3, 4.0);
+  EXPECT_FALSE(too_damped.passive()) << "damping needs physical damping too";
+  EXPECT_EQ(too_damped.max_stiffness_N_m, 0.0) << "no K is passive: never a negative bound";
+  EXPECT_EQ(too_damped.physical_damping_N_s_m, 4.0) << "the b it assumed, to be stated";
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/safety.hpp"
+
 namespace falconry::scenes {
 namespace {
 
@@ -35,6 +37,22 @@ TEST(VirtualWall, AnyNormal) {
   w.damping_N_s_m = 0;
   const auto c = wall_force(w, Vec3(0.01, 0.01, -0.035), Vec3::Zero());
   EXPECT_TRUE(c.force_N.isApprox(Vec3(0, 0, 10.0)));
+}
+
+}  // namespace
+}  // namespace falconry::scenes
+
+namespace falconry::scenes {
+namespace {
+
+// the shipped wall is one the panel's passivity line calls passive at 1 kHz,
+// and stops being so where the bound says (KT/2 + |B| = b)
+TEST(VirtualWall, TheShippedGainsArePassiveAtOneKilohertz) {
+  const VirtualWallParams wall;
+  const engine::PassivityCheck c = engine::passivity(wall.stiffness_N_m, wall.damping_N_s_m, 1e-3);
+  EXPECT_TRUE(c.passive()) << "margin " << c.margin_N_s_m;
+  EXPECT_GT(c.max_stiffness_N_m, wall.stiffness_N_m);
+  EXPECT_FALSE(engine::passivity(c.max_stiffness_N_m * 1.01, wall.damping_N_s_m, 1e-3).passive());
 }
 
 }  // namespace
