@@ -29,6 +29,7 @@ add_library(falconry_app STATIC
   needle_experiment.cpp
   panel.cpp
   mouse_drag.cpp
+  feel_matrix.cpp
   headless_command.cpp
   window_app.cpp
   frame.cpp

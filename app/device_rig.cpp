@@ -175,7 +175,7 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
         const devices::HandPose pose = hand->target(t);
         Vec3 aim;
         if (kind == DeviceKind::kFalcon) aim = pose.position_m;
-        else if (kind == DeviceKind::kFalconWrist) aim = falcon_from_tool_m(wp, pose.position_m);
+        else if (kind == DeviceKind::kFalconWrist) aim = falcon_from_tool_m(wp, pose.position_m + tool_home_device_m(wp));
         else aim = grips_for_pose(geometry, pose.position_m, pose.orientation)[static_cast<std::size_t>(i)];
         // from where the strokes left the grip
         const double w = std::clamp((t - *since) / kTakeOver_s, 0.0, 1.0);

@@ -27,6 +27,14 @@ inline Vec3 tool_from_falcon_m(const WristParams& p, const Vec3& falcon_device_m
 inline Vec3 falcon_from_tool_m(const WristParams& p, const Vec3& tool_device_m) {
   return tool_device_m - mechanism_vector_to_device(wrist_offset_mech_m(p));
 }
+// The tool point's home, device frame: where it is with the Falcon at its
+// workspace centre. The device's sample measures the tool from here (the
+// offset is a translation, so the tool moves as the Falcon's grip does), so
+// a scene's origin is the middle of the device's reach, as with one Falcon
+// and the stylus: measured from the Falcon's centre the tool rested 35 mm
+// toward the user, and a hand aiming it at the origin held the Falcon near
+// its back stop, out of reach of the wall 20 mm in.
+inline Vec3 tool_home_device_m(const WristParams& p) { return tool_from_falcon_m(p, Vec3::Zero()); }
 
 // The wrist's orientation as the composite device reports it: in the device
 // frame (x toward the user, y right, z up), identity at the home pose.

@@ -4,7 +4,11 @@ namespace falconry::devices {
 
 FalconWristDevice::FalconWristDevice(FalconDriver& falcon, WristDriver& wrist, const WristParams& params,
                                      std::vector<std::uint8_t> firmware)
-    : falcon_(falcon), wrist_(wrist), mapping_(falcon.model(), params), firmware_(std::move(firmware)) {}
+    : falcon_(falcon),
+      wrist_(wrist),
+      mapping_(falcon.model(), params),
+      tool_home_m_(tool_home_device_m(params)),
+      firmware_(std::move(firmware)) {}
 
 Status FalconWristDevice::start(Clock& clock, const StartProgress& progress) {
   Status s = start_falcon(falcon_, firmware_, clock, "Falcon of the wrist device", progress);
@@ -33,7 +37,7 @@ DeviceStatus FalconWristDevice::read(Nanos now) {
   if (!sample_.valid) return status;
   // the driver has solved the Falcon's FK: the mapping takes it from there
   mapping_.set_falcon(f.position_mech_m, f.dx_dtheta, w.q_rad);
-  sample_.position_m = mapping_.tool_position_device_m();
+  sample_.position_m = mapping_.tool_position_device_m() - tool_home_m_;
   sample_.velocity_m_s = f.velocity_m_s;
   sample_.falcon_position_m[0] = f.position_m;
   // identity at the wrist's home pose, as Force Dimension's devices report identity at rest

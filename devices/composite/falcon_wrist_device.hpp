@@ -31,6 +31,7 @@ class FalconWristDevice final : public SampledDevice {
   FalconDriver& falcon_;
   WristDriver& wrist_;
   FalconWristMapping mapping_;
+  Vec3 tool_home_m_;  // the tool's home (tool_home_device_m): the sample measures from it
   std::vector<std::uint8_t> firmware_;
   bool parts_ok_ = true;  // every part read well this tick
 };

@@ -8,11 +8,18 @@
 
 namespace falconry::devices {
 
+PoseTrajectory exploring_pose(double push_depth_m) {
+  const HandTrajectory circle = exploring_circle(0.008, 2.0, push_depth_m);
+  return [circle](double t) {
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(0.1 * std::sin(0.5 * M_PI * t), Vec3::UnitZ()) *
+                               Eigen::AngleAxisd(0.06 * std::sin(0.8 * M_PI * t), Vec3::UnitY()));
+    return HandPose(circle(t), q);
+  };
+}
+
 HandPose scripted_pose(double t) {
-  static const HandTrajectory circle = exploring_circle();
-  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.35 * std::sin(0.5 * M_PI * t), Vec3::UnitZ()) *
-                             Eigen::AngleAxisd(0.25 * std::sin(0.8 * M_PI * t), Vec3::UnitY()));
-  return HandPose(circle(t), q);
+  static const PoseTrajectory explore = exploring_pose(0.04);
+  return explore(t);
 }
 
 HandFeel soft_hand() { return HandFeel{}; }

@@ -28,9 +28,13 @@ struct HandPose {
 
 using PoseTrajectory = std::function<HandPose(double t_s)>;
 
-// A slow walk over the workspace for headless runs: the exploring circle,
-// pushing along -x (into the wall scene's wall) once a period, while the
-// orientation nods about y and swings about z.
+// A slow walk over the workspace: an 8 mm exploring circle at 2 s a lap
+// (small enough to keep each Falcon of the stylus inside its spherical
+// constraint: 25 mm pushed one out, at the torque limit), pushing along -x
+// to `push_depth_m` once a lap, while the orientation nods 0.15 rad about y
+// and swings 0.2 about z.
+PoseTrajectory exploring_pose(double push_depth_m);
+// the headless runs' hand: the walk, pushing 40 mm in (20 mm past the wall scene's wall)
 HandPose scripted_pose(double t_s);
 
 // How firmly the emulated operator holds the device: each Falcon grip's

@@ -23,6 +23,7 @@ constexpr double kRateCutoffHz = 30.0;  // the master's velocity and angular vel
 // the scene takes its home once the master has been this slow this long (chosen)
 constexpr double kHomeStill_m_s = 0.005;
 constexpr double kHomeAfter_s = 0.2;
+constexpr double kHomeWaitAtMost_s = 1.0;
 constexpr int kGrid = 97;                // the skin's surface, vertices per side
 
 // a rod from a to b
@@ -85,7 +86,9 @@ Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
     // hold) would otherwise set the home off where it comes to rest, and
     // every site after it with it, toward the edge of the device's reach
     still_s_ = s.velocity_m_s.norm() < kHomeStill_m_s ? still_s_ + dt : 0.0;
-    if (still_s_ < kHomeAfter_s) return Wrench{};
+    waited_s_ += dt;
+    // a hand that never rests still gets its home after a second
+    if (still_s_ < kHomeAfter_s && waited_s_ < kHomeWaitAtMost_s) return Wrench{};
     home(s, false);
   }
   // button 1: the clutch. The master's pose now commands the pose the arm holds.

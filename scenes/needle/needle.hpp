@@ -107,6 +107,7 @@ class NeedleScene final : public TableScene<NeedleConfig> {
   // haptic thread state
   bool homed_ = false;
   double still_s_ = 0.0;  // how long the master has been still, before the home is taken
+  double waited_s_ = 0.0;  // and how long the scene has waited for that
   int dof_ = 5;
   Eigen::Quaterniond tool_home_;  // the needle pointing down
   // the master's home, and the slave pose it commands: x_m = anchor + s (p - p_home),
