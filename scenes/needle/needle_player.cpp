@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/rotation.hpp"
 #include "scenes/needle/needle.hpp"
 
 namespace falconry::scenes {
@@ -22,32 +23,44 @@ double penetration_seconds(const NeedlePlan& p) {
   return p.move_s + travel_m(p) / p.insert_m_s + p.hold_s + travel_m(p) / p.withdraw_m_s;
 }
 
-// the commanded tip at `t` since the plan began
-Vec3 plan_tip(const NeedleScene& scene, const NeedlePlan& p, double t) {
-  const Vec3 up(0, 0, 1);
-  Vec3 from = scene.needle_home_m();
+// the commanded tip and the needle's lean at `t` since the plan began: each
+// insertion goes in along its needle, from above_m over the skin to depth_m
+// under it (along a leaning needle, a little less deep)
+struct Command {
+  Vec3 tip;
+  Eigen::Quaterniond tilt;
+};
+
+Command plan_command(const NeedleScene& scene, const NeedlePlan& p, double t) {
+  const Vec3 down(0, 0, -1);
+  Command from{scene.needle_home_m(), Eigen::Quaterniond::Identity()};
   t -= p.settle_s;
   if (t < 0.0) return from;
+  auto start_of = [&](int i) -> Vec3 { return needle_site(scene, p, i) - p.above_m * (needle_tilt(p, i) * down); };
   // straight to the insertion under way (a long run makes thousands)
   const int first = std::min(p.penetrations, static_cast<int>(t / penetration_seconds(p)));
   if (first > 0) {
-    from = needle_site(scene, p, first - 1) + p.above_m * up;
+    from = {start_of(first - 1), needle_tilt(p, first - 1)};
     t -= first * penetration_seconds(p);
   }
   for (int i = first; i < p.penetrations; ++i) {
-    const Vec3 site = needle_site(scene, p, i);
-    const Vec3 start = site + p.above_m * up;
-    if (t < p.move_s) return from + smoothstep(t / p.move_s) * (start - from);
+    const Eigen::Quaterniond tilt = needle_tilt(p, i);
+    const Vec3 axis = tilt * down, start = start_of(i);
+    if (t < p.move_s) {
+      const double u = smoothstep(t / p.move_s);
+      return {from.tip + u * (start - from.tip), from.tilt.slerp(u, tilt)};
+    }
     t -= p.move_s;
-    const double down = travel_m(p) / p.insert_m_s;
-    if (t < down) return start - p.insert_m_s * t * up;
-    t -= down;
-    if (t < p.hold_s) return site - p.depth_m * up;
+    const double down_s = travel_m(p) / p.insert_m_s;
+    if (t < down_s) return {start + p.insert_m_s * t * axis, tilt};
+    t -= down_s;
+    const Vec3 deepest = start + travel_m(p) * axis;
+    if (t < p.hold_s) return {deepest, tilt};
     t -= p.hold_s;
     const double back = travel_m(p) / p.withdraw_m_s;
-    if (t < back) return site - p.depth_m * up + p.withdraw_m_s * t * up;
+    if (t < back) return {deepest - p.withdraw_m_s * t * axis, tilt};
     t -= back;
-    from = start;
+    from = {start, tilt};
   }
   return from;
 }
@@ -56,6 +69,10 @@ Vec3 plan_tip(const NeedleScene& scene, const NeedlePlan& p, double t) {
 
 double needle_plan_seconds(const NeedlePlan& p) {
   return 2.0 * p.settle_s + p.penetrations * penetration_seconds(p);
+}
+
+Eigen::Quaterniond needle_tilt(const NeedlePlan& p, int i) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(i % 2 ? p.tilt_rad : 0.0, -Vec3::UnitY()));
 }
 
 Vec3 needle_site(const NeedleScene& scene, const NeedlePlan& p, int i) {
@@ -83,8 +100,11 @@ devices::PoseTrajectory needle_player(NeedleScene& scene, const NeedlePlan& plan
     // still at the device's centre until the scene has taken its home
     if (!scene.homed()) return devices::HandPose();
     if (start->t0 < 0.0) start->t0 = t;
-    const Vec3 tip = plan_tip(scene, plan, t - start->t0);
-    return devices::HandPose(scene.hand_for_target(tip), scene.master_home_orientation());
+    const Command c = plan_command(scene, plan, t - start->t0);
+    // the hand turned by the lean's k-th root: the scene scales it by k
+    const Eigen::Quaterniond hand =
+        quaternion_power(c.tilt, 1.0 / scene.config().rotation_k) * scene.master_home_orientation();
+    return devices::HandPose(scene.hand_for_target(c.tip), hand.normalized());
   };
 }
 

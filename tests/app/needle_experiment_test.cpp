@@ -154,8 +154,12 @@ TEST(NeedleExperiment, BothSchemesStayStableThrough20SecondsOfInsertionsAtTableO
     EXPECT_EQ(r.coupled_rows, std::string(scheme) == "coupled" ? r.rows : 0) << scheme << ": from the first tick";
     EXPECT_LT(r.max_displayed_N, 2.5) << scheme << ": nothing grows";
     // the coupled scheme's torque: Table 1's rotational damper on the
-    // master's rate buzzed at 67 Hz, 0.13-0.16 N m rms, at the 0.25 N m limit
-    EXPECT_LT(r.max_displayed_Nm, 0.1) << scheme << ": the torque stays well under the 0.25 N m limit";
+    // master's rate buzzed at 67 Hz, 0.13-0.16 N m rms, at the 0.25 N m limit;
+    // the second insertion's 15 degree lean turns the hand on purpose
+    EXPECT_LT(r.max_displayed_Nm, 0.2) << scheme << ": the torque stays under the 0.25 N m limit";
+    if (std::string(scheme) == "coupled") {
+      EXPECT_GT(r.max_displayed_Nm, 0.05) << "the lean's turn is felt through the coupling";
+    }
     EXPECT_LT(r.torque_buzz_Nm, 0.005) << scheme << ": and carries no buzz";
     EXPECT_LT(r.max_speed_m_s, 0.1) << scheme << ": the slave never lurches (the script moves at 6 and 15 mm/s)";
     EXPECT_LT(r.end_displayed_N, 0.1) << scheme << ": out of the phantom at the end, at rest";
