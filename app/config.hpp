@@ -22,6 +22,12 @@ namespace falconry::app {
 inline constexpr double kMinDurationS = 0.001;
 inline constexpr double kMaxDurationS = 86400.0;
 inline constexpr double kMaxKeptDurationS = 300.0;
+// every tick is kept (about 1.6 kB each, measured: the snapshot and the
+// vector's slack): 300 s at up to 1 kHz, shorter at a faster loop, so the
+// memory stays under 0.5 GB at every rate
+inline double max_kept_duration_s(double rate_hz) {
+  return rate_hz > 1000.0 ? kMaxKeptDurationS * 1000.0 / rate_hz : kMaxKeptDurationS;
+}
 inline constexpr int kMaxCpu = 1023;
 
 struct Config {

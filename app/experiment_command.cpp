@@ -66,9 +66,11 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
 Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                                bool wrist, std::ostream& out) {
   const auto csv = folder / kBallBeamCsv;
+  // a CSV that fails (a full disk) does not cost the result line and the plot
+  Status csv_status = Status::ok();
   {
     std::ofstream f(csv);
-    if (!f) return Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
+    if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
     f << "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
          "virtual_tau_z_Nm,device_tau_x_Nm,device_tau_y_Nm,device_tau_z_Nm,tau4_Nm,tau5_Nm,tau6_Nm,hand_tau_x_Nm,"
          "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,balance_s,falls\n"
@@ -83,9 +85,9 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
         << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
         << s.operator_joint_torque_Nm.z() << ',' << v.balance_s << ',' << v.falls << '\n';
     }
-    if (Status s = engine::close_csv(f, csv, rows.size()); !s) return s;
+    if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
   }
-  out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
+  if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
   const scenes::BallBeamView last = engine::read_view<scenes::BallBeamView>(rows.back());
   out << "result: " << last.falls << " falls; ";
   if (last.waiting) out << "a new ball waiting for a level plate";
@@ -93,9 +95,9 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
   if (last.falls > 0) out << "; best finished round " << last.best_s << " s";
   out << '\n';
   const auto png = folder / kBallBeamPlot;
-  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return s;
+  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return csv_status ? s : Status::error(csv_status.message() + "; " + s.message());
   out << "wrote " << png.string() << '\n';
-  return Status::ok();
+  return csv_status;
 }
 
 }  // namespace
@@ -130,7 +132,7 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   }
   double seconds = o.duration_s;
   if (needle) {
-    if (o.scheme != "uncoupled" && o.scheme != "coupled") {
+    if (!o.scheme.empty() && o.scheme != "uncoupled" && o.scheme != "coupled") {
       err << "falconry: --scheme must be uncoupled or coupled (got '" << o.scheme << "')\n";
       return 2;
     }
@@ -141,9 +143,10 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     // the scripted plan sets the length; a human gets the same time
     seconds = needle_plan_seconds(o.plan) + 0.5;
   }
-  // every tick is kept in memory for the plot: about 0.8 kB each
-  if (!(seconds > 0.0 && seconds <= kMaxKeptDurationS)) {
-    err << "falconry: --duration must be more than 0 and at most " << kMaxKeptDurationS << " s for an experiment\n";
+  // every tick is kept in memory for the plot
+  if (const double most = max_kept_duration_s(o.config.rate_hz); !(seconds > 0.0 && seconds <= most)) {
+    err << "falconry: --duration must be more than 0 and at most " << most << " s for an experiment at "
+        << o.config.rate_hz << " Hz (every tick is kept)" << (needle ? "; fewer --penetrations" : "") << '\n';
     return 2;
   }
   if (Status s = make_output_folder(o.config.out); !s) {
@@ -180,8 +183,9 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
       so.scripted = true;
     }
   }
-  if (needle) {
-    // the scheme from the first tick (the scene starts in it, no blend)
+  if (needle && !o.scheme.empty()) {
+    // the scheme from the first tick (the scene starts in it, no blend); without
+    // --scheme the configuration's (or the scene file's) stands
     const double scheme = o.scheme == "coupled" ? 1.0 : 0.0;
     so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.set(*s.find("teleoperation.scheme"), scheme); };
   }
@@ -191,11 +195,21 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     err << "falconry: " << error << '\n';
     return 2;
   }
+  std::string scheme_name;
+  if (needle) {
+    // the scheme the scene runs, whoever set it
+    const auto& params = session.scene()->params();
+    for (std::size_t i = 0; i < params.size(); ++i)
+      if (params[i].key == "teleoperation.scheme")
+        scheme_name = params[i].choices[static_cast<std::size_t>(params[i].clamp(session.published_params()[i]))];
+  }
   out << "experiment: " << session.scene()->title() << " on " << session.device_name() << ", " << o.operator_kind
-      << " operator" << (needle ? ", " + o.scheme + " scheme" : std::string()) << ", " << seconds << " s of "
+      << " operator" << (needle ? ", " + scheme_name + " scheme" : std::string()) << ", " << seconds << " s of "
       << so.clock << " time\n"
       << std::flush;
   const int code = session.run_and_report(out, err);
+  if (o.session_csv && code == 0)
+    out << "wrote " << session.kept().size() << " rows to " << (o.config.out / "session.csv").string() << '\n';
   // the figures come from the rows kept in memory: a session.csv that could
   // not be written is reported above, and does not cost the results
   if (session.kept().empty()) return code ? code : 2;

@@ -23,7 +23,8 @@ struct ExperimentOptions {
   double duration_s = 20.0;                // ball-beam; the needle run's length follows from its plan
   bool session_csv = false;                // also every tick's every column to session.csv (10-20 MB)
   // needle
-  std::string scheme = "uncoupled";  // uncoupled (seed Fig. 6) | coupled (Fig. 7)
+  // uncoupled (seed Fig. 6) | coupled (Fig. 7) | empty: as the configuration or the scene's file has it
+  std::string scheme;
   scenes::NeedlePlan plan{};
 };
 

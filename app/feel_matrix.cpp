@@ -30,21 +30,21 @@ Spectrum spectrum(const std::vector<Vec3>& x, double dt_s) {
   Vec3 mean = Vec3::Zero();
   for (const Vec3& v : x) mean += v;
   mean /= static_cast<double>(x.size());
-  double power = 0.0, all = 0.0, hf = 0.0;
+  double power = 0.0, lf = 0.0, hf = 0.0;
   std::size_t n = 0;
   Vec3 window = Vec3::Zero();
   for (std::size_t j = 0; j <= 2 * half; ++j) window += x[j];
   for (std::size_t i = half; i + half < x.size(); ++i) {
     if (i > half) window += x[i + half] - x[i - half - 1];
-    const Vec3 residual = x[i] - window / static_cast<double>(2 * half + 1);
-    hf += residual.squaredNorm();
-    all += (x[i] - mean).squaredNorm();
+    const Vec3 smooth = window / static_cast<double>(2 * half + 1);
+    hf += (x[i] - smooth).squaredNorm();
+    lf += (smooth - mean).squaredNorm();
     power += x[i].squaredNorm();
     ++n;
   }
   s.rms = std::sqrt(power / static_cast<double>(n));
   s.buzz = std::sqrt(hf / static_cast<double>(n));
-  s.share = all > 0.0 ? hf / all : 0.0;
+  s.share = hf + lf > 0.0 ? hf / (hf + lf) : 0.0;  // of the varying part's power: 0 to 1
   return s;
 }
 

@@ -24,8 +24,8 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
     return 2;
   }
   // every tick of the run is kept in memory to render from: at most 5 minutes
-  if (o.frames < 1 || o.frames / o.fps > kMaxKeptDurationS) {
-    err << "falconry: --frames must be 1 to " << static_cast<int>(kMaxKeptDurationS * o.fps) << " (5 minutes at " << o.fps
+  if (o.frames < 1 || o.frames / o.fps > max_kept_duration_s(o.config.rate_hz)) {
+    err << "falconry: --frames must be 1 to " << static_cast<int>(max_kept_duration_s(o.config.rate_hz) * o.fps) << " (" << max_kept_duration_s(o.config.rate_hz) << " s at " << o.fps
         << " frames/s; got " << o.frames << ")\n";
     return 2;
   }
@@ -70,6 +70,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   engine::OrbitCamera camera;
   session.scene()->home_camera(camera);
   PanelState panel;
+  panel.record_path = (o.config.out / "recording.csv").string();  // as the window's
   panel.scene = o.scene;
   panel.device = session.device_name();
   const auto t0 = std::chrono::steady_clock::now();

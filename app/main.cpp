@@ -46,7 +46,7 @@ int falconry_main(int argc, char** argv) {
   int haptic_cpu = -2;
   cli.add_option("--haptic-cpu", haptic_cpu, "pin the haptic thread to this CPU (-1: do not pin)")
       ->check(CLI::Range(-1, app::kMaxCpu));
-  cli.add_option("--out", out_dir, "folder for the run's CSV");
+  cli.add_option("--out", out_dir, "folder for everything a run writes: CSVs, plots, frames, screenshots, recordings");
   cli.add_option("--clock", run.clock, "real, or simulated (emulated device only: runs as fast as it can)")
       ->check(CLI::IsMember({"real", "simulated"}))
       ->capture_default_str();
@@ -82,9 +82,8 @@ int falconry_main(int argc, char** argv) {
       ->capture_default_str();
   experiment_cmd->add_option("--scheme", experiment.scheme,
                              "needle: uncoupled (admittance only, seed Fig. 6) or coupled (with the master/slave "
-                             "coupling, Fig. 7)")
-      ->check(CLI::IsMember({"uncoupled", "coupled"}))
-      ->capture_default_str();
+                             "coupling, Fig. 7); default: the configuration's, else uncoupled")
+      ->check(CLI::IsMember({"uncoupled", "coupled"}));
   experiment_cmd->add_option("--penetrations", experiment.plan.penetrations,
                              "needle: insertions the scripted operator makes (the run lasts as long as they take)")
       ->check(CLI::Range(1, 25))
@@ -132,7 +131,8 @@ int falconry_main(int argc, char** argv) {
   }
 
   for (const auto& [flag, value] : {std::pair<const char*, const std::string&>{"--out", out_dir},
-                                     {"--config", config_path}, {"--firmware", firmware}}) {
+                                     {"--config", config_path}, {"--firmware", firmware}, {"--serial", serial},
+                                     {"--ui-map", ui_map}, {"--screenshot", screenshot}}) {
     if (!cli.count(flag)) continue;
     if (has_control_character(value)) {
       std::cerr << "falconry: " << flag << " '" << printable(value)
@@ -186,6 +186,27 @@ int falconry_main(int argc, char** argv) {
   }
   if (headless && refuse({"--ui-map", "--screenshot"}, "is for the window; a headless run writes every frame"))
     return 2;
+  // what only a real-time loop or a real device uses is refused where there is none
+  if (cli.count("--serial") && cli.count("--device") && run.device.rfind("emulated", 0) == 0 &&
+      refuse({"--serial"}, "names a real Falcon; an emulated device has none: drop it"))
+    return 2;
+  if (run_cmd->parsed() && run.clock == "simulated" &&
+      refuse({"--spin", "--haptic-cpu"}, "is for the real clock; the simulated one is not timed: drop it"))
+    return 2;
+  if (experiment_cmd->parsed() && experiment.operator_kind != "human" &&
+      refuse({"--spin", "--haptic-cpu", "--serial"},
+             "is for a real device on the real clock (--operator human); a scripted or still operator holds an "
+             "emulated one on simulated time: drop it"))
+    return 2;
+  if (experiment_cmd->parsed() && experiment.operator_kind == "still") {
+    for (const char* flag : {"--penetrations", "--same-site"}) {
+      if (experiment_cmd->count(flag)) {
+        std::cerr << "falconry: " << flag << " is for the scripted operator's insertions; a still hand makes none: "
+                  << "drop it\n";
+        return 2;
+      }
+    }
+  }
   // the written output must reach its reader
   auto written = [](int code) {
     std::cout.flush();

@@ -75,9 +75,11 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) index[i] = static_cast<int>(p + 1);
 
   const auto csv = folder / kNeedleCsv;
+  // a CSV that fails (a full disk) does not cost the table and the plot
+  Status csv_status = Status::ok();
   {
     std::ofstream f(csv);
-    if (!f) return Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
+    if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
     f << "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
          "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
          "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
@@ -100,9 +102,9 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
         << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
         << '\n';
     }
-    if (Status s = engine::close_csv(f, csv, rows.size()); !s) return s;
+    if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
   }
-  out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
+  if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
 
   using engine::kPalette;
   using engine::PlotPanel;
@@ -176,9 +178,9 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   }
   const auto png = folder / kNeedlePlot;
   if (Status s = write_png(png, engine::render_plot({sensed, shown, deep, timeline, torque}, 1200, 1900)); !s)
-    return s;
+    return csv_status ? s : Status::error(csv_status.message() + "; " + s.message());
   out << "wrote " << png.string() << '\n';
-  return Status::ok();
+  return csv_status;
 }
 
 }  // namespace falconry::app

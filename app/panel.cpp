@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include <imgui.h>
 
@@ -138,6 +139,22 @@ std::string fault_text(std::uint32_t f) {
 
 double us(Nanos d) { return 1e-3 * static_cast<double>(d.count()); }
 
+// recording.csv, then recording_2.csv, recording_3.csv, ...: the first not there yet
+std::string next_free_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::string stem = p.stem().string();
+  if (const auto u = stem.rfind('_'); u != std::string::npos && u + 1 < stem.size() &&
+                                      stem.find_first_not_of("0123456789", u + 1) == std::string::npos)
+    stem.resize(u);
+  for (int i = 2; i < 100000; ++i) {
+    const fs::path next = p.parent_path() / (stem + "_" + std::to_string(i) + p.extension().string());
+    std::error_code ec;
+    if (!fs::exists(next, ec)) return next.string();
+  }
+  return path;
+}
+
 }  // namespace
 
 void PlotHistory::add(const engine::HapticSnapshot& s) {
@@ -212,9 +229,10 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     if (s) {
       const engine::LoopSummary l = session.live_summary();
       ImGui::Text("connected %s   buttons %c%c%c%c", (s->faults & engine::kFaultDisconnected) ? "no" : "yes",
-                  (s->buttons & 1) ? 'A' : '-', (s->buttons & 2) ? 'B' : '-', (s->buttons & 4) ? 'C' : '-',
-                  (s->buttons & 8) ? 'D' : '-');
-      ImGui::TextWrapped("loop %.1f Hz, period error p50 %.0f p99 %.0f p99.9 %.0f max %.0f us", l.achieved_rate_hz,
+                  (s->buttons & 1) ? '1' : '-', (s->buttons & 2) ? '2' : '-', (s->buttons & 4) ? '3' : '-',
+                  (s->buttons & 8) ? '4' : '-');
+      if (!session.simulated_clock())
+        ImGui::TextWrapped("loop %.1f Hz, period error p50 %.0f p99 %.0f p99.9 %.0f max %.0f us", l.achieved_rate_hz,
                   us(l.period_error_p50), us(l.period_error_p99), us(l.period_error_p999), us(l.period_error_max));
       if (session.simulated_clock())
         ImGui::TextWrapped("simulated clock: the loop is not timed (it runs as fast as it can); ramp %.0f %%",
@@ -248,6 +266,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     if (const auto pc = scene->passivity(v, 1.0 / session.rate_hz()); s && pc) {
       // Colgate and Schenkel's bound, with what it assumes and what to do
       const double hz = session.rate_hz(), b = pc->physical_damping_N_s_m;
+      ImGui::PushTextWrapPos(0.0f);
       if (pc->passive())
         ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1),
                            "passive at %.0f Hz: KT/2 + |B| = %.2f N s/m, under b = %.1f N s/m (the hand's, assumed)",
@@ -265,6 +284,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Colgate and Schenkel (1997): a wall K, B sampled every T is passive if b > KT/2 + |B|,\n"
                           "b the damping of the hand on the device (the Falcon's own friction, a few tenths, left out)");
+      ImGui::PopTextWrapPos();
     }
     engine::ForceLimits l = session.limits();
     bool limits_changed = false;
@@ -332,9 +352,10 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       const bool stop = ImGui::Button("stop recording");
       remember(st, "stop_recording");
       if (stop) {
-        const std::uint64_t rows = session.recorded_rows();
-        session.stop_recording();
-        st.message = "wrote " + std::to_string(rows) + " rows to " + st.record_path;
+        std::string error;
+        const std::uint64_t rows = session.stop_recording(&error);
+        st.message = error.empty() ? "wrote " + std::to_string(rows) + " rows to " + st.record_path : error;
+        st.record_path = next_free_path(st.record_path);  // the next recording does not overwrite this one
       }
     }
     ImGui::SameLine();
@@ -377,7 +398,7 @@ void draw_help(PanelState& st) {
       "  right-drag     rotate the grip (6-DOF and 5-DOF)\n"
       "  wheel          push the grip away / pull it toward you\n"
       "  1 2 3 4        hold the device's buttons (Space: button 1;\n"
-      "                 needle: the clutch, ball and beam: re-home)\n"
+      "                 needle: the clutch, ball and beam: re-level)\n"
       "  the panel's mouse sensitivity scales all of these\n"
       "Camera:\n"
       "  middle-drag    orbit     shift+middle-drag  pan\n"

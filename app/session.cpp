@@ -265,7 +265,9 @@ void Session::close() {
   // a device still homing stops homing
   if (phase() == SessionPhase::kStarting && rig_) rig_->device().cancel_start();
   if (starter_.joinable()) starter_.join();
-  stop_recording();
+  // a panel recording still open is closed here; what failed is the exit's to say
+  if (std::string error; stop_recording(&error), !error.empty() && recording_status_)
+    recording_status_ = Status::error(error);
   if (runtime_) runtime_->stop();  // the device ends at zero force
   if (keeper_) {
     const Status s = keeper_->stop();
@@ -321,11 +323,14 @@ bool Session::start_recording(const std::filesystem::path& csv, std::string& err
   return true;
 }
 
-void Session::stop_recording() {
-  if (!recorder_) return;
+std::uint64_t Session::stop_recording(std::string* error) {
+  if (!recorder_) return 0;
   runtime_->detach_recorder();
-  (void)recorder_->stop();
+  const Status s = recorder_->stop();
+  const std::uint64_t rows = recorder_->written();
+  if (!s && error) *error = s.message();
   recorder_.reset();
+  return rows;
 }
 
 engine::LoopSummary Session::summary() const { return runtime_ ? runtime_->summary() : engine::LoopSummary{}; }

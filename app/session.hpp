@@ -112,7 +112,9 @@ class Session {
   bool simulated_clock() const { return options_.clock == "simulated"; }
 
   bool start_recording(const std::filesystem::path& csv, std::string& error);
-  void stop_recording();
+  // the rows it wrote (all of them: the loop no longer adds any); `error`, when
+  // given, says what failed (a full disk), else is left empty
+  std::uint64_t stop_recording(std::string* error = nullptr);
   bool recording() const { return recorder_ != nullptr; }
   std::uint64_t recorded_rows() const { return recorder_ ? recorder_->written() : 0; }
   // rows of the whole run's recording (record_csv / keep_every) so far

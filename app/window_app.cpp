@@ -26,17 +26,23 @@ using engine::Vec3f;
 constexpr float kWindowPanelWidth = 420.0f;
 constexpr float kWorkspace_m = 0.06f;  // the mouse keeps the grip target within this of the centre
 
-void write_ui_map(const std::filesystem::path& path, const PanelState& st) {
-  std::ofstream f(path.string() + ".tmp");
+Status write_ui_map(const std::filesystem::path& path, const PanelState& st) {
+  const std::string tmp = path.string() + ".tmp";
+  std::ofstream f(tmp);
   for (const auto& [name, r] : st.widgets) f << name << ' ' << r[0] << ' ' << r[1] << ' ' << r[2] << ' ' << r[3] << '\n';
   f.close();
   std::error_code ec;
-  std::filesystem::rename(path.string() + ".tmp", path, ec);  // whole or not at all
+  if (!f) {
+    std::filesystem::remove(tmp, ec);
+    return Status::error("cannot write the UI map '" + path.string() + "' (its folder, or a full disk?)");
+  }
+  std::filesystem::rename(tmp, path, ec);  // whole or not at all
+  if (ec) return Status::error("cannot write the UI map '" + path.string() + "': " + ec.message());
+  return Status::ok();
 }
 
+// into a folder that is there (F12's is the --out folder, made at the start)
 Status write_screenshot(const std::filesystem::path& path, const Platform& platform) {
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   return write_png(path, platform.read());
 }
 
@@ -90,6 +96,25 @@ struct Controls {
 
 int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) return kNoDisplay;
+  // the files asked for at exit go into folders that are there: say so now, not after the run
+  for (const std::filesystem::path& p : {o.screenshot, o.ui_map}) {
+    if (p.empty()) continue;
+    const std::string file = p.string();
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) {
+      err << "falconry: '" << file << "' is a folder; give a file name in it\n";
+      return 2;
+    }
+    // the UI map is written beside and renamed over its name: never over a device or a pipe
+    if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec)) {
+      err << "falconry: '" << file << "' is there and is not a regular file; give another name\n";
+      return 2;
+    }
+    if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec)) {
+      err << "falconry: the folder of '" << file << "' is not there; make it first\n";
+      return 2;
+    }
+  }
   // a pinned haptic thread gets its CPU to itself: this thread and the GL
   // driver's (started with the context) keep to the others
   if (o.config.haptic_cpu >= 0) {
@@ -132,6 +157,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   int frame = 0;
   auto last = std::chrono::steady_clock::now();
   bool last_frame = false;
+  bool ui_map_ok = true;
   while (code == 0 && !last_frame) {
     const WindowInput in = platform->poll();
     last_frame = platform->closing() || in.quit || interrupted() || (o.frames > 0 && frame + 1 >= o.frames);
@@ -195,14 +221,22 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
       panel.message = st ? "wrote " + path.string() : st.message();
     }
     if (!o.screenshot.empty() && last_frame) {
-      if (Status st = write_screenshot(o.screenshot, *platform); !st) err << "falconry: " << st.message() << '\n';
+      if (Status st = write_screenshot(o.screenshot, *platform); !st) {
+        err << "falconry: " << st.message() << '\n';
+        code = 2;
+      }
     }
     if (vsync != panel.vsync) {
       vsync = panel.vsync;
       platform->set_vsync(vsync);
     }
     platform->present();
-    if (panel.map_widgets && frame % 10 == 9) write_ui_map(o.ui_map, panel);
+    if (panel.map_widgets && frame % 10 == 9) {
+      if (Status st = write_ui_map(o.ui_map, panel); !st && ui_map_ok) {
+        err << "falconry: " << st.message() << '\n';  // said once; the exit code says it again
+        ui_map_ok = false;
+      }
+    }
     ++frame;
   }
   // what the haptic thread ended with, then everything at zero
@@ -218,7 +252,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   }
   session.close();
   out << session.ended_reports() << session.report() << "exit: " << frame << " frames; " << session.exit_line() << '\n' << std::flush;
-  return code;
+  return code ? code : ui_map_ok ? 0 : 2;
 }
 
 }  // namespace falconry::app

@@ -143,8 +143,12 @@ Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt
     last_hand_ = s.orientation;
     started_ = true;
   }
-  // button 1 re-homes: the plate is level wherever the hand is now
-  if ((s.buttons & 1) && !(last_buttons_ & 1)) home_ = s.orientation;
+  // button 1 re-levels: the plate is level wherever the hand is now (its
+  // orientation, or a single Falcon's grip)
+  if ((s.buttons & 1) && !(last_buttons_ & 1)) {
+    home_ = s.orientation;
+    home_p_ = s.position_m;
+  }
   last_buttons_ = s.buttons;
 
   const double k = config_.rotation_k, L = config_.lever_m;
@@ -162,7 +166,8 @@ Wrench BallBeamScene::tick(const devices::DeviceSample& s, double t_s, double dt
     last_hand_ = s.orientation;
   } else {
     // a lever: +y (right) lowers the right edge, +x (toward you) the near edge
-    hand_tilt = Vec3(-s.position_m.y() / L, s.position_m.x() / L, 0.0);
+    const Vec3 p = s.position_m - home_p_;
+    hand_tilt = Vec3(-p.y() / L, p.x() / L, 0.0);
     omega = Vec3(-s.velocity_m_s.y() / L, s.velocity_m_s.x() / L, 0.0);
     target_q_ = clamp_angle(rotation_exp(hand_tilt), config_.max_tilt_rad);
     target_omega_ = omega;
@@ -263,13 +268,15 @@ void BallBeamScene::home_camera(engine::OrbitCamera& c) const {
 
 std::string BallBeamScene::overlay(const engine::HapticSnapshot& s) const {
   const BallBeamView v = engine::read_view<BallBeamView>(s);
-  char line[128];
+  char line[256];
   // the best round only once a round has ended
   char best[48] = "";
   if (v.falls > 0) std::snprintf(best, sizeof best, "   best %.1f s", v.best_s);
   if (v.waiting)
-    std::snprintf(line, sizeof line, "level the plate to drop a ball (button 1 levels it here)%s   falls %d", best,
-                  v.falls);
+    std::snprintf(line, sizeof line,
+                  "the next ball drops when the plate is level: tilt it back, or press 1 (Space) to re-level "
+                  "where the hand is%s   falls %d",
+                  best, v.falls);
   else
     std::snprintf(line, sizeof line, "balance %.1f s%s   falls %d", v.balance_s, best, v.falls);
   return line;

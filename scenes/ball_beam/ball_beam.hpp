@@ -116,6 +116,7 @@ class BallBeamScene final : public TableScene<BallBeamConfig> {
   // the hand's orientation that levels the plate: the device's own level
   // until button 1 makes it wherever the hand is
   Eigen::Quaterniond home_ = Eigen::Quaterniond::Identity();
+  Vec3 home_p_ = Vec3::Zero();  // a single Falcon's level grip
   bool waiting_ = true;  // the ball waits over the centre for a level plate
   double level_since_s_ = 0.0;
   Eigen::Quaterniond plate_q_ = Eigen::Quaterniond::Identity();    // as Bullet has it

@@ -103,6 +103,27 @@ TEST_F(Cli, NeedleExperimentFlagsAreChecked) {
   EXPECT_TRUE(std::filesystem::exists(dir / "needle.csv"));
 }
 
+// what a command would take and do nothing with is refused, with the reason
+TEST_F(Cli, OptionsAnOperatorOrAClockDoesNotUseAreRefused) {
+  struct Case {
+    std::string args, says;
+  };
+  for (const Case& c : {Case{"experiment needle --operator still --penetrations 5", "a still hand makes none"},
+                        Case{"experiment needle --operator still --same-site", "a still hand makes none"},
+                        Case{"experiment ball-beam --spin 500", "--spin is for a real device"},
+                        Case{"experiment ball-beam --haptic-cpu 1", "--haptic-cpu is for a real device"},
+                        Case{"experiment ball-beam --serial ABC", "--serial is for a real device"},
+                        Case{"run --device emulated --clock simulated --spin 100", "--spin is for the real clock"},
+                        Case{"run --device emulated --clock simulated --serial ABC", "an emulated device has none"},
+                        Case{"--rate 4000 experiment ball-beam --duration 100", "at most 75 s for an experiment at 4000 Hz"},
+                        Case{"--serial \"$(printf 'A\\033B')\" run --device falcon", "control character"}}) {
+    const Result r = run_shell(std::string("'") + FALCONRY_BINARY + "' " + c.args + " --out " + dir.string() + " 2>&1");
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.says)) << c.args;
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("loop: "))) << c.args << ": before any run";
+  }
+}
+
 TEST_F(Cli, MissingFirmwareForARealFalconIsExitTwoAndSaysWhereToGetIt) {
   const Result r = run("--device falcon --firmware " + (dir / "nvent_firmware.bin").string());
   EXPECT_EQ(r.exit_code, 2);
@@ -405,6 +426,13 @@ TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
     EXPECT_GT(rows, 0u) << args;
     EXPECT_THAT(r.output, HasSubstr("failed (disk full?): it holds the first " + std::to_string(rows) + " of ")) << args;
     EXPECT_THAT(r.output, ::testing::Not(HasSubstr("wrote "))) << args;
+    // the results, from the rows in memory, are not lost with the CSV: the
+    // result line or the insertions' table is printed, and the plot (too big
+    // for the limit here) is said to have failed, its cut file removed
+    EXPECT_THAT(r.output, HasSubstr(csv == "needle.csv" ? "peak sensor force" : "result: ")) << args;
+    EXPECT_THAT(r.output, HasSubstr("the partial file was removed")) << args;
+    EXPECT_FALSE(std::filesystem::exists(out / (csv == "needle.csv" ? "needle_force_depth.png" : "ball_beam_torques.png")))
+        << args;
   }
 }
 
@@ -428,12 +456,14 @@ TEST_F(Cli, AnExperimentsSessionCsvThatFillsTheDiskDoesNotCostTheResults) {
 TEST_F(Cli, ARunsCsvThatFillsTheDiskIsNamedAndDoesNotCostItsPictures) {
   FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT();
   struct Case {
-    std::string args, csv, picture;
+    std::string args, csv, picture, blocks;  // a file size limit the CSV overruns and the picture fits
   };
-  for (const Case& c : {Case{"--headless --frames 10", "wall_run.csv", "frame_0009.png"},
-                        Case{"run --device emulated --clock simulated --duration 2", "falcon_run.csv", "falcon_run.png"}}) {
+  // (the CSVs 92 kB and 360 kB, the pictures 20 kB and 120 kB; a cut picture is removed)
+  for (const Case& c : {Case{"--headless --frames 10", "wall_run.csv", "frame_0009.png", "100"},
+                        Case{"run --device emulated --clock simulated --duration 2", "falcon_run.csv", "falcon_run.png",
+                             "400"}}) {
     const auto out = dir / c.csv;
-    const Result r = run_limited("ulimit -f 100; trap '' XFSZ;", c.args + " --out " + out.string());
+    const Result r = run_limited("ulimit -f " + c.blocks + "; trap '' XFSZ;", c.args + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr((out / c.csv).string() + "' failed (disk full?): it holds the first ")) << c.args;
     const std::string text = read_text(out / c.csv);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/config.hpp"
 #include "app/device_config.hpp"
 #include "app/experiment_command.hpp"
 #include "app/session.hpp"
@@ -235,6 +236,23 @@ TEST(NeedleExperiment, EveryKindOfMasterDrivesTheSlave) {
     EXPECT_EQ(r.faults, 0) << device;
     fs::remove_all(o.config.out);
   }
+}
+
+// without --scheme the configuration's scheme stands (the flag's default
+// overrode it, and the run said "uncoupled")
+TEST(NeedleExperiment, TheConfigurationsSchemeStandsWithoutTheFlag) {
+  ExperimentOptions o = needle("config_scheme");
+  o.plan.penetrations = 1;
+  std::ostringstream out, err;
+  const fs::path file = temp("config_scheme.toml");
+  std::ofstream(file) << "[needle.teleoperation]\nscheme = \"coupled\"\n";
+  ASSERT_TRUE(load_config(file, o.config));
+  ASSERT_EQ(run_experiment(o, out, err), 0) << err.str();
+  EXPECT_NE(out.str().find("coupled scheme"), std::string::npos) << out.str();
+  const NeedleRun r = read_needle_csv(o.config.out / "needle.csv");
+  EXPECT_EQ(r.coupled_rows, r.rows) << "every row coupled";
+  fs::remove_all(o.config.out);
+  fs::remove(file);
 }
 
 TEST(NeedleExperiment, BadInputIsExitCodeTwo) {

@@ -93,7 +93,7 @@ TEST(BallBeam, AFallenBallEndsTheRoundAndTheNextWaitsForALevelPlate) {
   EXPECT_TRUE(view.waiting) << "the next ball waits";
   EXPECT_EQ(view.balance_s, 0.0);
   EXPECT_NE(s.overlay(snap).find("falls 1"), std::string::npos);
-  EXPECT_NE(s.overlay(snap).find("level the plate"), std::string::npos) << s.overlay(snap);
+  EXPECT_NE(s.overlay(snap).find("re-level"), std::string::npos) << s.overlay(snap);
   // swinging through level does not drop it: level for 0.3 s does
   for (int i = 0; i < 20; ++i) (void)s.tick(held(Quaterniond::Identity()), t += kDt, kDt);
   for (int i = 0; i < 500; ++i) (void)s.tick(held(tilted), t += kDt, kDt);
@@ -154,6 +154,25 @@ TEST(BallBeam, ThePlateIsLevelAtTheDevicesLevelAndButtonOneReHomesItWhereTheHand
   press.orientation = Quaterniond(AngleAxisd(0.15, Vec3::UnitX()));
   for (int i = 0; i < 200; ++i) (void)s.tick(press, t += kDt, kDt);
   EXPECT_NEAR(Eigen::AngleAxisd(s.plate_orientation()).angle(), 0.1, 0.01);
+}
+
+// a single Falcon's lever re-levels too: button 1 makes the grip's place the
+// level one (it re-levelled only an orientation, and a one-Falcon player
+// whose ball fell off a tilted plate was stuck)
+TEST(BallBeam, ButtonOneReLevelsASingleFalconsLeverWhereTheGripIs) {
+  BallBeamScene s(held_firmly());
+  s.attach(3);
+  double t = 0.0;
+  devices::DeviceSample d;
+  d.valid = true;
+  d.position_m = Vec3(0.01, 0.0, 0.0);  // 1 cm toward the user: 0.1 rad through the 10 cm lever
+  for (int i = 0; i < 300; ++i) (void)s.tick(d, t += kDt, kDt);
+  EXPECT_NEAR(Eigen::AngleAxisd(s.plate_orientation()).angle(), 0.01 / s.config().lever_m, 0.005);
+  EXPECT_TRUE(s.ball_waiting());
+  d.buttons = 1;
+  for (int i = 0; i < 600; ++i) (void)s.tick(d, t += kDt, kDt);
+  EXPECT_LT(Eigen::AngleAxisd(s.plate_orientation()).angle(), 0.005) << "level with the grip where it is";
+  EXPECT_FALSE(s.ball_waiting()) << "and the ball dropped";
 }
 
 TEST(BallBeam, SwingTakesOutOnlyTheTwistAboutTheVertical) {
