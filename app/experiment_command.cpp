@@ -27,17 +27,22 @@ namespace {
 constexpr const char* kBallBeamCsv = "ball_beam.csv";
 constexpr const char* kBallBeamPlot = "ball_beam_torques.png";
 
+// the torques the hand gets: the wrist's joints 4-6, the stylus' torque
+// about x, y, z, or a single Falcon's force at the grip along x and y (its
+// lever turns the ball's torque into a force)
 Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector<engine::HapticSnapshot>& rows,
-                            bool wrist) {
+                            bool wrist, bool lever) {
   using engine::kPalette;
   using engine::PlotPanel;
   using engine::PlotSeries;
   std::vector<PlotPanel> panels;
   const char* names[3] = {"q4", "q5", "q6"};
   const char* axes[3] = {"x", "y", "z"};
-  for (int j = 0; j < 3; ++j) {
-    PlotPanel p{wrist ? std::string("torque of joint ") + names[j] : std::string("device torque about ") + axes[j],
-                "time [s]", "[mN m]", {}};
+  for (int j = 0; j < (lever ? 2 : 3); ++j) {
+    PlotPanel p{wrist   ? std::string("torque of joint ") + names[j]
+                : lever ? std::string("force at the grip along ") + axes[j] + " (the lever's torque)"
+                        : std::string("device torque about ") + axes[j],
+                "time [s]", lever ? "[mN]" : "[mN m]", {}};
     p.series.push_back(PlotSeries{"displayed", {}, {}, kPalette[0]});
     p.series.push_back(PlotSeries{"operator's hand", {}, {}, kPalette[1]});
     panels.push_back(p);
@@ -46,12 +51,14 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
   ball.series.push_back(PlotSeries{"x", {}, {}, kPalette[0]});
   ball.series.push_back(PlotSeries{"y", {}, {}, kPalette[2]});
   for (const engine::HapticSnapshot& s : rows) {
-    for (std::size_t j = 0; j < 3; ++j) {
-      const double shown = wrist ? s.joint_torque_Nm[3 + j] : s.torque_Nm[static_cast<int>(j)];
+    for (std::size_t j = 0; j < panels.size(); ++j) {
+      const int k = static_cast<int>(j);
+      const double shown = wrist ? s.joint_torque_Nm[3 + j] : lever ? s.force_N[k] : s.torque_Nm[k];
+      const double hand = wrist ? s.operator_joint_torque_Nm[k] : lever ? s.operator_force_N[k] : s.operator_torque_Nm[k];
       panels[j].series[0].x.push_back(s.t_s);
       panels[j].series[0].y.push_back(1e3 * shown);
       panels[j].series[1].x.push_back(s.t_s);
-      panels[j].series[1].y.push_back(1e3 * (wrist ? s.operator_joint_torque_Nm[static_cast<int>(j)] : s.operator_torque_Nm[static_cast<int>(j)]));
+      panels[j].series[1].y.push_back(1e3 * hand);
     }
     const auto on = engine::read_view_member(s, &scenes::BallBeamView::ball_on_plate_m);
     ball.series[0].x.push_back(s.t_s);
@@ -64,7 +71,7 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
 }
 
 Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
-                               bool wrist, std::ostream& out) {
+                               bool wrist, bool lever, std::ostream& out) {
   const auto csv = folder / kBallBeamCsv;
   // a CSV that fails (a full disk) does not cost the result line and the plot
   Status csv_status = Status::ok();
@@ -95,7 +102,7 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
   if (last.falls > 0) out << "; best finished round " << last.best_s << " s";
   out << '\n';
   const auto png = folder / kBallBeamPlot;
-  if (Status s = write_ball_beam_plot(png, rows, wrist); !s) return csv_status ? s : Status::error(csv_status.message() + "; " + s.message());
+  if (Status s = write_ball_beam_plot(png, rows, wrist, lever); !s) return csv_status ? s : Status::error(csv_status.message() + "; " + s.message());
   out << "wrote " << png.string() << '\n';
   return csv_status;
 }
@@ -215,7 +222,8 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   if (session.kept().empty()) return code ? code : 2;
   const Status s = needle ? write_needle_results(o.config.out, session.kept(), out)
                           : write_ball_beam_results(o.config.out, session.kept(),
-                                                    choice.kind == DeviceKind::kFalconWrist, out);
+                                                    choice.kind == DeviceKind::kFalconWrist,
+                                                    choice.kind == DeviceKind::kFalcon, out);
   if (!s) {
     err << "falconry: " << s.message() << '\n';
     return 2;

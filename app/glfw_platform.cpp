@@ -102,6 +102,20 @@ WindowInput GlfwPlatform::poll() {
       if (key(keys[b])) in.device_buttons = static_cast<std::uint8_t>(in.device_buttons | (1u << b));
     if (key(GLFW_KEY_SPACE)) in.device_buttons |= 1u;
   }
+  if (GLFWgamepadstate pad; glfwJoystickIsGamepad(GLFW_JOYSTICK_1) && glfwGetGamepadState(GLFW_JOYSTICK_1, &pad)) {
+    in.gamepad = true;
+    in.left_x = pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X];
+    in.left_y = pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y];
+    in.right_x = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X];
+    in.right_y = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_Y];
+    // GLFW's triggers rest at -1
+    in.trigger_left = 0.5f * (pad.axes[GLFW_GAMEPAD_AXIS_LEFT_TRIGGER] + 1.0f);
+    in.trigger_right = 0.5f * (pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_TRIGGER] + 1.0f);
+    const int pad_buttons[4] = {GLFW_GAMEPAD_BUTTON_A, GLFW_GAMEPAD_BUTTON_B, GLFW_GAMEPAD_BUTTON_X,
+                                GLFW_GAMEPAD_BUTTON_Y};
+    for (int b = 0; b < 4; ++b)
+      if (pad.buttons[pad_buttons[b]] == GLFW_PRESS) in.device_buttons = static_cast<std::uint8_t>(in.device_buttons | (1u << b));
+  }
   return in;
 }
 

@@ -22,8 +22,13 @@ struct WindowInput {
   bool left = false, right = false, middle = false, shift = false, ctrl = false;
   // the walking camera's keys: W A S D Q E
   float forward = 0.0f, sideways = 0.0f, up = 0.0f;
-  // an emulated device's buttons, held down: keys 1 to 4 (Space is button 1 too)
+  // an emulated device's buttons, held down: keys 1 to 4 (Space is button 1
+  // too), a gamepad's A B X Y
   std::uint8_t device_buttons = 0;
+  // a gamepad, when GLFW knows the first joystick as one: sticks -1..1 (y
+  // down), triggers 0..1
+  bool gamepad = false;
+  float left_x = 0.0f, left_y = 0.0f, right_x = 0.0f, right_y = 0.0f, trigger_left = 0.0f, trigger_right = 0.0f;
   bool ui_wants_mouse = false, ui_wants_keyboard = false;  // the panel has them
 };
 

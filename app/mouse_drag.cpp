@@ -1,5 +1,8 @@
 #include "app/mouse_drag.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/rotation.hpp"
 
 namespace falconry::app {
@@ -18,6 +21,14 @@ void left_drag(devices::HandPose& target, const scenes::MouseMapping& m, double 
     target.orientation = (rotation_exp(rad_per_px * Vec3(-d.y(), d.x(), 0.0)) * target.orientation).normalized();
   else
     target.position_m += metres_per_px * d;
+}
+
+StickDrag stick_drag(double x, double y, double dt_s) {
+  const double r = std::hypot(x, y);
+  if (!(r > kStickDeadZone) || !(dt_s > 0.0)) return {};
+  const double u = std::min(1.0, (r - kStickDeadZone) / (1.0 - kStickDeadZone));
+  const double speed = kStickPixelsPerS * u * u / r;  // along the stick's direction
+  return {speed * x * dt_s, speed * y * dt_s};
 }
 
 }  // namespace falconry::app

@@ -21,4 +21,15 @@ struct ViewAxes {
 void left_drag(devices::HandPose& target, const scenes::MouseMapping& mapping, double sensitivity, bool tool_turns,
                const ViewAxes& view, double dx_px, double dy_px);
 
+// A gamepad's stick as a drag: full tilt moves as fast as kStickPixelsPerS
+// pixels a second of mouse, a stick inside kStickDeadZone moves nothing (a
+// resting stick never reads exactly zero), and between them the speed grows
+// with the square of the tilt past the dead zone, for fine control near rest
+// (chosen, as game controllers are usually shaped). y down, as the screen's.
+inline constexpr double kStickDeadZone = 0.15, kStickPixelsPerS = 200.0;
+struct StickDrag {
+  double dx_px = 0.0, dy_px = 0.0;
+};
+StickDrag stick_drag(double x, double y, double dt_s);
+
 }  // namespace falconry::app

@@ -166,7 +166,8 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   deep.series = {depth};
   timeline.series = {force, display};
   // every signal the hand gets: the torque too (a buzz in it once went unseen)
-  PlotPanel torque{"displayed torque (the master)", "time [s]", "[mN m]", {}};
+  PlotPanel torque{"displayed torque (the master; the turns to and from each second insertion's 15 degree lean)",
+                   "time [s]", "[mN m]", {}};
   const char* axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     PlotSeries tk{axes[k], {}, {}, kPalette[static_cast<std::size_t>(k)]};

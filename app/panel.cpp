@@ -397,6 +397,8 @@ void draw_help(PanelState& st) {
       "                 (ball and beam: tilt the plate, 0.1 degrees a pixel)\n"
       "  right-drag     rotate the grip (6-DOF and 5-DOF)\n"
       "  wheel          push the grip away / pull it toward you\n"
+      "  a gamepad      left stick as left-drag, right stick as right-drag,\n"
+      "                 triggers push and pull, A B X Y the buttons 1 to 4\n"
       "  1 2 3 4        hold the device's buttons (Space: button 1;\n"
       "                 needle: the clutch, ball and beam: re-level)\n"
       "  the panel's mouse sensitivity scales all of these\n"

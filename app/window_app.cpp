@@ -83,6 +83,20 @@ struct Controls {
         else target.position_m -= (16.0 * metres_per_px * in.wheel) * back.cast<double>();  // away from the viewer
       }
     }
+    // a gamepad drives the hand as the mouse does: the left stick drags as
+    // the left button, the right stick turns as the right button, the
+    // triggers push and pull (the right away from the viewer)
+    if (in.gamepad && have_hand) {
+      const double metres_per_px = sensitivity * m.metres_per_px, rad_per_px = sensitivity * m.rad_per_px;
+      const StickDrag l = stick_drag(in.left_x, in.left_y, dt_s), r = stick_drag(in.right_x, in.right_y, dt_s);
+      left_drag(target, m, sensitivity, tool_turns,
+                ViewAxes{right.cast<double>(), up.cast<double>(), back.cast<double>()}, l.dx_px, l.dy_px);
+      target.orientation = (Eigen::AngleAxisd(rad_per_px * r.dx_px, up.cast<double>()) *
+                            Eigen::AngleAxisd(rad_per_px * r.dy_px, right.cast<double>()) * target.orientation)
+                               .normalized();
+      const StickDrag depth = stick_drag(in.trigger_right - in.trigger_left, 0.0, dt_s);
+      target.position_m -= (metres_per_px * depth.dx_px) * back.cast<double>();
+    }
     if (walking && !in.ui_wants_keyboard) {
       // a few seconds across what the orbit looked at: a room, or a device's workspace
       const float speed = std::max(0.05f, orbit.distance_m) * dt_s;

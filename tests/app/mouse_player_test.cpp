@@ -113,6 +113,8 @@ TEST(MousePlayer, KeepsTheBallOnThePlateFor30SecondsMovingInWholePixelsWithA200m
     so.duration = std::chrono::seconds(32);
     so.hand = devices::firm_hand();  // the window's mouse hand
     auto player = std::make_shared<MousePlayer>();
+    // set before the session starts: the player runs on the haptic thread from then on
+    player->tool_turns = std::string(device) != "emulated";
     so.script_for = [player](scenes::Scene& scene) {
       auto& bb = static_cast<scenes::BallBeamScene&>(scene);
       player->scene = &bb;
@@ -128,7 +130,6 @@ TEST(MousePlayer, KeepsTheBallOnThePlateFor30SecondsMovingInWholePixelsWithA200m
     Session session(so);
     std::string error;
     ASSERT_TRUE(session.open("ball-beam", device, error)) << error;
-    player->tool_turns = std::string(device) != "emulated";
     ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << session.message();
     while (session.running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     session.close();

@@ -1,0 +1,46 @@
+// The window's mouse and gamepad as the emulated hand's input: a drag's
+// travel and turn at the scene's resolution, and a stick's dead zone and speed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/mouse_drag.hpp"
+#include "scenes/ball_beam/ball_beam.hpp"
+
+namespace falconry::app {
+namespace {
+
+TEST(MouseDrag, APixelTiltsTheBallAndBeamsPlateATenthOfADegreeOnEveryDevice) {
+  scenes::BallBeamScene scene;
+  const scenes::MouseMapping m = scene.mouse(scene.values());
+  ASSERT_TRUE(m.drag_tilts);
+  const ViewAxes view;  // looking along -x: right is +y, up is +z
+  // a 5/6-DOF tool turns; the plate turns k times the hand
+  devices::HandPose tool;
+  left_drag(tool, m, 1.0, true, view, 1.0, 0.0);
+  EXPECT_NEAR(Eigen::AngleAxisd(tool.orientation).angle() * scene.config().rotation_k, 0.1 * M_PI / 180.0, 1e-9);
+  EXPECT_EQ(tool.position_m, Vec3::Zero()) << "a turning tool's grip stays put";
+  // a single Falcon's grip moves, the lever turning it into the same tilt
+  devices::HandPose grip;
+  left_drag(grip, m, 1.0, false, view, 0.0, -1.0);  // up the screen: away from the viewer
+  EXPECT_NEAR(grip.position_m.norm() / scene.config().lever_m, 0.1 * M_PI / 180.0, 1e-9);
+  EXPECT_LT(grip.position_m.x(), 0.0) << "away from the viewer, who looks along -x";
+  // the sensitivity scales it
+  devices::HandPose fast;
+  left_drag(fast, m, 3.0, false, view, 0.0, -1.0);
+  EXPECT_NEAR(fast.position_m.norm(), 3.0 * grip.position_m.norm(), 1e-12);
+}
+
+TEST(MouseDrag, AStickInsideItsDeadZoneMovesNothingAndFullTiltMovesAtItsSpeed) {
+  EXPECT_EQ(stick_drag(0.1, -0.05, 0.016).dx_px, 0.0) << "a resting stick reads a little off zero";
+  EXPECT_EQ(stick_drag(0.1, -0.05, 0.016).dy_px, 0.0);
+  const StickDrag full = stick_drag(1.0, 0.0, 0.5);
+  EXPECT_NEAR(full.dx_px, 0.5 * kStickPixelsPerS, 1e-9);
+  EXPECT_EQ(full.dy_px, 0.0);
+  const StickDrag half = stick_drag(0.0, -0.575, 1.0);  // halfway past the dead zone
+  EXPECT_NEAR(half.dy_px, -0.25 * kStickPixelsPerS, 1e-9) << "the speed grows with the square of the tilt";
+  EXPECT_EQ(stick_drag(std::nan(""), 0.0, 0.016).dx_px, 0.0) << "a broken reading moves nothing";
+}
+
+}  // namespace
+}  // namespace falconry::app
