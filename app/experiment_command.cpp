@@ -72,6 +72,10 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
 
 Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                                bool wrist, bool lever, std::ostream& out) {
+  // the plot first: on a disk that fills, the figure (a tenth of the CSV's size) is what is kept
+  const auto png = folder / kBallBeamPlot;
+  const Status png_status = write_ball_beam_plot(png, rows, wrist, lever);
+  if (png_status) out << "wrote " << png.string() << '\n';
   const auto csv = folder / kBallBeamCsv;
   // a CSV that fails (a full disk) does not cost the result line and the plot
   Status csv_status = Status::ok();
@@ -80,7 +84,8 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
     if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
     f << "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
          "virtual_tau_z_Nm,device_tau_x_Nm,device_tau_y_Nm,device_tau_z_Nm,tau4_Nm,tau5_Nm,tau6_Nm,hand_tau_x_Nm,"
-         "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,balance_s,falls\n"
+         "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,device_fx_N,device_fy_N,hand_fx_N,"
+         "hand_fy_N,balance_s,falls\n"
       << std::setprecision(9);
     for (const engine::HapticSnapshot& s : rows) {
       const scenes::BallBeamView v = engine::read_view<scenes::BallBeamView>(s);
@@ -90,7 +95,8 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
       for (std::size_t j = 3; j < 6; ++j) f << (wrist ? s.joint_torque_Nm[j] : 0.0) << ',';
       f << s.operator_torque_Nm.x() << ',' << s.operator_torque_Nm.y() << ',' << s.operator_torque_Nm.z() << ','
         << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
-        << s.operator_joint_torque_Nm.z() << ',' << v.balance_s << ',' << v.falls << '\n';
+        << s.operator_joint_torque_Nm.z() << ',' << s.force_N.x() << ',' << s.force_N.y() << ','
+        << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << v.balance_s << ',' << v.falls << '\n';
     }
     if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
   }
@@ -101,9 +107,7 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
   else out << "this round " << last.balance_s << " s";
   if (last.falls > 0) out << "; best finished round " << last.best_s << " s";
   out << '\n';
-  const auto png = folder / kBallBeamPlot;
-  if (Status s = write_ball_beam_plot(png, rows, wrist, lever); !s) return csv_status ? s : Status::error(csv_status.message() + "; " + s.message());
-  out << "wrote " << png.string() << '\n';
+  if (!png_status) return csv_status ? png_status : Status::error(csv_status.message() + "; " + png_status.message());
   return csv_status;
 }
 
@@ -152,8 +156,20 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   }
   // every tick is kept in memory for the plot
   if (const double most = max_kept_duration_s(o.config.rate_hz); !(seconds > 0.0 && seconds <= most)) {
-    err << "falconry: --duration must be more than 0 and at most " << most << " s for an experiment at "
-        << o.config.rate_hz << " Hz (every tick is kept)" << (needle ? "; fewer --penetrations" : "") << '\n';
+    if (needle) {
+      // the plan sets the length: say how many insertions fit
+      scenes::NeedlePlan one = o.plan, none = o.plan;
+      one.penetrations = 1;
+      none.penetrations = 0;
+      const double each = needle_plan_seconds(one) - needle_plan_seconds(none);
+      const int fit = static_cast<int>((most - needle_plan_seconds(none) - 0.5) / each);
+      err << "falconry: " << o.plan.penetrations << " insertions take " << seconds << " s; at " << o.config.rate_hz
+          << " Hz an experiment keeps at most " << most << " s (every tick is kept): give --penetrations " << fit
+          << " or fewer, or a lower --rate\n";
+    } else {
+      err << "falconry: --duration must be more than 0 and at most " << most << " s for an experiment at "
+          << o.config.rate_hz << " Hz (every tick is kept)\n";
+    }
     return 2;
   }
   if (Status s = make_output_folder(o.config.out); !s) {

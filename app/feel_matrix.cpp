@@ -166,8 +166,14 @@ FeelResult run_feel(const FeelCase& c, const std::string& device, FeelHand hand,
   r.torque_rms_Nm = t.rms;
   r.torque_buzz_Nm = t.buzz;
   r.torque_buzz_share = t.share;
-  if (scene == scenes::BallBeamScene::kName)
+  if (scene == scenes::BallBeamScene::kName) {
     r.falls = engine::read_view<scenes::BallBeamView>(rows.back()).falls;
+    for (const engine::HapticSnapshot& s : rows)
+      if (!engine::read_view_member(s, &scenes::BallBeamView::waiting)) {
+        r.ball_dropped = true;
+        break;
+      }
+  }
   if (needle) {
     r.insertions = r.insertions_in_wax = 0;
     std::int32_t last_layer = -1;

@@ -47,6 +47,7 @@ struct FeelResult {
   // the energy the device put into the hand, the integral of F . v + tau . w
   double energy_J = 0.0, max_energy_J = 0.0;
   int falls = -1;                            // the ball and beam's
+  bool ball_dropped = false;                 // and whether a ball ever dropped (the plate was level for 0.3 s)
   int insertions = -1, insertions_in_wax = -1;  // the needle's
 };
 

@@ -186,6 +186,8 @@ int falconry_main(int argc, char** argv) {
   }
   if (headless && refuse({"--ui-map", "--screenshot"}, "is for the window; a headless run writes every frame"))
     return 2;
+  // a serial number names a real Falcon: 'auto' with one looks for it, and never falls back to the emulator
+  if (cli.count("--serial") && run.device == "auto") run.device = "falcon";
   // what only a real-time loop or a real device uses is refused where there is none
   if (cli.count("--serial") && cli.count("--device") && run.device.rfind("emulated", 0) == 0 &&
       refuse({"--serial"}, "names a real Falcon; an emulated device has none: drop it"))

@@ -74,38 +74,6 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   for (std::size_t p = 0; p < spans.size(); ++p)
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) index[i] = static_cast<int>(p + 1);
 
-  const auto csv = folder / kNeedleCsv;
-  // a CSV that fails (a full disk) does not cost the table and the plot
-  Status csv_status = Status::ok();
-  {
-    std::ofstream f(csv);
-    if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
-    f << "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
-         "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
-         "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
-         "displayed_tz_Nm,displayed_axial_N,hand_fx_N,hand_fy_N,hand_fz_N,scheme,slave_fault\n"
-      << std::setprecision(9);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const engine::HapticSnapshot& s = rows[i];
-      const NeedleView view = engine::read_view<NeedleView>(s);
-      const Vec3 m = scenes::body_position(view.master_target), sl = scenes::body_position(view.tip),
-                 c = scenes::body_position(view.reference);
-      f << s.t_s << ',' << index[i] << ',' << view.depth_m << ',' << view.dimple_m << ',' << view.layer;
-      for (const Vec3& v : {m, sl, c}) f << ',' << v.x() << ',' << v.y() << ',' << v.z();
-      for (double v : view.sensor_force_N) f << ',' << v;
-      for (double v : view.sensor_torque_Nm) f << ',' << v;
-      f << ',' << axial[i].sensor_N;
-      f << ',' << s.force_N.x() << ',' << s.force_N.y() << ',' << s.force_N.z() << ',' << s.torque_Nm.x() << ','
-        << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << axial[i].shown_N;
-      f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
-        << (view.scheme == static_cast<std::int32_t>(scenes::TeleoperationScheme::kCoupled) ? "coupled" : "uncoupled")
-        << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
-        << '\n';
-    }
-    if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
-  }
-  if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
-
   using engine::kPalette;
   using engine::PlotPanel;
   using engine::PlotSeries;
@@ -145,9 +113,11 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     double after = peak;
     for (std::size_t i = peak_row; i <= deepest_row && depth_of(rows[i]) < peak_depth + 0.002; ++i)
       after = std::min(after, axial[i].sensor_N);
-    char line[160];
-    std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18.3f  %12.1f  %18.3f\n", p + 1, peak, 1e3 * peak_depth,
-                  after, 1e3 * deepest, peak_shown);
+    char line[200];
+    // an insertion the run's end (a signal) cut short is said so: its figures are of a part of it
+    const bool cut = spans[p].end == rows.size();
+    std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18.3f  %12.1f  %18.3f%s\n", p + 1, peak, 1e3 * peak_depth,
+                  after, 1e3 * deepest, peak_shown, cut ? "  (cut short: the run ended in the tissue)" : "");
     out << line;
     sensed.series.push_back(std::move(a));
     shown.series.push_back(std::move(b));
@@ -166,8 +136,7 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   deep.series = {depth};
   timeline.series = {force, display};
   // every signal the hand gets: the torque too (a buzz in it once went unseen)
-  PlotPanel torque{"displayed torque (the master; the turns to and from each second insertion's 15 degree lean)",
-                   "time [s]", "[mN m]", {}};
+  PlotPanel torque{"displayed torque, master (humps: turning to the lean)", "time [s]", "[mN m]", {}};
   const char* axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     PlotSeries tk{axes[k], {}, {}, kPalette[static_cast<std::size_t>(k)]};
@@ -178,9 +147,42 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     torque.series.push_back(std::move(tk));
   }
   const auto png = folder / kNeedlePlot;
-  if (Status s = write_png(png, engine::render_plot({sensed, shown, deep, timeline, torque}, 1200, 1900)); !s)
-    return csv_status ? s : Status::error(csv_status.message() + "; " + s.message());
-  out << "wrote " << png.string() << '\n';
+  // the plot before the CSV: on a disk that fills, the figure (a tenth of the CSV's size) is what is kept
+  const Status png_status = write_png(png, engine::render_plot({sensed, shown, deep, timeline, torque}, 1200, 1900));
+  if (png_status) out << "wrote " << png.string() << '\n';
+  const auto csv = folder / kNeedleCsv;
+  // a CSV that fails (a full disk) does not cost the table and the plot
+  Status csv_status = Status::ok();
+  {
+    std::ofstream f(csv);
+    if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
+    f << "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
+         "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
+         "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
+         "displayed_tz_Nm,displayed_axial_N,hand_fx_N,hand_fy_N,hand_fz_N,scheme,slave_fault\n"
+      << std::setprecision(9);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const engine::HapticSnapshot& s = rows[i];
+      const NeedleView view = engine::read_view<NeedleView>(s);
+      const Vec3 m = scenes::body_position(view.master_target), sl = scenes::body_position(view.tip),
+                 c = scenes::body_position(view.reference);
+      f << s.t_s << ',' << index[i] << ',' << view.depth_m << ',' << view.dimple_m << ',' << view.layer;
+      for (const Vec3& v : {m, sl, c}) f << ',' << v.x() << ',' << v.y() << ',' << v.z();
+      for (double v : view.sensor_force_N) f << ',' << v;
+      for (double v : view.sensor_torque_Nm) f << ',' << v;
+      f << ',' << axial[i].sensor_N;
+      f << ',' << s.force_N.x() << ',' << s.force_N.y() << ',' << s.force_N.z() << ',' << s.torque_Nm.x() << ','
+        << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << axial[i].shown_N;
+      f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
+        << (view.scheme == static_cast<std::int32_t>(scenes::TeleoperationScheme::kCoupled) ? "coupled" : "uncoupled")
+        << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
+        << '\n';
+    }
+    if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
+  }
+  if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
+
+  if (!png_status) return csv_status ? png_status : Status::error(csv_status.message() + "; " + png_status.message());
   return csv_status;
 }
 

@@ -81,8 +81,13 @@ bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
     changed = true;
   }
   if (label_hovered || ImGui::IsItemHovered()) {
-    ImGui::SetTooltip("%s\nfrom %.6g to %.6g; started at %.6g\n%s%s%s", p.key.c_str(), p.min, p.max, start,
-                      p.origin == Origin::seed ? "seed" : "chosen", p.note.empty() ? "" : ": ", p.note.c_str());
+    // wrapped: an origin's note runs to a few sentences
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 32.0f);
+    ImGui::Text("%s\nfrom %.6g to %.6g; started at %.6g\n%s%s%s", p.key.c_str(), p.min, p.max, start,
+                p.origin == Origin::seed ? "seed" : "chosen", p.note.empty() ? "" : ": ", p.note.c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
   }
   ImGui::PopID();
   return changed;

@@ -110,6 +110,15 @@ struct Controls {
 
 int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) return kNoDisplay;
+  // F12's screenshots and the panel's recordings go into --out: made now, or said now
+  if (Status s = make_output_folder(o.config.out); !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
+  }
+  if (!o.screenshot.empty() && o.screenshot == o.ui_map) {
+    err << "falconry: --screenshot and --ui-map name the same file; give each its own\n";
+    return 2;
+  }
   // the files asked for at exit go into folders that are there: say so now, not after the run
   for (const std::filesystem::path& p : {o.screenshot, o.ui_map}) {
     if (p.empty()) continue;
@@ -245,7 +254,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
       platform->set_vsync(vsync);
     }
     platform->present();
-    if (panel.map_widgets && frame % 10 == 9) {
+    if (panel.map_widgets && (frame % 10 == 9 || last_frame)) {
       if (Status st = write_ui_map(o.ui_map, panel); !st && ui_map_ok) {
         err << "falconry: " << st.message() << '\n';  // said once; the exit code says it again
         ui_map_ok = false;

@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
           continue;
         }
         char outcome[64] = "";
-        if (r.falls >= 0) std::snprintf(outcome, sizeof outcome, "%d falls", r.falls);
+        if (r.falls >= 0)
+          std::snprintf(outcome, sizeof outcome, r.ball_dropped ? "%d falls" : "no ball dropped (never level)",
+                        r.falls);
         if (r.insertions >= 0)
           std::snprintf(outcome, sizeof outcome, "%d insertions, %d into the wax", r.insertions, r.insertions_in_wax);
         std::printf("%-16s %-21s %-8s %6.2f%% %9.3f %8.4f (%4.1f%%) %9.4f %9.5f (%4.1f%%) %7.3f (%6.3f) %s%s\n",

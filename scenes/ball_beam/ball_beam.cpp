@@ -26,6 +26,10 @@ constexpr double kFallBelow_m = 0.15;    // the ball this far under the plate ce
 constexpr double kMouseTilt_rad_per_px = 0.1 * M_PI / 180.0;
 // a new ball drops once the plate has been within this of level this long (chosen)
 constexpr double kDropTilt_rad = 0.01;
+// and it is drawn this far over the plate's centre, so it is seen waiting, not
+// lying still on a tilted plate (chosen; the physics keeps it resting just over
+// the plate, where a drop makes no new contact, and so no allocation, in the tick)
+constexpr float kWaitDrawnAbove_m = 0.04f;
 constexpr double kDropAfter_s = 0.3;
 
 Quaterniond clamp_angle(const Quaterniond& q, double max_rad) {
@@ -247,8 +251,10 @@ void BallBeamScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) c
   const float ph = static_cast<float>(c.plate_half_m), pt = static_cast<float>(c.plate_half_thickness_m);
   const BallBeamView v = engine::read_view<BallBeamView>(s);
   d.add(Primitive::kBox, body_matrix(v.plate, Vec3f(2 * ph, 2 * ph, 2 * pt)), Colour(0.85f, 0.65f, 0.35f, 1));
-  d.add(Primitive::kSphere, body_matrix(v.ball, Vec3f::Constant(static_cast<float>(c.ball_radius_m))),
-        Colour(0.85f, 0.12f, 0.1f, 1));
+  engine::SnapshotBody ball = v.ball;
+  if (v.waiting) ball.position[2] += kWaitDrawnAbove_m;  // waiting, over the plate
+  d.add(Primitive::kSphere, body_matrix(ball, Vec3f::Constant(static_cast<float>(c.ball_radius_m))),
+        Colour(0.85f, 0.12f, 0.1f, v.waiting ? 0.6f : 1.0f));
   const Vec3f tau(static_cast<float>(v.tau_ball_Nm[0]), static_cast<float>(v.tau_ball_Nm[1]),
                   static_cast<float>(v.tau_ball_Nm[2]));
   d.torque_arrow(centre + Vec3f(0, 0, 0.05f), tau, 0.15f, 0.1f, Colour(0.2f, 0.8f, 0.35f, 1));

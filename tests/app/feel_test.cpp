@@ -32,6 +32,7 @@ TEST(Feel, EverySceneOnEveryDeviceUnderEveryHandIsCalmBoundedAndDoesItsJob) {
         EXPECT_LT(r.max_energy_J, 0.2) << what;
         if (scene == "ball-beam" && (hand == FeelHand::kStill || hand == FeelHand::kScripted)) {
           EXPECT_EQ(r.falls, 0) << what;
+          EXPECT_TRUE(r.ball_dropped) << what << ": a ball was in play";
         }
         if (scene == "needle" && hand == FeelHand::kScripted) {
           EXPECT_EQ(r.insertions, 2) << what;
