@@ -78,28 +78,23 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
   if (png_status) out << "wrote " << png.string() << '\n';
   const auto csv = folder / kBallBeamCsv;
   // a CSV that fails (a full disk) does not cost the result line and the plot
-  Status csv_status = Status::ok();
-  {
-    std::ofstream f(csv);
-    if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
-    f << "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
-         "virtual_tau_z_Nm,device_tau_x_Nm,device_tau_y_Nm,device_tau_z_Nm,tau4_Nm,tau5_Nm,tau6_Nm,hand_tau_x_Nm,"
-         "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,device_fx_N,device_fy_N,hand_fx_N,"
-         "hand_fy_N,balance_s,falls\n"
-      << std::setprecision(9);
-    for (const engine::HapticSnapshot& s : rows) {
-      const scenes::BallBeamView v = engine::read_view<scenes::BallBeamView>(s);
-      f << s.t_s << ',' << v.ball_m[0] << ',' << v.ball_m[1] << ',' << v.ball_m[2] << ',' << v.ball_on_plate_m[0] << ','
-        << v.ball_on_plate_m[1] << ',' << v.tau_ball_Nm[0] << ',' << v.tau_ball_Nm[1] << ',' << v.tau_ball_Nm[2] << ','
-        << s.torque_Nm.x() << ',' << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',';
-      for (std::size_t j = 3; j < 6; ++j) f << (wrist ? s.joint_torque_Nm[j] : 0.0) << ',';
-      f << s.operator_torque_Nm.x() << ',' << s.operator_torque_Nm.y() << ',' << s.operator_torque_Nm.z() << ','
-        << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
-        << s.operator_joint_torque_Nm.z() << ',' << s.force_N.x() << ',' << s.force_N.y() << ','
-        << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << v.balance_s << ',' << v.falls << '\n';
-    }
-    if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
-  }
+  const char* header =
+      "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
+      "virtual_tau_z_Nm,device_tau_x_Nm,device_tau_y_Nm,device_tau_z_Nm,tau4_Nm,tau5_Nm,tau6_Nm,hand_tau_x_Nm,"
+      "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,device_fx_N,device_fy_N,hand_fx_N,"
+      "hand_fy_N,balance_s,falls\n";
+  const Status csv_status = engine::write_csv(csv, header, rows.size(), [&](std::ostream& f, std::size_t i) {
+    const engine::HapticSnapshot& s = rows[i];
+    const scenes::BallBeamView v = engine::read_view<scenes::BallBeamView>(s);
+    f << s.t_s << ',' << v.ball_m[0] << ',' << v.ball_m[1] << ',' << v.ball_m[2] << ',' << v.ball_on_plate_m[0] << ','
+      << v.ball_on_plate_m[1] << ',' << v.tau_ball_Nm[0] << ',' << v.tau_ball_Nm[1] << ',' << v.tau_ball_Nm[2] << ','
+      << s.torque_Nm.x() << ',' << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',';
+    for (std::size_t j = 3; j < 6; ++j) f << (wrist ? s.joint_torque_Nm[j] : 0.0) << ',';
+    f << s.operator_torque_Nm.x() << ',' << s.operator_torque_Nm.y() << ',' << s.operator_torque_Nm.z() << ','
+      << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
+      << s.operator_joint_torque_Nm.z() << ',' << s.force_N.x() << ',' << s.force_N.y() << ','
+      << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << v.balance_s << ',' << v.falls << '\n';
+  });
   if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
   const scenes::BallBeamView last = engine::read_view<scenes::BallBeamView>(rows.back());
   out << "result: " << last.falls << " falls; ";

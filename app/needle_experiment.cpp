@@ -152,34 +152,27 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   if (png_status) out << "wrote " << png.string() << '\n';
   const auto csv = folder / kNeedleCsv;
   // a CSV that fails (a full disk) does not cost the table and the plot
-  Status csv_status = Status::ok();
-  {
-    std::ofstream f(csv);
-    if (!f) csv_status = Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
-    f << "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
-         "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
-         "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
-         "displayed_tz_Nm,displayed_axial_N,hand_fx_N,hand_fy_N,hand_fz_N,scheme,slave_fault\n"
-      << std::setprecision(9);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const engine::HapticSnapshot& s = rows[i];
-      const NeedleView view = engine::read_view<NeedleView>(s);
-      const Vec3 m = scenes::body_position(view.master_target), sl = scenes::body_position(view.tip),
-                 c = scenes::body_position(view.reference);
-      f << s.t_s << ',' << index[i] << ',' << view.depth_m << ',' << view.dimple_m << ',' << view.layer;
-      for (const Vec3& v : {m, sl, c}) f << ',' << v.x() << ',' << v.y() << ',' << v.z();
-      for (double v : view.sensor_force_N) f << ',' << v;
-      for (double v : view.sensor_torque_Nm) f << ',' << v;
-      f << ',' << axial[i].sensor_N;
-      f << ',' << s.force_N.x() << ',' << s.force_N.y() << ',' << s.force_N.z() << ',' << s.torque_Nm.x() << ','
-        << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << axial[i].shown_N;
-      f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
-        << (view.scheme == static_cast<std::int32_t>(scenes::TeleoperationScheme::kCoupled) ? "coupled" : "uncoupled")
-        << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0)
-        << '\n';
-    }
-    if (csv_status) csv_status = engine::close_csv(f, csv, rows.size());
-  }
+  const char* header =
+      "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
+      "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
+      "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
+      "displayed_tz_Nm,displayed_axial_N,hand_fx_N,hand_fy_N,hand_fz_N,scheme,slave_fault\n";
+  const Status csv_status = engine::write_csv(csv, header, rows.size(), [&](std::ostream& f, std::size_t i) {
+    const engine::HapticSnapshot& s = rows[i];
+    const NeedleView view = engine::read_view<NeedleView>(s);
+    const Vec3 m = scenes::body_position(view.master_target), sl = scenes::body_position(view.tip),
+               c = scenes::body_position(view.reference);
+    f << s.t_s << ',' << index[i] << ',' << view.depth_m << ',' << view.dimple_m << ',' << view.layer;
+    for (const Vec3& v : {m, sl, c}) f << ',' << v.x() << ',' << v.y() << ',' << v.z();
+    for (double v : view.sensor_force_N) f << ',' << v;
+    for (double v : view.sensor_torque_Nm) f << ',' << v;
+    f << ',' << axial[i].sensor_N;
+    f << ',' << s.force_N.x() << ',' << s.force_N.y() << ',' << s.force_N.z() << ',' << s.torque_Nm.x() << ','
+      << s.torque_Nm.y() << ',' << s.torque_Nm.z() << ',' << axial[i].shown_N;
+    f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
+      << (view.scheme == static_cast<std::int32_t>(scenes::TeleoperationScheme::kCoupled) ? "coupled" : "uncoupled")
+      << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0) << '\n';
+  });
   if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
 
   if (!png_status) return csv_status ? png_status : Status::error(csv_status.message() + "; " + png_status.message());

@@ -107,6 +107,15 @@ void Recorder::drain() {
   file_.flush();
 }
 
+Status write_csv(const std::filesystem::path& csv, const char* header, std::size_t rows,
+                 const std::function<void(std::ostream&, std::size_t)>& row) {
+  std::ofstream f(csv);
+  if (!f) return Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
+  f << header << std::setprecision(9);
+  for (std::size_t i = 0; i < rows; ++i) row(f, i);
+  return close_csv(f, csv, rows);
+}
+
 Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept) {
   f.close();
   if (kept) *kept = rows;

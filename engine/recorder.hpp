@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <fstream>
 #include <memory>
@@ -27,6 +28,11 @@ std::uint64_t keep_whole_lines(const std::filesystem::path& csv);
 // it after its last whole line and says how many of the rows it holds
 // (`kept`, when given, counts them either way).
 Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept = nullptr);
+// A whole CSV: `header` (its newline included), then `row(f, i)` for each of
+// `rows` rows at 9 significant digits, closed as close_csv closes it; a file
+// that cannot be opened is said.
+Status write_csv(const std::filesystem::path& csv, const char* header, std::size_t rows,
+                 const std::function<void(std::ostream&, std::size_t)>& row);
 
 class Recorder {
  public:

@@ -252,7 +252,8 @@ std::vector<HapticSnapshot> run_and_keep(HapticRuntime& rt, double t_s) {
   rt.start(&rec);
   run_until(rt, t_s);
   rt.stop();
-  EXPECT_TRUE(rec.stop());
+  const Status stopped = rec.stop();
+  EXPECT_TRUE(stopped) << stopped.message();
   std::filesystem::remove(path);
   return rec.kept();
 }
