@@ -23,6 +23,19 @@ void left_drag(devices::HandPose& target, const scenes::MouseMapping& m, double 
     target.position_m += metres_per_px * d;
 }
 
+void right_drag(devices::HandPose& target, const scenes::MouseMapping& m, double sensitivity, const ViewAxes& view,
+                double dx, double dy) {
+  const double rad_per_px = sensitivity * m.rad_per_px;
+  target.orientation = (Eigen::AngleAxisd(rad_per_px * dx, view.up) * Eigen::AngleAxisd(rad_per_px * dy, view.right) *
+                        target.orientation)
+                           .normalized();
+}
+
+void push_away(devices::HandPose& target, const scenes::MouseMapping& m, double sensitivity, const ViewAxes& view,
+               double px) {
+  target.position_m -= (sensitivity * m.metres_per_px * px) * view.back;
+}
+
 StickDrag stick_drag(double x, double y, double dt_s) {
   const double r = std::hypot(x, y);
   if (!(r > kStickDeadZone) || !(dt_s > 0.0)) return {};

@@ -21,6 +21,14 @@ struct ViewAxes {
 void left_drag(devices::HandPose& target, const scenes::MouseMapping& mapping, double sensitivity, bool tool_turns,
                const ViewAxes& view, double dx_px, double dy_px);
 
+// A right-drag of (dx, dy) pixels turns the tool about the view's up and
+// right axes; a push of `px` pixels' worth moves the grip away from the
+// viewer (the wheel gives 16 a notch). The mouse's and the gamepad's alike.
+void right_drag(devices::HandPose& target, const scenes::MouseMapping& mapping, double sensitivity,
+                const ViewAxes& view, double dx_px, double dy_px);
+void push_away(devices::HandPose& target, const scenes::MouseMapping& mapping, double sensitivity,
+               const ViewAxes& view, double px);
+
 // A gamepad's stick as a drag: full tilt moves as fast as kStickPixelsPerS
 // pixels a second of mouse, a stick inside kStickDeadZone moves nothing (a
 // resting stick never reads exactly zero), and between them the speed grows

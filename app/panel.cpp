@@ -216,7 +216,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
           session.scene()->mouse(s ? s->params : session.published_params());
       ImGui::TextWrapped("mouse: %.3f mm and %.2f degrees a pixel; keys 1 to 4 (Space: 1) press the device's buttons",
                          1e3 * st.mouse_sensitivity * m.metres_per_px,
-                         180.0 / 3.14159265358979 * st.mouse_sensitivity * m.rad_per_px);
+                         180.0 / M_PI * st.mouse_sensitivity * m.rad_per_px);
     }
   }
 

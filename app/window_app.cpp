@@ -64,15 +64,10 @@ struct Controls {
     const Mat4f v = view();
     const Vec3f right = v.block<1, 3>(0, 0).transpose(), up = v.block<1, 3>(1, 0).transpose(),
                 back = v.block<1, 3>(2, 0).transpose();
+    const ViewAxes axes{right.cast<double>(), up.cast<double>(), back.cast<double>()};
     if (!in.ui_wants_mouse) {
-      const double metres_per_px = sensitivity * m.metres_per_px, rad_per_px = sensitivity * m.rad_per_px;
-      if (in.left)
-        left_drag(target, m, sensitivity, tool_turns,
-                  ViewAxes{right.cast<double>(), up.cast<double>(), back.cast<double>()}, in.cursor_dx, in.cursor_dy);
-      if (in.right)
-        target.orientation = (Eigen::AngleAxisd(rad_per_px * in.cursor_dx, up.cast<double>()) *
-                              Eigen::AngleAxisd(rad_per_px * in.cursor_dy, right.cast<double>()) * target.orientation)
-                                 .normalized();
+      if (in.left) left_drag(target, m, sensitivity, tool_turns, axes, in.cursor_dx, in.cursor_dy);
+      if (in.right) right_drag(target, m, sensitivity, axes, in.cursor_dx, in.cursor_dy);
       if (in.middle) {
         if (walking) walk.look(-0.005f * in.cursor_dx, -0.005f * in.cursor_dy);
         else if (in.shift) orbit.pan(-0.002f * in.cursor_dx, 0.002f * in.cursor_dy);
@@ -80,22 +75,17 @@ struct Controls {
       }
       if (in.wheel != 0.0) {
         if (in.ctrl || !have_hand) orbit.zoom(std::pow(0.9f, static_cast<float>(in.wheel)));
-        else target.position_m -= (16.0 * metres_per_px * in.wheel) * back.cast<double>();  // away from the viewer
+        else push_away(target, m, sensitivity, axes, 16.0 * in.wheel);  // away from the viewer
       }
     }
     // a gamepad drives the hand as the mouse does: the left stick drags as
     // the left button, the right stick turns as the right button, the
     // triggers push and pull (the right away from the viewer)
     if (in.gamepad && have_hand) {
-      const double metres_per_px = sensitivity * m.metres_per_px, rad_per_px = sensitivity * m.rad_per_px;
       const StickDrag l = stick_drag(in.left_x, in.left_y, dt_s), r = stick_drag(in.right_x, in.right_y, dt_s);
-      left_drag(target, m, sensitivity, tool_turns,
-                ViewAxes{right.cast<double>(), up.cast<double>(), back.cast<double>()}, l.dx_px, l.dy_px);
-      target.orientation = (Eigen::AngleAxisd(rad_per_px * r.dx_px, up.cast<double>()) *
-                            Eigen::AngleAxisd(rad_per_px * r.dy_px, right.cast<double>()) * target.orientation)
-                               .normalized();
-      const StickDrag depth = stick_drag(in.trigger_right - in.trigger_left, 0.0, dt_s);
-      target.position_m -= (metres_per_px * depth.dx_px) * back.cast<double>();
+      left_drag(target, m, sensitivity, tool_turns, axes, l.dx_px, l.dy_px);
+      right_drag(target, m, sensitivity, axes, r.dx_px, r.dy_px);
+      push_away(target, m, sensitivity, axes, stick_drag(in.trigger_right - in.trigger_left, 0.0, dt_s).dx_px);
     }
     if (walking && !in.ui_wants_keyboard) {
       // a few seconds across what the orbit looked at: a room, or a device's workspace

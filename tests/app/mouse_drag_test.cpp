@@ -25,6 +25,14 @@ TEST(MouseDrag, APixelTiltsTheBallAndBeamsPlateATenthOfADegreeOnEveryDevice) {
   left_drag(grip, m, 1.0, false, view, 0.0, -1.0);  // up the screen: away from the viewer
   EXPECT_NEAR(grip.position_m.norm() / scene.config().lever_m, 0.1 * M_PI / 180.0, 1e-9);
   EXPECT_LT(grip.position_m.x(), 0.0) << "away from the viewer, who looks along -x";
+  // a right-drag turns about the view's up axis a pixel's angle a pixel, and a push moves away from the viewer
+  devices::HandPose turned;
+  right_drag(turned, m, 1.0, view, 10.0, 0.0);
+  EXPECT_NEAR(Eigen::AngleAxisd(turned.orientation).angle(), 10.0 * m.rad_per_px, 1e-12);
+  EXPECT_NEAR(std::abs(Eigen::AngleAxisd(turned.orientation).axis().dot(view.up)), 1.0, 1e-12);
+  devices::HandPose pushed;
+  push_away(pushed, m, 1.0, view, 16.0);
+  EXPECT_NEAR(pushed.position_m.dot(-view.back), 16.0 * m.metres_per_px, 1e-12);
   // the sensitivity scales it
   devices::HandPose fast;
   left_drag(fast, m, 3.0, false, view, 0.0, -1.0);
