@@ -42,7 +42,7 @@ falconry_add_test(NAME app_test THREADS
   LIBS falconry_app nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
-# the closed-loop check: 36 runs of 20 simulated seconds (not under ThreadSanitizer, whose
+# the closed-loop check: 36 runs of 20 simulated seconds (not under the sanitizers, whose
 # slowdown would take minutes; the sessions' threads are checked there by app_test)
 falconry_add_test(NAME feel_test SOURCES app/feel_test.cpp LIBS falconry_app)
 target_compile_definitions(feel_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
