@@ -1,9 +1,16 @@
 #include "app/config.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <vector>
 
 #include "app/toml_reader.hpp"
 #include "scenes/registry.hpp"
@@ -62,10 +69,12 @@ Status load_config(const std::filesystem::path& path, Config& config) {
     std::filesystem::path fw(firmware);
     next.firmware = fw.is_absolute() ? fw : path.parent_path() / fw;
   }
-  for (const auto& [key, value] : {std::pair<const char*, const std::string&>{"run.out", out}, {"falcon.firmware", firmware}}) {
+  for (const auto& [key, value] : {std::pair<const char*, const std::string&>{"run.out", out}, {"falcon.firmware", firmware},
+                                    {"falcon.serial", next.serial}, {"falcon.serial_2", next.serial_2},
+                                    {"wrist.serial", next.wrist_serial}}) {
     if (has_control_character(value))
       return Status::error("configuration '" + path.string() + "': " + key + " = \"" + printable(value) +
-                           "\" holds a control character; give a path without one");
+                           "\" holds a control character; write it without one");
   }
   if (out_given && out.find_first_not_of(' ') == std::string::npos)
     return Status::error("configuration '" + path.string() + "': run.out needs a path (got '" + out + "')");
@@ -88,9 +97,44 @@ Status load_scene_settings(const scenes::SceneKind& kind, const Config& config, 
   return Status::ok();
 }
 
+namespace {
+// the folders make_output_folder made, the deepest last
+std::vector<std::filesystem::path>& made_folders() {
+  static std::vector<std::filesystem::path> made;
+  return made;
+}
+// this process' lock on `folder`, taken once and held to its end
+Status lock_output_folder(const std::filesystem::path& folder) {
+  static std::map<std::string, int> held;  // canonical folder -> its descriptor
+  static std::mutex mutex;
+  const std::lock_guard lock(mutex);
+  std::error_code ec;
+  const std::string key = std::filesystem::canonical(folder, ec).string();
+  if (ec || held.count(key)) return Status::ok();
+  const int fd = ::open(key.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return Status::ok();  // written into above: the lock is the extra, not the test
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return Status::error("another Falconry run is writing into '" + folder.string() +
+                         "'; wait for it to end, or give this one another --out");
+  }
+  held.emplace(key, fd);
+  return Status::ok();
+}
+
+}  // namespace
+
 Status make_output_folder(const std::filesystem::path& folder) {
   std::error_code ec;
+  // the folders that are not there yet, from the outermost in
+  std::vector<std::filesystem::path> missing;
+  for (std::filesystem::path p = folder; !p.empty() && !std::filesystem::exists(p, ec); p = p.parent_path()) {
+    missing.insert(missing.begin(), p);
+    if (p == p.parent_path()) break;
+  }
   std::filesystem::create_directories(folder, ec);
+  for (const auto& p : missing)
+    if (std::filesystem::is_directory(p, ec)) made_folders().push_back(p);
   if (ec) return Status::error("cannot create output folder '" + folder.string() + "': " + ec.message());
   // before any device moves: a file must be writable there
   const auto probe = folder / ".falconry-write-test";
@@ -104,6 +148,19 @@ Status make_output_folder(const std::filesystem::path& folder) {
   f.close();
   std::filesystem::remove(probe, ec);
   return Status::ok();
+}
+
+Status make_run_folder(const std::filesystem::path& folder) {
+  if (Status s = make_output_folder(folder); !s) return s;
+  return lock_output_folder(folder);
+}
+
+void remove_unused_output_folders() {
+  std::error_code ec;
+  // the deepest first; a folder with anything in it stays (remove() takes only an empty one)
+  for (auto it = made_folders().rbegin(); it != made_folders().rend(); ++it)
+    if (std::filesystem::is_empty(*it, ec)) std::filesystem::remove(*it, ec);
+  made_folders().clear();
 }
 
 }  // namespace falconry::app

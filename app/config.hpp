@@ -61,5 +61,12 @@ Status load_config(const std::filesystem::path& path, Config& config);
 
 // Makes the folder a run writes into (and its parents), or says why it cannot.
 Status make_output_folder(const std::filesystem::path& folder);
+// A command's --out: made as above and locked for this process' life, or
+// refused if another Falconry process holds it (two runs into one folder would
+// each say "wrote" over the other's files).
+Status make_run_folder(const std::filesystem::path& folder);
+// At a failed exit: removes the folders make_output_folder made that are still
+// empty (a refused run leaves nothing behind).
+void remove_unused_output_folders();
 
 }  // namespace falconry::app

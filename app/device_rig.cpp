@@ -40,6 +40,14 @@ const Named kDevices[] = {
     {"falcon-wrist", {DeviceKind::kFalconWrist, false}},
 };
 
+// what a failed real device's message ends with: the emulated one of its kind
+std::string emulated_instead(DeviceKind kind) {
+  for (const Named& d : kDevices)
+    if (d.choice.emulated && d.choice.kind == kind)
+      return std::string(" (without the hardware: --device ") + d.name + ")";
+  return {};
+}
+
 // a sweep along x through every axis' index, repeated until the hand takes over
 Vec3 homing_strokes(double t) { return Vec3(0.045 * std::sin(M_PI * t), 0.0, 0.0); }
 // the hand moves from the strokes to its target over this long, not in a jump
@@ -130,20 +138,6 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
   else rig->clock_ = std::make_unique<RealTimeClock>(std::chrono::microseconds(o.spin_us));
   Clock& clock = *rig->clock_;
 
-  std::vector<std::uint8_t> image;
-  if (!emulated || !o.firmware.empty()) {
-    FirmwareImage file;
-    if (Status s = read_firmware_file(o.firmware, file); !s) {
-      status = s;
-      return nullptr;
-    }
-    image = file.bytes;
-    rig->image_source_ = file.source;
-  } else {
-    image = stand_in_image();
-    rig->image_source_ = "a stand-in for the emulator";
-  }
-
   const int falcon_count = o.choice.kind == DeviceKind::kDualFalcon ? 2 : 1;
   DualFalconGeometry geometry = seed_dual_falcon_geometry();
   engine::SphericalConstraint constraint;
@@ -210,7 +204,7 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       if (!t) {
         status = Status::error((falcon_count == 2 ? std::string("Falcon ") + std::to_string(i + 1) + " of the stylus: "
                                                   : std::string()) +
-                               s.message());
+                               s.message() + emulated_instead(o.choice.kind));
         return nullptr;
       }
       p.falcon_transports.push_back(std::move(t));
@@ -219,10 +213,25 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       Status s;
       p.wrist_stream = WristUsbTransport::open(o.wrist_serial, s);
       if (!p.wrist_stream) {
-        status = s;
+        status = Status::error(s.message() + emulated_instead(o.choice.kind));
         return nullptr;
       }
     }
+  }
+
+  // the firmware after the USB devices: without a Falcon, that is what to say first
+  std::vector<std::uint8_t> image;
+  if (!emulated || !o.firmware.empty()) {
+    FirmwareImage file;
+    if (Status s = read_firmware_file(o.firmware, file); !s) {
+      status = s;
+      return nullptr;
+    }
+    image = file.bytes;
+    rig->image_source_ = file.source;
+  } else {
+    image = stand_in_image();
+    rig->image_source_ = "a stand-in for the emulator";
   }
 
   FalconDriverOptions falcon_options;

@@ -36,6 +36,11 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
   using engine::PlotPanel;
   using engine::PlotSeries;
   std::vector<PlotPanel> panels;
+  // the start's transient (the hand brought in from the homing strokes while
+  // the force ramps in) would set the scale of a run whose hand then holds
+  // still: the axes fit what follows the first second, the start drawn clipped
+  constexpr double kStartTransient_s = 1.0;
+  const bool long_run = !rows.empty() && rows.back().t_s > 3.0 * kStartTransient_s;
   const char* names[3] = {"q4", "q5", "q6"};
   const char* axes[3] = {"x", "y", "z"};
   for (int j = 0; j < (lever ? 2 : 3); ++j) {
@@ -45,6 +50,7 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
                 "time [s]", lever ? "[mN]" : "[mN m]", {}};
     p.series.push_back(PlotSeries{"displayed", {}, {}, kPalette[0]});
     p.series.push_back(PlotSeries{"operator's hand", {}, {}, kPalette[1]});
+    if (long_run) p.fit_from_x = kStartTransient_s;
     panels.push_back(p);
   }
   PlotPanel ball{"ball on the plate", "time [s]", "[mm]", {}};
@@ -167,7 +173,7 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     }
     return 2;
   }
-  if (Status s = make_output_folder(o.config.out); !s) {
+  if (Status s = make_run_folder(o.config.out); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }

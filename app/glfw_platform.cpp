@@ -1,6 +1,7 @@
 #include "app/glfw_platform.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <vector>
 
@@ -18,8 +19,21 @@ namespace falconry::app {
 // key presses and the wheel, gathered by GLFW's callbacks between polls
 struct GlfwPlatform::Events {
   WindowInput pending;
-  static WindowInput& of(GLFWwindow* w) { return static_cast<Events*>(glfwGetWindowUserPointer(w))->pending; }
+  // a device button's key tapped (pressed and let go between two frames) is
+  // held this long from its press: a short tap still reaches the device
+  static constexpr double kTapHeld_s = 0.1;
+  std::array<double, 4> tapped_until{};  // glfwGetTime() seconds, per button
+  static Events& of_window(GLFWwindow* w) { return *static_cast<Events*>(glfwGetWindowUserPointer(w)); }
+  static WindowInput& of(GLFWwindow* w) { return of_window(w).pending; }
 };
+
+namespace {
+// the device button (0 to 3) a key holds, or -1: keys 1 to 4, and Space for button 1
+int device_button_of(int key) {
+  if (key == GLFW_KEY_SPACE) return 0;
+  return key >= GLFW_KEY_1 && key <= GLFW_KEY_4 ? key - GLFW_KEY_1 : -1;
+}
+}  // namespace
 
 std::unique_ptr<GlfwPlatform> GlfwPlatform::open(int width, int height, std::string& error) {
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) return nullptr;
@@ -55,6 +69,8 @@ std::unique_ptr<GlfwPlatform> GlfwPlatform::open(int width, int height, std::str
     if (key == GLFW_KEY_F12) in.screenshot = true;
     if (key == GLFW_KEY_V) in.vsync = true;
     if (key == GLFW_KEY_C) in.camera = true;
+    if (const int b = device_button_of(key); b >= 0)
+      Events::of_window(w).tapped_until[static_cast<std::size_t>(b)] = glfwGetTime() + Events::kTapHeld_s;
   });
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -97,10 +113,12 @@ WindowInput GlfwPlatform::poll() {
   in.ui_wants_mouse = ImGui::GetIO().WantCaptureMouse;
   in.ui_wants_keyboard = ImGui::GetIO().WantCaptureKeyboard;
   if (!in.ui_wants_keyboard) {
-    const int keys[4] = {GLFW_KEY_1, GLFW_KEY_2, GLFW_KEY_3, GLFW_KEY_4};
-    for (int b = 0; b < 4; ++b)
-      if (key(keys[b])) in.device_buttons = static_cast<std::uint8_t>(in.device_buttons | (1u << b));
-    if (key(GLFW_KEY_SPACE)) in.device_buttons |= 1u;
+    const int keys[5] = {GLFW_KEY_1, GLFW_KEY_2, GLFW_KEY_3, GLFW_KEY_4, GLFW_KEY_SPACE};
+    for (const int k : keys)
+      if (key(k)) in.device_buttons = static_cast<std::uint8_t>(in.device_buttons | (1u << device_button_of(k)));
+    const double now = glfwGetTime();
+    for (std::size_t b = 0; b < 4; ++b)
+      if (events_->tapped_until[b] > now) in.device_buttons = static_cast<std::uint8_t>(in.device_buttons | (1u << b));
   }
   if (GLFWgamepadstate pad; glfwJoystickIsGamepad(GLFW_JOYSTICK_1) && glfwGetGamepadState(GLFW_JOYSTICK_1, &pad)) {
     in.gamepad = true;

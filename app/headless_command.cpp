@@ -29,7 +29,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
         << " frames/s; got " << o.frames << ")\n";
     return 2;
   }
-  if (Status s = make_output_folder(o.config.out); !s) {
+  if (Status s = make_run_folder(o.config.out); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
@@ -102,7 +102,9 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   if (written > 0) out << " (" << written / seconds << " frames/s rendered and written)";
   if (written < o.frames) out << ", stopped early by a signal: " << o.frames - written << " frames not written";
   out << '\n';
-  out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
+  // a run that failed or was stopped says what it kept, not that it wrote
+  out << (code ? "kept " : "wrote ") << session.run_rows() << (code ? " rows in " : " rows to ")
+      << so.record_csv.string() << '\n';
   return code;
 }
 

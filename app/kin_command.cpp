@@ -1,10 +1,14 @@
 #include "app/kin_command.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <istream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "devices/falcon/falcon_kinematics.hpp"
 
@@ -211,6 +215,17 @@ json falcon_wrist(const KinModels& m, const json& request) {
   return out;
 }
 
+// a key a device's request does not read is refused with the keys it does
+// (a misspelt "force_n" must not be answered as if no force were asked)
+void only_keys(const json& request, const std::string& device, std::initializer_list<const char*> keys) {
+  for (const auto& [key, value] : request.items()) {
+    if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) != keys.end()) continue;
+    std::string known;
+    for (const char* k : keys) known += std::string(known.empty() ? "" : ", ") + '"' + k + '"';
+    throw BadRequest("unknown key " + json(key).dump() + " for " + json(device).dump() + "; its keys are " + known);
+  }
+}
+
 json answer(const KinModels& m, const json& request) {
   if (!request.is_object()) throw BadRequest("each line must be a JSON object");
   if (!request.contains("device") || !request["device"].is_string()) {
@@ -218,12 +233,19 @@ json answer(const KinModels& m, const json& request) {
   }
   const std::string device = request["device"].get<std::string>();
   const FalconModel& model = m.falcon;
-  if (device == "dual-falcon") return dual_falcon(m, request);
-  if (device == "falcon-wrist") return falcon_wrist(m, request);
+  if (device == "dual-falcon") {
+    only_keys(request, device, {"device", "positions_m", "encoders", "force_N", "torque_Nm"});
+    return dual_falcon(m, request);
+  }
+  if (device == "falcon-wrist") {
+    only_keys(request, device, {"device", "position_m", "wrist_angles_rad", "force_N", "torque_Nm"});
+    return falcon_wrist(m, request);
+  }
   if (device != "falcon") {
     // quoted as JSON writes it: a control character (a NUL) escaped, not cutting the message
     throw BadRequest("unknown device " + json(device).dump() + "; one of \"falcon\", \"dual-falcon\", \"falcon-wrist\"");
   }
+  only_keys(request, device, {"device", "encoders", "position_m", "force_N"});
   const bool has_enc = request.contains("encoders");
   const bool has_pos = request.contains("position_m");
   if (has_enc == has_pos) throw BadRequest("give exactly one of \"encoders\" or \"position_m\"");
@@ -248,6 +270,23 @@ std::string non_finite(const json& j, const std::string& where) {
   return {};
 }
 
+// the line as JSON; a key given twice in one object is refused (the reader
+// would keep the last and drop the first without a word)
+json parse_request(const std::string& line) {
+  std::vector<std::set<std::string>> open;  // the keys of each object being read
+  std::string twice;
+  json request = json::parse(line, [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) open.emplace_back();
+    else if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
+    else if (event == json::parse_event_t::key && !open.empty() && twice.empty() &&
+             !open.back().insert(parsed.get<std::string>()).second)
+      twice = parsed.get<std::string>();
+    return true;
+  });
+  if (!twice.empty()) throw BadRequest("the key " + json(twice).dump() + " is given twice; give each key once");
+  return request;
+}
+
 }  // namespace
 
 std::string kin_answer(const KinModels& models, const std::string& line) {
@@ -256,7 +295,7 @@ std::string kin_answer(const KinModels& models, const std::string& line) {
     // the JSON reader stops at a NUL, and would take what came before it for the whole line
     if (const auto nul = line.find('\0'); nul != std::string::npos)
       throw BadRequest("not valid JSON: a NUL byte at byte " + std::to_string(nul + 1) + " of the line");
-    out = answer(models, json::parse(line));
+    out = answer(models, parse_request(line));
     if (const std::string field = non_finite(out, ""); !field.empty()) {
       out = json{{"error", "\"" + field +
                                "\" of the answer is not finite: the force or torque asked is too large to "

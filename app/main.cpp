@@ -47,7 +47,9 @@ int falconry_main(int argc, char** argv) {
   cli.add_option("--haptic-cpu", haptic_cpu, "pin the haptic thread to this CPU (-1: do not pin)")
       ->check(CLI::Range(-1, app::kMaxCpu));
   cli.add_option("--out", out_dir, "folder for everything a run writes: CSVs, plots, frames, screenshots, recordings");
-  cli.add_option("--clock", run.clock, "real, or simulated (emulated device only: runs as fast as it can)")
+  cli.add_option("--clock", run.clock,
+                 "real, or simulated (emulated devices only: runs as fast as it can); a headless run is on simulated "
+                 "time unless this says real")
       ->check(CLI::IsMember({"real", "simulated"}))
       ->capture_default_str();
   cli.add_option("--spin", run.spin_us,
@@ -136,7 +138,7 @@ int falconry_main(int argc, char** argv) {
     if (!cli.count(flag)) continue;
     if (has_control_character(value)) {
       std::cerr << "falconry: " << flag << " '" << printable(value)
-                << "' holds a control character; give a path without one\n";
+                << "' holds a control character; give it without one\n";
       return 2;
     }
     if (value.find_first_not_of(" ") == std::string::npos) {
@@ -192,7 +194,7 @@ int falconry_main(int argc, char** argv) {
   if (cli.count("--serial") && cli.count("--device") && run.device.rfind("emulated", 0) == 0 &&
       refuse({"--serial"}, "names a real Falcon; an emulated device has none: drop it"))
     return 2;
-  if (run_cmd->parsed() && run.clock == "simulated" &&
+  if (run.clock == "simulated" &&
       refuse({"--spin", "--haptic-cpu"}, "is for the real clock; the simulated one is not timed: drop it"))
     return 2;
   if (experiment_cmd->parsed() && experiment.operator_kind != "human" &&
@@ -292,6 +294,11 @@ int falconry_main(int argc, char** argv) {
       return 2;
     std::cout << "no display: running headless (frames and data go to " << run.config.out.string() << ")\n";
   }
+  // a headless run is on simulated time unless --clock real asks otherwise
+  if (!cli.count("--clock") &&
+      refuse({"--spin", "--haptic-cpu"}, "is for the real clock, and a headless run is on simulated time: drop it, "
+                                         "or add --clock real"))
+    return 2;
   app::HeadlessOptions h;
   h.config = run.config;
   h.scene = scene;
@@ -310,7 +317,10 @@ int main(int argc, char** argv) {
   // command the same way, at zero force with whole lines on disk
   falconry::app::install_interrupt_handler();
   try {
-    return falconry_main(argc, argv);
+    const int code = falconry_main(argc, argv);
+    // a run refused or failed before it wrote anything leaves no folder of its own behind
+    if (code != 0) falconry::app::remove_unused_output_folders();
+    return code;
   } catch (const std::exception& e) {
     // every expected failure is reported where it happens; this is a bug
     std::cerr << "falconry: internal error: " << e.what() << "\nplease report it with the command you ran\n";

@@ -85,7 +85,10 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   for (std::size_t p = 0; p < spans.size(); ++p) {
     const Rgb colour = kPalette[p % kPalette.size()];
     const std::string label = "insertion " + std::to_string(p + 1);
-    PlotSeries a{label, {}, {}, colour}, b{label, {}, {}, colour};
+    // the first drawn widest and underneath: insertions that follow the same
+    // curve (the same tissue, the same gains) leave the ones before them seen
+    const double width = std::max(2.0, 2.0 + 2.5 * static_cast<double>(spans.size() - 1 - p));
+    PlotSeries a{label, {}, {}, colour, width}, b{label, {}, {}, colour, width};
     double peak = 0.0, peak_depth = 0.0, deepest = 0.0, peak_shown = 0.0;
     std::size_t peak_row = spans[p].begin, deepest_row = spans[p].begin;
     for (std::size_t i = spans[p].begin; i < spans[p].end; ++i) {
@@ -113,11 +116,18 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     double after = peak;
     for (std::size_t i = peak_row; i <= deepest_row && depth_of(rows[i]) < peak_depth + 0.002; ++i)
       after = std::min(after, axial[i].sensor_N);
-    char line[200];
+    // a puncture is a new hole; through an old one there is no skin to give
+    // way, and no force after a puncture to give
+    const bool punctured = engine::read_view<NeedleView>(rows[spans[p].end - 1]).holes >
+                           engine::read_view<NeedleView>(rows[spans[p].begin]).holes;
+    char after_text[24];
+    if (punctured) std::snprintf(after_text, sizeof after_text, "%.3f", after);
+    else std::snprintf(after_text, sizeof after_text, "none (old hole)");
+    char line[240];
     // an insertion the run's end (a signal) cut short is said so: its figures are of a part of it
     const bool cut = spans[p].end == rows.size();
-    std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18.3f  %12.1f  %18.3f%s\n", p + 1, peak, 1e3 * peak_depth,
-                  after, 1e3 * deepest, peak_shown, cut ? "  (cut short: the run ended in the tissue)" : "");
+    std::snprintf(line, sizeof line, "%11zu  %21.3f  %15.2f  %18s  %12.1f  %18.3f%s\n", p + 1, peak, 1e3 * peak_depth,
+                  after_text, 1e3 * deepest, peak_shown, cut ? "  (cut short: the run ended in the tissue)" : "");
     out << line;
     sensed.series.push_back(std::move(a));
     shown.series.push_back(std::move(b));
@@ -136,7 +146,8 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   deep.series = {depth};
   timeline.series = {force, display};
   // every signal the hand gets: the torque too (a buzz in it once went unseen)
-  PlotPanel torque{"displayed torque, master (humps: turning to the lean)", "time [s]", "[mN m]", {}};
+  PlotPanel torque{"displayed torque, master (a tilted insertion turns the stylus to its lean)", "time [s]", "[mN m]",
+                   {}};
   const char* axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     PlotSeries tk{axes[k], {}, {}, kPalette[static_cast<std::size_t>(k)]};

@@ -14,6 +14,11 @@ namespace falconry::app {
 
 namespace {
 
+// the narrowest span a live plot draws: 50 mN and 5 mN m, about what a hand
+// feels; a signal at rest stays the flat line it is
+constexpr float kPlotMinForceSpan_N = 0.05f;
+constexpr float kPlotMinTorqueSpan_Nm = 0.005f;
+
 void remember(PanelState& st, const std::string& name) {
   if (!st.map_widgets) return;
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
@@ -93,15 +98,31 @@ bool gain(PanelState& st, const ParamSpec& p, double& value, double start) {
   return changed;
 }
 
-void plot(const char* label, const PlotHistory& h, const std::array<PlotHistory::Series, 3>& s, const char* unit) {
+// a plot's vertical range: its samples' own, but never narrower than
+// `min_span` (a signal at rest is drawn as the flat line it is, not its
+// micro-newton noise stretched over the plot)
+std::pair<float, float> plot_range(const std::vector<float>& v, float min_span) {
+  if (v.empty()) return {-0.5f * min_span, 0.5f * min_span};
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  const float mid = 0.5f * (*lo + *hi), half = 0.5f * std::max(*hi - *lo, min_span);
+  return {mid - half, mid + half};
+}
+
+void plot_line(const std::string& id, const std::vector<float>& v, const char* overlay, float min_span, float height) {
+  const auto [lo, hi] = plot_range(v, min_span);
+  ImGui::PlotLines(("##" + id).c_str(), v.data(), static_cast<int>(v.size()), 0, overlay, lo, hi,
+                   ImVec2(ImGui::GetContentRegionAvail().x, height));
+}
+
+void plot(const char* label, const PlotHistory& h, const std::array<PlotHistory::Series, 3>& s, const char* unit,
+          float min_span) {
   static const char* axis[3] = {"x", "y", "z"};
   std::vector<float> v;
   for (int k = 0; k < 3; ++k) {
     h.ordered(s[static_cast<std::size_t>(k)], v);
     char overlay[64];
     std::snprintf(overlay, sizeof overlay, "%s %s %.3f %s", label, axis[k], v.empty() ? 0.0f : v.back(), unit);
-    ImGui::PlotLines(("##" + std::string(label) + axis[k]).c_str(), v.data(), static_cast<int>(v.size()), 0, overlay,
-                     FLT_MAX, FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 38));
+    plot_line(std::string(label) + axis[k], v, overlay, min_span, 38);
   }
 }
 
@@ -127,19 +148,6 @@ void scatter(const PlotHistory& h) {
   char label[96];
   std::snprintf(label, sizeof label, "x %.1f..%.1f mm, fx %.2f..%.2f N", 1e3f * *xmin, 1e3f * *xmax, *fmin, *fmax);
   dl->AddText(ImVec2(p0.x + 4, p0.y + 2), IM_COL32(200, 200, 200, 255), label);
-}
-
-std::string fault_text(std::uint32_t f) {
-  std::string s;
-  if (f & engine::kFaultNonFiniteWrench) s += " non-finite-wrench(latched: clear fault)";
-  if (f & engine::kFaultDisconnected) s += " disconnected";
-  if (f & engine::kFaultKinematics) s += " kinematics";
-  if (f & engine::kFaultLoopStall) s += " loop-stall";
-  if (f & engine::kFaultSaturated) s += " saturated";
-  if (f & engine::kFaultLimited) s += " at-limit";
-  if (f & engine::kFaultSlave) s += " slave-out-of-reach(holding)";
-  if (f & engine::kFaultDevice) s += " device-error(zero force: clear fault to retry)";
-  return s.empty() ? " none" : s;
 }
 
 double us(Nanos d) { return 1e-3 * static_cast<double>(d.count()); }
@@ -245,9 +253,14 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       else
         ImGui::TextWrapped("compute p50 %.1f us, overruns %llu, ramp %.0f %%", us(l.compute_p50),
                            static_cast<unsigned long long>(s->overruns), 100.0 * s->ramp);
-      ImGui::TextWrapped("faults:%s (%u so far)", fault_text(s->faults).c_str(), s->fault_count);
-      ImGui::TextWrapped("device faults:%s (%u so far)", devices::device_fault_text(s->device_faults).c_str(),
-                  s->device_fault_count);
+      // what holds now, and what came up before and passed, by name
+      ImGui::TextWrapped("faults now:%s", engine::fault_text(s->faults).c_str());
+      if (s->fault_count)
+        ImGui::TextWrapped("  %u came up so far:%s", s->fault_count, engine::fault_text(s->faults_seen).c_str());
+      ImGui::TextWrapped("device faults now:%s", devices::device_fault_text(s->device_faults).c_str());
+      if (s->device_fault_count)
+        ImGui::TextWrapped("  %u came up so far:%s", s->device_fault_count,
+                           devices::device_fault_text(s->device_faults_seen).c_str());
       if (s->device_faults && ImGui::IsItemHovered()) {
         std::string tip;
         for (const devices::DeviceFaultName& n : devices::device_fault_names())
@@ -324,18 +337,25 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
 
   // --- plots ---
   if (ImGui::CollapsingHeader("Plots", ImGuiTreeNodeFlags_DefaultOpen)) {
-    plot("force", st.history, st.history.force, "N");
-    plot("torque", st.history, st.history.torque, "N m");
+    // no plot is narrower than 50 mN or 5 mN m: what a hand can feel
+    plot("force", st.history, st.history.force, "N", kPlotMinForceSpan_N);
+    // a single Falcon renders no torque and has three joints: no plots of zeros
+    const DeviceRig* rig = session.rig();
+    const bool turns = !rig || rig->choice().kind != DeviceKind::kFalcon;
+    if (turns) plot("torque", st.history, st.history.torque, "N m", kPlotMinTorqueSpan_Nm);
+    else ImGui::TextDisabled("torque: none (a single Falcon renders force only)");
     std::vector<float> v;
-    for (std::size_t j = 0; j < 6; ++j) {
+    for (std::size_t j = 0; j < (turns ? 6u : 3u); ++j) {
       st.history.ordered(st.history.joint[j], v);
       char overlay[48];
       std::snprintf(overlay, sizeof overlay, "joint %zu %.4f N m", j + 1, v.empty() ? 0.0f : v.back());
-      ImGui::PlotLines(("##joint" + std::to_string(j)).c_str(), v.data(), static_cast<int>(v.size()), 0, overlay,
-                       FLT_MAX, FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 26));
+      plot_line("joint" + std::to_string(j), v, overlay, kPlotMinTorqueSpan_Nm, 26);
     }
-    ImGui::TextUnformatted("position x against force x");
-    scatter(st.history);
+    // the wall's force law (its surface is normal to x); the other scenes have none along x
+    if (session.scene_name() == "wall") {
+      ImGui::TextUnformatted("position x against force x");
+      scatter(st.history);
+    }
   }
 
   ImGui::EndChild();

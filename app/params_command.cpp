@@ -11,10 +11,14 @@ namespace falconry::app {
 
 namespace {
 
-std::string cell(std::string s) {
-  for (char& c : s)
-    if (c == '|') c = '/';
-  return s;
+// a table cell: a | in the text escaped, as Markdown tables read it (|B| stays |B|)
+std::string cell(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 std::string shown(const ParamSpec& p, double v) {

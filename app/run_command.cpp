@@ -78,7 +78,7 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
     err << "falconry: --clock simulated only works with the emulated Falcon\n";
     return 2;
   }
-  if (Status s = make_output_folder(cfg.out); !s) {
+  if (Status s = make_run_folder(cfg.out); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
@@ -105,7 +105,9 @@ int run_falcon(const RunOptions& options, std::ostream& out, std::ostream& err) 
         << std::endl;
   // the loop ends at the duration, on a signal, or when the device stops answering
   const int code = session.run_and_report(out, err);
-  out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
+  // a run that failed or was stopped says what it kept, not that it wrote
+  out << (code ? "kept " : "wrote ") << session.run_rows() << (code ? " rows in " : " rows to ")
+      << so.record_csv.string() << '\n';
   // the plot comes from the rows kept in memory: a CSV that failed does not cost it
   if (session.kept().empty()) return code ? code : 2;
   const auto png = cfg.out / "falcon_run.png";

@@ -229,6 +229,14 @@ std::string Session::report() const {
   r += "safety: " + std::to_string(g.non_finite_count()) + " non-finite wrenches, " +
        std::to_string(g.limited_count()) + " ticks at a force or torque limit, " + std::to_string(g.stall_count()) +
        " loop stalls\n";
+  // every fault that came up, named, though it has passed
+  r += "faults: " + std::to_string(runtime_->fault_count()) + " came up" +
+       (runtime_->fault_count() ? " (" + engine::fault_text(runtime_->faults_seen()).substr(1) + ")" : std::string()) +
+       "; device faults: " + std::to_string(runtime_->device_fault_count()) + " came up" +
+       (runtime_->device_fault_count()
+            ? " (" + devices::device_fault_text(runtime_->device_faults_seen()).substr(1) + ")"
+            : std::string()) +
+       '\n';
   return r;
 }
 

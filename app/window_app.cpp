@@ -100,11 +100,6 @@ struct Controls {
 
 int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) return kNoDisplay;
-  // F12's screenshots and the panel's recordings go into --out: made now, or said now
-  if (Status s = make_output_folder(o.config.out); !s) {
-    err << "falconry: " << s.message() << '\n';
-    return 2;
-  }
   if (!o.screenshot.empty() && o.screenshot == o.ui_map) {
     err << "falconry: --screenshot and --ui-map name the same file; give each its own\n";
     return 2;
@@ -119,14 +114,21 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
       return 2;
     }
     // the UI map is written beside and renamed over its name: never over a device or a pipe
-    if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec)) {
-      err << "falconry: '" << file << "' is there and is not a regular file; give another name\n";
-      return 2;
+    for (const std::string& name : {file, file + ".tmp"}) {
+      if (std::filesystem::exists(name, ec) && !std::filesystem::is_regular_file(name, ec)) {
+        err << "falconry: '" << name << "' is there and is not a regular file; give another name\n";
+        return 2;
+      }
     }
     if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec)) {
       err << "falconry: the folder of '" << file << "' is not there; make it first\n";
       return 2;
     }
+  }
+  // F12's screenshots and the panel's recordings go into --out: made now, or said now
+  if (Status s = make_run_folder(o.config.out); !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
   }
   // a pinned haptic thread gets its CPU to itself: this thread and the GL
   // driver's (started with the context) keep to the others

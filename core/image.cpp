@@ -1,5 +1,7 @@
 #include "core/image.hpp"
 
+#include "core/output_file.hpp"
+
 #include <cstdio>
 #include <vector>
 
@@ -22,7 +24,12 @@ Status write_png(const std::filesystem::path& path, const Image& image) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     return Status::error("cannot write '" + path.string() + "': a folder has that name; move it or choose another --out");
-  std::FILE* f = std::fopen(path.string().c_str(), "wb");
+  std::FILE* f = nullptr;
+  {
+    const OutputTarget target(path);
+    if (!target.status()) return target.status();
+    f = std::fopen(path.string().c_str(), "wb");
+  }
   if (!f) return Status::error("cannot write '" + path.string() + "': check that its folder exists and is writable");
   const bool wrote = std::fwrite(png.data(), 1, png.size(), f) == png.size();
   const bool closed = std::fclose(f) == 0;

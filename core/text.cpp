@@ -4,20 +4,58 @@
 
 namespace falconry {
 
+namespace {
+
+// the C1 control character (U+0080 to U+009F) whose UTF-8 (C2 80 to C2 9F)
+// starts at text[i], or 0: a terminal obeys U+009B as it obeys ESC [
+unsigned c1_control(std::string_view text, std::size_t i) {
+  if (i + 1 >= text.size() || static_cast<unsigned char>(text[i]) != 0xc2) return 0;
+  const auto next = static_cast<unsigned char>(text[i + 1]);
+  return next >= 0x80 && next <= 0x9f ? next : 0;
+}
+
+// the length of the well-formed UTF-8 sequence at text[i] (1 for ASCII), or 0
+std::size_t utf8_length(std::string_view text, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned lead = b(i);
+  if (lead < 0x80) return 1;
+  // C2..DF: 2 bytes; E0..EF: 3; F0..F4: 4 (C0, C1 and F5 up are never UTF-8)
+  const std::size_t n = lead >= 0xc2 && lead <= 0xdf ? 2 : lead >= 0xe0 && lead <= 0xef ? 3
+                        : lead >= 0xf0 && lead <= 0xf4 ? 4 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((b(i + k) & 0xc0) != 0x80) return 0;
+  // no overlong three- or four-byte forms, no surrogates, nothing past U+10FFFF
+  if ((lead == 0xe0 && b(i + 1) < 0xa0) || (lead == 0xed && b(i + 1) >= 0xa0) || (lead == 0xf0 && b(i + 1) < 0x90) ||
+      (lead == 0xf4 && b(i + 1) >= 0x90))
+    return 0;
+  return n;
+}
+
+}  // namespace
+
 std::string printable(std::string_view text) {
   // a key or a name of a few hundred bytes says what it is; the rest is counted
   constexpr std::size_t kShown = 200;
   const std::size_t cut = text.size() > kShown ? text.size() - kShown : 0;
   if (cut) text = text.substr(0, kShown);
   std::string out;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7f) {
-      out += c;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned u = static_cast<unsigned char>(text[i]);
+    char buf[8];
+    if (const unsigned c1 = c1_control(text, i)) {
+      std::snprintf(buf, sizeof buf, "\\u%04X", c1);
+      ++i;
+    } else if (u < 0x20 || u == 0x7f) {
+      std::snprintf(buf, sizeof buf, "\\u%04X", u);
+    } else if (const std::size_t n = utf8_length(text, i); n == 0) {
+      // a byte that is not UTF-8 (a terminal would show a replacement mark)
+      std::snprintf(buf, sizeof buf, "\\x%02X", u);
+    } else {
+      out.append(text.substr(i, n));
+      i += n - 1;
       continue;
     }
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "\\u%04X", u);
     out += buf;
   }
   if (cut) out += "... (" + std::to_string(cut) + " bytes more)";
@@ -25,9 +63,9 @@ std::string printable(std::string_view text) {
 }
 
 bool has_control_character(std::string_view text) {
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) return true;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto u = static_cast<unsigned char>(text[i]);
+    if (u < 0x20 || u == 0x7f || c1_control(text, i)) return true;
   }
   return false;
 }

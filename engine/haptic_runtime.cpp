@@ -136,13 +136,17 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   // is not a fault: it is counted on its own)
   if (faults & ~last_faults_ & ~(kFaultSaturated | kFaultLimited)) ++fault_count_;
   last_faults_ = faults;
+  faults_seen_ |= faults & ~(kFaultSaturated | kFaultLimited);
   s.faults = faults;
   s.fault_count = fault_count_;
+  s.faults_seen = faults_seen_;
   const std::uint32_t device_faults = sample.faults;
   if (device_faults & ~last_device_faults_) ++device_fault_count_;
   last_device_faults_ = device_faults;
+  device_faults_seen_ |= device_faults;
   s.device_faults = device_faults;
   s.device_fault_count = device_fault_count_;
+  s.device_faults_seen = device_faults_seen_;
   s.overruns = loop_.statistics().overruns();
   s.ramp = guard_.ramp_factor(t.now);
   s.params_applied = params_applied_;

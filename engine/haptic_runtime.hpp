@@ -95,6 +95,11 @@ class HapticRuntime {
   LoopSummary summary() const { return loop_.statistics().summary(); }
   std::optional<RealtimeStatus> realtime() const { return realtime_; }
   const ForceGuard& guard() const { return guard_; }
+  // the faults that came up over the run (how many times, and which), limits left out
+  std::uint32_t fault_count() const { return fault_count_; }
+  std::uint32_t faults_seen() const { return faults_seen_; }
+  std::uint32_t device_fault_count() const { return device_fault_count_; }
+  std::uint32_t device_faults_seen() const { return device_faults_seen_; }
   // the device's status of the last tick (after stop: how it ended)
   devices::DeviceStatus device_status() const { return device_status_.load(std::memory_order_acquire); }
 
@@ -125,8 +130,10 @@ class HapticRuntime {
   Nanos last_start_{0};
   std::uint32_t fault_count_ = 0;
   std::uint32_t last_faults_ = 0;
+  std::uint32_t faults_seen_ = 0;
   std::uint32_t device_fault_count_ = 0;
   std::uint32_t last_device_faults_ = 0;
+  std::uint32_t device_faults_seen_ = 0;
   devices::DeviceStatus last_status_ = devices::DeviceStatus::ok;
   bool seen_valid_ = false;
   static constexpr std::uint64_t kStartTicks = 5;

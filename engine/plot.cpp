@@ -111,6 +111,7 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
       x_min = std::min(x_min, s.x[i]);
       x_max = std::max(x_max, s.x[i]);
+      if (s.x[i] < panel.fit_from_x) continue;
       y_min = std::min(y_min, s.y[i]);
       y_max = std::max(y_max, s.y[i]);
     }
@@ -154,12 +155,24 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     c.text(lx + 24, top + 6, it->label, kInk);
   }
 
+  // samples outside the fitted range (before fit_from_x) are drawn at its edge
+  bool clipped = false;
+  auto clip = [&](double y) {
+    const double in = std::clamp(y, y_min, y_max);
+    clipped = clipped || in != y;
+    return in;
+  };
   for (const PlotSeries& s : panel.series) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 1; i < n; ++i) {
       if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
-      c.line(X(s.x[i - 1]), Y(s.y[i - 1]), X(s.x[i]), Y(s.y[i]), s.color, 2.0);
+      c.line(X(s.x[i - 1]), Y(clip(s.y[i - 1])), X(s.x[i]), Y(clip(s.y[i])), s.color, s.width);
     }
+  }
+  if (clipped) {
+    char note[64];
+    std::snprintf(note, sizeof note, "drawn clipped before %g", panel.fit_from_x);
+    c.text(ax0 + 8, ay0 + 4, note, kInk);
   }
 }
 

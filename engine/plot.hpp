@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -17,6 +18,7 @@ struct PlotSeries {
   std::vector<double> x;
   std::vector<double> y;
   Rgb color{0, 0, 0};
+  double width = 2.0;  // the line's, in pixels
 };
 
 struct PlotPanel {
@@ -24,6 +26,9 @@ struct PlotPanel {
   std::string x_label;
   std::string y_label;
   std::vector<PlotSeries> series;
+  // the y axis fits the samples from this x on; a start-up transient before
+  // it is drawn clipped to the axis, and the panel says so
+  double fit_from_x = -INFINITY;
 };
 
 // A fixed palette that reads on white and for common colour blindness (Okabe-Ito).

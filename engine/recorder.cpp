@@ -1,5 +1,7 @@
 #include "engine/recorder.hpp"
 
+#include "core/output_file.hpp"
+
 #include <array>
 #include <cerrno>
 #include <chrono>
@@ -43,6 +45,12 @@ void Recorder::open(Status& status) {
     writer_ = std::thread([this] { drain(); });
     return;
   }
+  const OutputTarget target(path_);
+  if (!target.status()) {
+    status = target.status();
+    stopped_ = true;
+    return;
+  }
   errno = 0;
   file_.open(path_);
   if (!file_) {
@@ -61,7 +69,8 @@ void Recorder::open(Status& status) {
 
 Recorder::~Recorder() { (void)stop(); }
 
-std::uint64_t keep_whole_lines(const std::filesystem::path& csv) {
+std::uint64_t keep_whole_lines(const std::filesystem::path& csv, std::string* cut_error) {
+  if (cut_error) cut_error->clear();
   // a device (/dev/full) has no lines to keep, and may never end
   std::error_code regular;
   if (!std::filesystem::is_regular_file(csv, regular)) return 0;
@@ -82,6 +91,7 @@ std::uint64_t keep_whole_lines(const std::filesystem::path& csv) {
   in.close();
   std::error_code ec;
   if (keep < at) std::filesystem::resize_file(csv, keep, ec);
+  if (ec && cut_error) *cut_error = ec.message();
   return lines > 0 ? lines - 1 : 0;  // the header is no row
 }
 
@@ -92,6 +102,7 @@ void Recorder::write_row(const HapticSnapshot& s) {
       file_ << columns_[i].get(s);
     }
     file_ << '\n';
+    if (!file_ && !write_errno_) write_errno_ = errno ? errno : EIO;
   }
   const std::uint64_t n = written_.fetch_add(1) ;
   if (keep_every_ && n % keep_every_ == 0 && kept_.size() < keep_max_) kept_.push_back(s);
@@ -109,22 +120,38 @@ void Recorder::drain() {
 
 Status write_csv(const std::filesystem::path& csv, const char* header, std::size_t rows,
                  const std::function<void(std::ostream&, std::size_t)>& row) {
-  std::ofstream f(csv);
+  std::ofstream f;
+  {
+    const OutputTarget target(csv);
+    if (!target.status()) return target.status();
+    f.open(csv);
+  }
   if (!f) return Status::error("cannot write '" + csv.string() + "': " + std::strerror(errno));
   f << header << std::setprecision(9);
-  for (std::size_t i = 0; i < rows; ++i) row(f, i);
-  return close_csv(f, csv, rows);
+  int error_number = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    row(f, i);
+    if (!f && !error_number) error_number = errno;
+  }
+  return close_csv(f, csv, rows, nullptr, error_number);
 }
 
-Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept) {
+Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept,
+                 int error_number) {
+  errno = 0;
   f.close();
   if (kept) *kept = rows;
   if (f) return Status::ok();
+  if (!error_number) error_number = errno;
   // the stream stopped mid-row: cut the file after its last whole line, and count what is there
-  const std::uint64_t whole = keep_whole_lines(csv);
+  std::string cut_error;
+  const std::uint64_t whole = keep_whole_lines(csv, &cut_error);
   if (kept) *kept = whole;
-  return Status::error("writing '" + csv.string() + "' failed (disk full?): it holds the first " +
-                       std::to_string(whole) + " of " + std::to_string(rows) + " rows, each whole");
+  const std::string why = error_number ? std::strerror(error_number) : std::string("the write failed");
+  return Status::error("writing '" + csv.string() + "' failed (" + why + "): it holds the first " +
+                       std::to_string(whole) + " of " + std::to_string(rows) + " rows" +
+                       (cut_error.empty() ? ", each whole"
+                                          : ", then part of the next, which could not be cut off (" + cut_error + ")"));
 }
 
 Status Recorder::stop() {
@@ -134,7 +161,7 @@ Status Recorder::stop() {
   writer_.join();
   if (!path_.empty()) {
     std::uint64_t kept = 0;
-    const Status s = close_csv(file_, path_, written_.load(), &kept);
+    const Status s = close_csv(file_, path_, written_.load(), &kept, write_errno_);
     written_.store(kept);
     if (!s) return s;
   }

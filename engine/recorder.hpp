@@ -21,13 +21,16 @@
 namespace falconry::engine {
 
 // Cuts a CSV after its last whole line (a write that failed mid-row); the
-// number of rows left, the header not counted.
-std::uint64_t keep_whole_lines(const std::filesystem::path& csv);
+// number of whole rows, the header not counted. `cut_error`, when given, is
+// why a cut row could not be cut (the file read-only), or empty.
+std::uint64_t keep_whole_lines(const std::filesystem::path& csv, std::string* cut_error = nullptr);
 
 // Closes a CSV of `rows` rows written through `f`; when a write failed, cuts
-// it after its last whole line and says how many of the rows it holds
-// (`kept`, when given, counts them either way).
-Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept = nullptr);
+// it after its last whole line and says why the write failed (`error_number`,
+// the errno of the first failed write, when known) and how many of the rows
+// it holds (`kept`, when given, counts them either way).
+Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept = nullptr,
+                 int error_number = 0);
 // A whole CSV: `header` (its newline included), then `row(f, i)` for each of
 // `rows` rows at 9 significant digits, closed as close_csv closes it; a file
 // that cannot be opened is said.
@@ -74,6 +77,7 @@ class Recorder {
   std::vector<SnapshotField> columns_;
   std::filesystem::path path_;
   std::ofstream file_;
+  int write_errno_ = 0;  // the errno of the first write that failed (the writer thread's, read after it ends)
   std::thread writer_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> written_{0};

@@ -4,6 +4,19 @@
 
 namespace falconry::engine {
 
+std::string fault_text(std::uint32_t f) {
+  std::string s;
+  if (f & kFaultNonFiniteWrench) s += " non-finite-wrench(latched: clear fault)";
+  if (f & kFaultDisconnected) s += " disconnected";
+  if (f & kFaultKinematics) s += " kinematics";
+  if (f & kFaultLoopStall) s += " loop-stall";
+  if (f & kFaultSaturated) s += " saturated";
+  if (f & kFaultLimited) s += " at-limit";
+  if (f & kFaultSlave) s += " slave-out-of-reach(holding)";
+  if (f & kFaultDevice) s += " device-error(zero force: clear fault to retry)";
+  return s.empty() ? " none" : s;
+}
+
 namespace {
 
 void add_vec3(std::vector<SnapshotField>& f, const std::string& prefix, const std::string& unit,

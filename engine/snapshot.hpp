@@ -33,6 +33,10 @@ inline constexpr std::uint32_t kFaultDevice = 1u << 6;
 // the wrench was cut to the force or torque limit ([safety] max_force_N, max_torque_Nm)
 inline constexpr std::uint32_t kFaultLimited = 1u << 7;
 
+// the names of the bits set in `faults`, each after a space (with what to do
+// where the fault holds until cleared), or " none"
+std::string fault_text(std::uint32_t faults);
+
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 20;
 // room for the scene's view (its own trivially copyable struct)
@@ -73,10 +77,12 @@ struct HapticSnapshot {
   double compute_us = 0.0;
   std::uint64_t overruns = 0;
   std::uint32_t faults = 0;  // kFault* bits, as of this tick
-  std::uint32_t fault_count = 0;
-  // the device's own (devices::kDeviceFault* bits), and how many times one came up
+  std::uint32_t fault_count = 0;  // how many times one came up (a limit reached is not one)
+  std::uint32_t faults_seen = 0;  // every kFault* bit that has come up since the start, limits left out
+  // the device's own (devices::kDeviceFault* bits), how many times one came up, and which have
   std::uint32_t device_faults = 0;
   std::uint32_t device_fault_count = 0;
+  std::uint32_t device_faults_seen = 0;
 };
 
 // A scene's view into and out of a snapshot: any trivially copyable struct

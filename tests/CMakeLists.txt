@@ -7,7 +7,7 @@ add_test(NAME LayerRule.NoFolderIncludesFromAHigherLayer COMMAND ${PROJECT_SOURC
 add_test(NAME LayerRule.ABadIncludeIsCaught COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers --self-test)
 
 falconry_add_test(NAME core_test THREADS
-  SOURCES core/clock_test.cpp core/rotation_test.cpp core/exchange_test.cpp
+  SOURCES core/clock_test.cpp core/rotation_test.cpp core/exchange_test.cpp core/text_test.cpp
   LIBS falconry_core Threads::Threads)
 
 falconry_add_test(NAME device_math_test

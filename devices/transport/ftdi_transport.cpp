@@ -1,5 +1,7 @@
 #include "devices/transport/ftdi_transport.hpp"
 
+#include "core/text.hpp"
+
 #include <libusb.h>
 #include <ftdi.h>
 
@@ -73,11 +75,10 @@ std::unique_ptr<FtdiTransport> FtdiTransport::open(const std::string& serial, St
   if (rc < 0) {
     std::string what = ftdi_get_error_string(ftdi);
     ftdi_free(ftdi);
-    std::string who = serial.empty() ? "a Falcon" : "the Falcon with serial " + serial;
+    std::string who = serial.empty() ? "a Falcon" : "the Falcon with serial " + printable(serial);
     if (rc == -3) {
-      status = Status::error("no Falcon found (USB 0403:cb48" + (serial.empty() ? "" : ", serial " + serial) +
-                             "). Plug it in and switch its power on, or run with --device emulated; "
-                             "'falconry devices' lists what is connected");
+      status = Status::error("no Falcon found (USB 0403:cb48" + (serial.empty() ? "" : ", serial " + printable(serial)) +
+                             "). Plug it in and switch its power on; 'falconry devices' lists what is connected");
     } else if (rc == -4 || rc == -5 || what.find("ermission") != std::string::npos ||
                what.find("access") != std::string::npos) {
       status = Status::error("cannot open " + who + " (" + what + "). " + kUdevAdvice);

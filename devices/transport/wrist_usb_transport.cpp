@@ -1,4 +1,5 @@
 #include "devices/transport/wrist_usb_transport.hpp"
+#include "core/text.hpp"
 
 #include <libusb.h>
 
@@ -50,8 +51,8 @@ std::unique_ptr<WristUsbTransport> WristUsbTransport::open(const std::string& se
   if (!handle) {
     libusb_exit(ctx);
     status = Status::error(problem.empty() ? std::string("no wrist controller found (USB ") + id +
-                                                 (serial.empty() ? "" : ", serial " + serial) +
-                                                 "). Plug it in, or run with the emulated wrist"
+                                                 (serial.empty() ? "" : ", serial " + printable(serial)) +
+                                                 "). Plug it in"
                                            : problem);
     return nullptr;
   }

@@ -47,7 +47,9 @@ void DrawList::arrow(const Vec3f& from, const Vec3f& vector, const Colour& colou
 void DrawList::torque_arrow(const Vec3f& centre, const Vec3f& torque, float full_scale, float arc_radius_m,
                             const Colour& colour) {
   const float magnitude = torque.norm();
-  if (magnitude < 1e-6f || full_scale <= 0.0f) return;
+  // under a hundredth of full scale (an arc of 3.6 degrees) it is a device at
+  // rest's noise, not a torque to show
+  if (full_scale <= 0.0f || magnitude < kTorqueArrowShownFraction * full_scale) return;
   const Vec3f axis = torque / magnitude;
   const float sweep = 2.0f * std::numbers::pi_v<float> * std::min(1.0f, magnitude / full_scale);
   // two directions spanning the plane of the arc

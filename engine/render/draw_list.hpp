@@ -61,7 +61,9 @@ struct DrawList {
   void arrow(const Vec3f& from, const Vec3f& vector, const Colour& colour, float shaft_radius_m);
   // a torque: an arc of `arc_radius_m` about the axis, turning the right-hand
   // way with an arrowhead, sweeping more of the circle the larger the torque
-  // (the whole circle at `full_scale`), and the axis as a thin arrow
+  // (the whole circle at `full_scale`), and the axis as a thin arrow; nothing
+  // under kTorqueArrowShownFraction of full scale
+  static constexpr float kTorqueArrowShownFraction = 0.01f;
   void torque_arrow(const Vec3f& centre, const Vec3f& torque, float full_scale, float arc_radius_m,
                     const Colour& colour);
 };

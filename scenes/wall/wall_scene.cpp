@@ -18,7 +18,7 @@ const std::vector<Param<VirtualWallParams>>& wall_params() {
   static const std::vector<P> table = {
       {{"stiffness_N_m", "stiffness", "N/m", 0.0, 6000.0, Origin::chosen,
         "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz, the bound twice that; the panel's passivity line "
-        "(Colgate and Brown, for the 4 N s/m a relaxed hand adds) says whether the gains are passive at the "
+        "(Colgate and Schenkel's bound, for the 4 N s/m a relaxed hand adds) says whether the gains are passive at the "
         "loop's rate"},
        FALCONRY_FIELD(VirtualWallParams, stiffness_N_m)},
       {{"damping_N_s_m", "damping", "N s/m", 0.0, 40.0, Origin::chosen,

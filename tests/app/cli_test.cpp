@@ -124,11 +124,45 @@ TEST_F(Cli, OptionsAnOperatorOrAClockDoesNotUseAreRefused) {
   }
 }
 
-TEST_F(Cli, MissingFirmwareForARealFalconIsExitTwoAndSaysWhereToGetIt) {
+// without the hardware that is what is said (a firmware file is no use
+// without a Falcon); with a Falcon plugged in, where to get its firmware
+TEST_F(Cli, ARealDeviceThatIsNotThereOrHasNoFirmwareIsExitTwoAndSaysWhatToDo) {
   const Result r = run("--device falcon --firmware " + (dir / "nvent_firmware.bin").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("does not exist"));
-  EXPECT_THAT(r.output, HasSubstr("libnifalcon"));
+  if (r.output.find("no Falcon found") == std::string::npos) {
+    EXPECT_THAT(r.output, HasSubstr("does not exist"));
+    EXPECT_THAT(r.output, HasSubstr("libnifalcon"));
+  }
+  // a refused run leaves no output folder behind; without the hardware the
+  // message says so first, and names the emulated device of the same kind
+  for (const auto& [command, emulated] :
+       {std::pair<std::string, std::string>{"run --device falcon", "emulated"},
+        {"--headless --device dual-falcon", "emulated-dual-falcon"},
+        {"experiment needle --operator human --device falcon-wrist", "emulated-falcon-wrist"}}) {
+    const Result refused = run(command + " --out " + (dir / "never" / "out").string());
+    EXPECT_EQ(refused.exit_code, 2) << command << '\n' << refused.output;
+    if (refused.output.find("no Falcon found") != std::string::npos)
+      EXPECT_THAT(refused.output, HasSubstr("(without the hardware: --device " + emulated + ")")) << command;
+    else
+      EXPECT_THAT(refused.output, HasSubstr("no firmware file was given")) << command << ": a Falcon is plugged in";
+    EXPECT_FALSE(std::filesystem::exists(dir / "never")) << command;
+  }
+}
+
+
+// the window's files are checked before it opens, and before it makes --out:
+// a pipe where the UI map's temporary file goes would hang the first frame
+TEST_F(Cli, TheWindowsFilesAreCheckedBeforeItOpensOrMakesAFolder) {
+  ASSERT_EQ(mkfifo((dir / "map.txt.tmp").c_str(), 0600), 0);
+  // a display named that nothing serves: the checks come before it is opened
+  const std::string window = "DISPLAY=:9999 " + std::string(FALCONRY_BINARY) + " --out " + (dir / "never").string();
+  const Result fifo = run_shell(window + " --ui-map " + (dir / "map.txt").string() + " 2>&1");
+  EXPECT_EQ(fifo.exit_code, 2) << fifo.output;
+  EXPECT_THAT(fifo.output, HasSubstr("map.txt.tmp' is there and is not a regular file"));
+  const Result missing = run_shell(window + " --screenshot " + (dir / "no" / "s.png").string() + " 2>&1");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_THAT(missing.output, HasSubstr("is not there; make it first"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "never"));
 }
 
 TEST_F(Cli, BrokenConfigurationIsExitTwo) {
@@ -185,7 +219,11 @@ TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
                                   std::string("--clock real experiment ball-beam"), std::string("--duration 5 kin"),
                                   std::string("--rate 600 params"), std::string("--frames 3 devices"),
                                   // a CPU this machine does not have, before any device moves
-                                  std::string("run --device emulated --haptic-cpu 1023")}) {
+                                  std::string("run --device emulated --haptic-cpu 1023"),
+                                  // a headless run is on simulated time: nothing to spin for or pin
+                                  std::string("--headless --frames 3 --spin 50"),
+                                  std::string("--headless --frames 3 --haptic-cpu 0"),
+                                  std::string("--clock simulated --headless --frames 3 --spin 50")}) {
     const Result r = run(args + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
     EXPECT_THAT(r.output, HasSubstr("falconry: ")) << args;
@@ -218,6 +256,25 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
   EXPECT_EQ(posix_spawn(&pid, FALCONRY_BINARY, &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
   return pid;
+}
+
+// two runs into one folder would each say "wrote" over the other's files: the
+// second is refused while the first runs, and takes the folder after it
+TEST_F(Cli, ASecondRunIntoAFolderInUseIsRefused) {
+  const auto log = dir / "first.log";
+  const pid_t first = spawn({"run", "--device", "emulated", "--duration", "20", "--out", (dir / "out").string()}, log);
+  ASSERT_GT(first, 0);
+  for (int i = 0; i < 200 && read_text(log).find("homed") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const Result second = run("run --device emulated --clock simulated --duration 0.1 --out " + (dir / "out").string());
+  kill(first, SIGINT);
+  int status = 0;
+  waitpid(first, &status, 0);
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_THAT(second.output, HasSubstr("another Falconry run is writing into"));
+  EXPECT_THAT(read_text(log), HasSubstr("device left at zero force"));
+  const Result after = run("run --device emulated --clock simulated --duration 0.1 --out " + (dir / "out").string());
+  EXPECT_EQ(after.exit_code, 0) << after.output;
 }
 
 // polls (bounded) until `ready` holds
@@ -424,7 +481,7 @@ TEST_F(Cli, AnExperimentWhoseDiskFillsKeepsWholeLinesAndSaysHowMany) {
     EXPECT_EQ(text.back(), '\n') << args << ": the last line is whole";
     const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
     EXPECT_GT(rows, 0u) << args;
-    EXPECT_THAT(r.output, HasSubstr("failed (disk full?): it holds the first " + std::to_string(rows) + " of ")) << args;
+    EXPECT_THAT(r.output, HasSubstr("failed (File too large): it holds the first " + std::to_string(rows) + " of ")) << args;
     EXPECT_THAT(r.output, ::testing::Not(HasSubstr("wrote "))) << args;
     // the results, from the rows in memory, are not lost with the CSV: the
     // result line or the insertions' table is printed, and the plot (too big
@@ -445,7 +502,7 @@ TEST_F(Cli, AnExperimentsSessionCsvThatFillsTheDiskDoesNotCostTheResults) {
   const Result r = run_limited("ulimit -f 400; trap '' XFSZ;",
                                "experiment ball-beam --duration 0.6 --session-csv --out " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("session.csv' failed (disk full?): it holds the first "));
+  EXPECT_THAT(r.output, HasSubstr("session.csv' failed (File too large): it holds the first "));
   EXPECT_EQ(lines_of(dir / "ball_beam.csv"), 601) << "the header and every tick";
   EXPECT_TRUE(std::filesystem::exists(dir / "ball_beam_torques.png"));
 }
@@ -465,7 +522,10 @@ TEST_F(Cli, ARunsCsvThatFillsTheDiskIsNamedAndDoesNotCostItsPictures) {
     const auto out = dir / c.csv;
     const Result r = run_limited("ulimit -f " + c.blocks + "; trap '' XFSZ;", c.args + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
-    EXPECT_THAT(r.output, HasSubstr((out / c.csv).string() + "' failed (disk full?): it holds the first ")) << c.args;
+    EXPECT_THAT(r.output, HasSubstr((out / c.csv).string() + "' failed (File too large): it holds the first ")) << c.args;
+    // what it kept, not that it wrote
+    EXPECT_THAT(r.output, HasSubstr(" rows in " + (out / c.csv).string())) << c.args;
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr(" rows to "))) << c.args;
     const std::string text = read_text(out / c.csv);
     ASSERT_FALSE(text.empty()) << c.args;
     EXPECT_EQ(text.back(), '\n') << c.args;
@@ -482,6 +542,11 @@ TEST_F(Cli, AControlCharacterOnTheCommandLineIsQuotedEscaped) {
   const Result option = run("--device \"$(printf 'x\\033[31m')\"");
   EXPECT_EQ(option.exit_code, 2) << option.output;
   EXPECT_THAT(option.output, HasSubstr("x\\u001B[31m"));
+  // U+009B, C1's CSI: a terminal obeys it as it obeys ESC [
+  const Result c1 = run("run --serial \"$(printf 'F\302\2332J')\"");
+  EXPECT_EQ(c1.exit_code, 2) << c1.output;
+  EXPECT_THAT(c1.output, HasSubstr("--serial 'F\\u009B2J' holds a control character"));
+  EXPECT_EQ(c1.output.find("\302\233"), std::string::npos) << c1.output;
   for (const Result& r : {path, option}) EXPECT_EQ(r.output.find('\033'), std::string::npos) << r.output;
 }
 

@@ -151,6 +151,14 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
   EXPECT_THAT(refusal("[run]\nout = \"q\\u0000z\"\n", c),
               HasSubstr("run.out = \"q\\u0000z\" holds a control character"));
   EXPECT_THAT(refusal("[run]\nout = \"  \"\n", c), HasSubstr("run.out needs a path"));
+  // a serial number is quoted in messages and matched against USB: a C0 or a
+  // C1 control character (U+009B, a terminal's CSI) in one is refused, escaped
+  EXPECT_THAT(refusal("[falcon]\nserial = \"A\\u001B[2J\"\n", c),
+              HasSubstr("falcon.serial = \"A\\u001B[2J\" holds a control character"));
+  EXPECT_THAT(refusal("[wrist]\nserial = \"W\\u009B2J\"\n", c),
+              HasSubstr("wrist.serial = \"W\\u009B2J\" holds a control character"));
+  EXPECT_THAT(refusal("[falcon]\nserial_2 = \"\\u0085\"\n", c), HasSubstr("falcon.serial_2 = \"\\u0085\""));
+  EXPECT_EQ(c.serial, Config{}.serial);
   // a long unknown key is quoted in part, and counted
   const std::string long_key = refusal("[falcon]\n" + std::string(5000, 'k') + " = 1\n", c);
   EXPECT_LT(long_key.size(), 400u);

@@ -53,10 +53,14 @@ TEST(Headless, BadInputIsExitCodeTwoWithAReason) {
   o.device = "falcon-typo";
   EXPECT_EQ(run_headless(o, out, err), 2);
   EXPECT_NE(err.str().find("the devices are"), std::string::npos);
-  o.device = "falcon";  // a real Falcon needs Novint's firmware file
+  // a real Falcon: without one plugged in that is said first; with one, its
+  // missing firmware file
+  o.device = "falcon";
   o.config.firmware = "/nonexistent/falcon_firmware.bin";
   EXPECT_EQ(run_headless(o, out, err), 2);
-  EXPECT_NE(err.str().find("falcon_firmware.bin"), std::string::npos) << err.str();
+  EXPECT_TRUE(err.str().find("no Falcon found") != std::string::npos ||
+              err.str().find("falcon_firmware.bin") != std::string::npos)
+      << err.str();
   fs::remove_all(o.config.out);
 }
 

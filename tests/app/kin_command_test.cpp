@@ -207,5 +207,26 @@ TEST(KinCommand, AMissingFieldIsNamed) {
   EXPECT_EQ(reply["error"].get<std::string>(), "missing 'position_m': an array of 3 numbers");
 }
 
+// a misspelt key (force_n for force_N) is not answered as a request without
+// a force, and a key given twice is not read as its last value
+TEST(KinCommand, AnUnknownOrRepeatedKeyIsRefusedNamingIt) {
+  const std::string at = "\"device\":\"falcon\",\"position_m\":[0,0,0.12]";
+  const json misspelt = ask("{" + at + ",\"force_n\":[0,0,1]}");
+  ASSERT_TRUE(misspelt.contains("error")) << misspelt.dump();
+  EXPECT_EQ(misspelt["error"].get<std::string>(),
+            "unknown key \"force_n\" for \"falcon\"; its keys are \"device\", \"encoders\", \"position_m\", \"force_N\"");
+  const json stylus = ask("{\"device\":\"dual-falcon\",\"positions_m\":[[0,0,0.12],[0,0,0.12]],\"torque\":[0,0,1]}");
+  EXPECT_NE(stylus.value("error", "").find("unknown key \"torque\" for \"dual-falcon\""), std::string::npos)
+      << stylus.dump();
+  const json wrist = ask("{\"device\":\"falcon-wrist\",\"position_m\":[0,0,0.12],\"wrist_angles\":[0,0,0]}");
+  EXPECT_NE(wrist.value("error", "").find("\"wrist_angles_rad\""), std::string::npos) << wrist.dump();
+
+  const json twice = ask("{" + at + ",\"force_N\":[0,0,1],\"force_N\":[0,0,2]}");
+  ASSERT_TRUE(twice.contains("error")) << twice.dump();
+  EXPECT_EQ(twice["error"].get<std::string>(), "the key \"force_N\" is given twice; give each key once");
+  // the same request naming each key once is answered
+  EXPECT_TRUE(ask("{" + at + ",\"force_N\":[0,0,1]}").contains("motor_commands"));
+}
+
 }  // namespace
 }  // namespace falconry::app

@@ -244,13 +244,23 @@ TEST(HapticRuntime, NoPositionInTheFirstTicksIsStartingButALostPositionIsAFault)
   }
 }
 
-std::vector<HapticSnapshot> run_and_keep(HapticRuntime& rt, double t_s) {
+// a simulated run that ends by itself after `t_s` and waits for its
+// recorder: every row kept, however slowly this thread is scheduled (a loaded
+// machine once lost 1783 rows racing past the time asked for)
+RuntimeOptions kept_for(double t_s) {
+  RuntimeOptions o;
+  o.duration = from_seconds(t_s);
+  o.wait_for_recorder = true;
+  return o;
+}
+
+std::vector<HapticSnapshot> run_and_keep(HapticRuntime& rt) {
   Status st;
   const auto path = csv("falconry_runtime_scripted.csv");
   Recorder rec(path, {"t_s"}, st, 1, 100000);
   EXPECT_TRUE(st);
   rt.start(&rec);
-  run_until(rt, t_s);
+  while (rt.running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   rt.stop();
   const Status stopped = rec.stop();
   EXPECT_TRUE(stopped) << stopped.message();
@@ -263,10 +273,10 @@ TEST(HapticRuntime, ADeviceErrorIsZeroForceAndOneCountedFaultWhileItLastsThenThe
   ScriptedDevice device([](int) { return true; },
                         [](int i) { return i >= 700 && i < 710 ? DeviceStatus::error : DeviceStatus::ok; });
   FunctionTask push([](const DeviceSample&, double, double) { return Wrench{Vec3(1.0, 0, 0), Vec3::Zero()}; });
-  HapticRuntime rt(clock, device, push);  // a 500 ms ramp
+  HapticRuntime rt(clock, device, push, kept_for(1.5));  // a 500 ms ramp
   int during = 0;
   double last = 0.0, largest_step = 0.0;
-  for (const HapticSnapshot& s : run_and_keep(rt, 1.5)) {
+  for (const HapticSnapshot& s : run_and_keep(rt)) {
     if (s.tick >= 700 && s.tick < 710) {
       ++during;
       EXPECT_EQ(s.force_N, Vec3::Zero()) << "tick " << s.tick;
@@ -283,6 +293,10 @@ TEST(HapticRuntime, ADeviceErrorIsZeroForceAndOneCountedFaultWhileItLastsThenThe
   EXPECT_EQ(during, 10);
   EXPECT_LE(largest_step, 1.0 / 500.0 + 1e-9);
   EXPECT_EQ(rt.device_status(), DeviceStatus::ok);
+  // passed, and still named
+  EXPECT_EQ(rt.fault_count(), 1u);
+  EXPECT_EQ(rt.faults_seen(), kFaultDevice);
+  EXPECT_EQ(fault_text(rt.faults_seen()), " device-error(zero force: clear fault to retry)");
 }
 
 // Faults injected from the task, on the haptic thread: the emulators are the
@@ -340,8 +354,8 @@ TEST(HapticRuntime, TheStylusIsAtZeroWhileOneOfItsFalconsIsSilentAndRampsBackWhe
     b.emulator.faults().stalled = t_s >= 1.0 && t_s < 1.1;  // 100 ms, under the 500 ms timeout
     return Wrench{Vec3(1.0, 0.0, 0.0), Vec3(0.0, 0.1, 0.0)};
   });
-  HapticRuntime rt(clock, device, task);
-  const Recovery r = watch_recovery(run_and_keep(rt, 2.0), 1.0, 1.1);
+  HapticRuntime rt(clock, device, task, kept_for(2.0));
+  const Recovery r = watch_recovery(run_and_keep(rt), 1.0, 1.1);
   expect_zero_then_ramp(r, 90);
   EXPECT_LT(r.largest_force_step_after_N, 0.01) << "no step: 500 ms of ramp";
   EXPECT_NEAR(r.last.ramp, 1.0, 1e-9);
@@ -358,8 +372,8 @@ TEST(HapticRuntime, TheSixDofDeviceIsAtZeroWhileItsWristIsSilentAndRecoversWitho
     six.wrist_emulator.faults().stalled = t_s >= 1.0 && t_s < 1.05;  // its 5 ms watchdog trips
     return Wrench{Vec3(1.0, 0.0, 0.0), Vec3(0.02, 0.0, 0.0)};
   });
-  HapticRuntime rt(clock, six.device, task);
-  const Recovery r = watch_recovery(run_and_keep(rt, 2.0), 1.0, 1.05);
+  HapticRuntime rt(clock, six.device, task, kept_for(2.0));
+  const Recovery r = watch_recovery(run_and_keep(rt), 1.0, 1.05);
   expect_zero_then_ramp(r, 40);  // the Falcon too, while the wrist is silent
   EXPECT_LT(r.largest_force_step_after_N, 0.01) << "no step: 500 ms of ramp";
   EXPECT_EQ(six.wrist.state().watchdog_clears, 1u) << "the watchdog's latch cleared by the driver";
@@ -398,6 +412,13 @@ TEST(HapticRuntime, AnOvercurrentStaysLatchedThroughALoopStallUntilTheUserClears
   EXPECT_EQ(rt.guard().stall_count(), 1u);
   EXPECT_EQ(cleared.device_faults & kDeviceFaultWristOvercurrent, 0u);
   EXPECT_NEAR(cleared.torque_Nm.x(), 0.02, 1e-6) << "the torque back after the clear and its ramp";
+  // cleared, and still named: the panel and the exit report say which came up
+  EXPECT_TRUE(cleared.device_faults_seen & kDeviceFaultWristOvercurrent);
+  EXPECT_TRUE(cleared.faults_seen & kFaultLoopStall);
+  EXPECT_EQ(cleared.faults_seen & kFaultLimited, 0u) << "a limit reached is not a fault";
+  EXPECT_EQ(rt.faults_seen(), cleared.faults_seen);
+  EXPECT_GE(rt.device_fault_count(), 1u);
+  EXPECT_TRUE(rt.device_faults_seen() & kDeviceFaultWristOvercurrent);
 }
 
 // The CSV shows, tick by tick, what the report counts: a wrench cut to its
@@ -413,10 +434,10 @@ TEST(HapticRuntime, EachTickSaysWhetherItsWrenchWasLimitedOrItCameAfterAStall) {
     }
     return Wrench{Vec3(t_s < 0.5 ? 1.0 : 20.0, 0, 0), Vec3::Zero()};  // then beyond 8.9 N
   });
-  HapticRuntime rt(clock, device, push);
+  HapticRuntime rt(clock, device, push, kept_for(1.5));
   int limited_ticks = 0, stall_ticks = 0;
   HapticSnapshot last;
-  for (const HapticSnapshot& s : run_and_keep(rt, 1.5)) {
+  for (const HapticSnapshot& s : run_and_keep(rt)) {
     const bool limited = s.faults & kFaultLimited;
     EXPECT_EQ(limited, s.t_s >= 0.5) << "tick " << s.tick;
     limited_ticks += limited;

@@ -35,6 +35,29 @@ TEST(Plot, ASeriesIsDrawnWhereItsValuesAre) {
   EXPECT_EQ(upper_left, 0);
 }
 
+// a spike at the start (a ramp-in's transient) does not set the scale of a
+// panel told to fit what follows it: the small signal after it fills the
+// height, and the spike is drawn at the edge
+TEST(Plot, APanelFitsTheSamplesAfterItsStartAndClipsTheTransient) {
+  PlotSeries s{"after", {}, {}, kPalette[2]};
+  for (int i = 0; i <= 100; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(i < 5 ? 500.0 : (i < 50 ? 0.0 : 1.0));
+  }
+  PlotPanel fitted{"t", "x", "y", {s}};
+  fitted.fit_from_x = 10.0;
+  const Image img = render_plot({fitted}, 400, 300);
+  // 0 and 1 span the area: the right half's 1 in its upper part, the left's 0 in its lower
+  EXPECT_GT(count_colour(img, kPalette[2], 250, 380, 30, 80), 100);
+  EXPECT_GT(count_colour(img, kPalette[2], 120, 220, 200, 252), 50);
+  // without the fit the step is a line at the bottom
+  const Image whole = render_plot({PlotPanel{"t", "x", "y", {s}}}, 400, 300);
+  EXPECT_EQ(count_colour(whole, kPalette[2], 250, 380, 30, 200), 0);
+  // the spike (x 0 to 5) drawn at the axis' top edge, not above it into the title
+  EXPECT_GT(count_colour(img, kPalette[2], 80, 110, 28, 34), 0);
+  EXPECT_EQ(count_colour(img, kPalette[2], 80, 110, 0, 27), 0);
+}
+
 TEST(Plot, NonFiniteValuesBreakTheLine) {
   PlotSeries s{"gap", {0, 1, NAN, 2, 3}, {0, 0, NAN, 10, 10}, kPalette[0]};
   const Image img = render_plot({PlotPanel{"", "", "", {s}}}, 400, 300);

@@ -7,9 +7,11 @@
 
 #include <atomic>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <thread>
 
+#include "core/image.hpp"
 #include "tests/support/temp_path.hpp"
 
 namespace falconry::engine {
@@ -65,6 +67,40 @@ TEST(Recorder, UnknownFieldsAndUnwritableFilesAreErrors) {
   EXPECT_THAT(s.message(), HasSubstr("cannot write"));
 }
 
+// a named pipe nobody reads would block the open (a run hung before its first
+// row): the recorder, a results CSV and a PNG refuse it; with a reader, it is written
+TEST(Recorder, ANamedPipeNobodyReadsIsRefusedNotWaitedOn) {
+  const std::filesystem::path pipe = temp("recorder_pipe.csv");
+  std::filesystem::remove(pipe);
+  ASSERT_EQ(mkfifo(pipe.c_str(), 0600), 0);
+  Status s;
+  Recorder rec(pipe, {"t_s"}, s);
+  ASSERT_FALSE(s);
+  EXPECT_THAT(s.message(), HasSubstr("is a named pipe that nothing reads"));
+  const Status csv = write_csv(pipe, "a\n", 1, [](std::ostream& f, std::size_t) { f << "1\n"; });
+  ASSERT_FALSE(csv);
+  EXPECT_THAT(csv.message(), HasSubstr("nothing reads"));
+  const Status png = write_png(pipe, Image{2, 2, std::vector<std::uint8_t>(12, 0)});
+  ASSERT_FALSE(png);
+  EXPECT_THAT(png.message(), HasSubstr("nothing reads"));
+  // a reader at the other end: the rows go through
+  std::string got;
+  std::thread reader([&] {
+    std::ifstream in(pipe);
+    got.assign(std::istreambuf_iterator<char>(in), {});
+  });
+  // refused (and not opened) until the reader has the pipe open
+  Status through = Status::error("not tried");
+  for (int i = 0; i < 500 && !through; ++i) {
+    through = write_csv(pipe, "a\n", 2, [](std::ostream& f, std::size_t k) { f << k << '\n'; });
+    if (!through) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  reader.join();
+  EXPECT_TRUE(through) << through.message();
+  EXPECT_EQ(got, "a\n0\n1\n");
+  std::filesystem::remove(pipe);
+}
+
 TEST(Recorder, AllFieldsHaveDistinctNames) {
   std::set<std::string> names;
   for (const auto& f : snapshot_fields()) EXPECT_TRUE(names.insert(f.name).second) << f.name;
@@ -86,8 +122,7 @@ TEST(Recorder, AWriteThatFailsMidRowLeavesOnlyWholeLinesAndSaysHowMany) {
   for (int k = 0; k < 20000; ++k) full.record(snap);
   const Status stopped = full.stop();
   ASSERT_FALSE(stopped);
-  EXPECT_THAT(stopped.message(), HasSubstr("disk full"));
-  EXPECT_THAT(stopped.message(), HasSubstr("holds the first 0 of 20000 rows"));
+  EXPECT_THAT(stopped.message(), HasSubstr("failed (No space left on device): it holds the first 0 of 20000 rows"));
   EXPECT_EQ(full.written(), 0u);
 }
 

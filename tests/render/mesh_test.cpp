@@ -129,6 +129,12 @@ TEST(DrawList, AnArrowSpansItsVectorAndATorqueArcTurnsTheRightHandWay) {
   const Vec3f second = d.items[1].model.block<3, 1>(0, 3);
   EXPECT_GT(start.cross(second).z(), 0.0f);
   for (const DrawItem& item : d.items) EXPECT_TRUE(item.model.allFinite());
+  // a device at rest's few micro-newton metres draw nothing; a hundredth of full scale does
+  d.items.clear();
+  d.torque_arrow(Vec3f::Zero(), Vec3f(0, 5e-6f, 0), 0.15f, 0.1f, Colour(0, 1, 0, 1));
+  EXPECT_TRUE(d.items.empty());
+  d.torque_arrow(Vec3f::Zero(), Vec3f(0, 0.0016f, 0), 0.15f, 0.1f, Colour(0, 1, 0, 1));
+  EXPECT_FALSE(d.items.empty());
 }
 
 }  // namespace
