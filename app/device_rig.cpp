@@ -49,7 +49,7 @@ std::string emulated_instead(DeviceKind kind) {
 }
 
 // a sweep along x through every axis' index, repeated until the hand takes over
-Vec3 homing_strokes(double t) { return Vec3(0.045 * std::sin(M_PI * t), 0.0, 0.0); }
+Vec3 homing_strokes(double t) { return Vec3(0.03 * std::sin(M_PI * t) - 0.015, 0.0, 0.0); }
 // the hand moves from the strokes to its target over this long, not in a jump
 constexpr double kTakeOver_s = 0.5;
 

@@ -56,7 +56,9 @@ DeviceStatus DualFalconDevice::write(const Vec3& force_N, const Vec3& torque_Nm)
     copy_falcon_output(drivers_[i]->state(), output_, static_cast<int>(i));
   }
   sample_.faults = drivers_[0]->state().faults | drivers_[1]->state().faults;
-  output_.saturated = c.scale < 1.0;
+  // nothing rendered is nothing cut (before the first pose the mapping has no
+  // Jacobian, and its scale says nothing)
+  output_.saturated = render && c.scale < 1.0;
   output_.force_N = c.scale * F;
   output_.torque_Nm = c.scale * (tau - mapping_.wrench().unrendered_roll_Nm * mapping_.pose().axis);
   return status;

@@ -110,7 +110,9 @@ TEST(MousePlayer, KeepsTheBallOnThePlateFor30SecondsMovingInWholePixelsWithA200m
   for (const char* device : {"emulated-falcon-wrist", "emulated-dual-falcon", "emulated"}) {
     SessionOptions so = testing::simulated();
     so.keep_every = 1;
-    so.duration = std::chrono::seconds(32);
+    // the ball drops once the plate has been level 0.3 s after the hand takes
+    // over from the homing strokes (2.2 s in, on one Falcon): 30 s of play after it
+    so.duration = std::chrono::seconds(33);
     so.hand = devices::firm_hand();  // the window's mouse hand
     auto player = std::make_shared<MousePlayer>();
     // set before the session starts: the player runs on the haptic thread from then on

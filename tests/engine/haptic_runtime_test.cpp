@@ -170,6 +170,7 @@ TEST(HapticRuntime, TheStylusRendersATorqueWithBothFalcons) {
   EXPECT_EQ(s.device_fault_count, 0u);
 }
 
+
 TEST(HapticRuntime, TheWristRendersTorqueWhileTheFalconRendersForce) {
   SimulatedClock clock;
   EmulatedSixDof six(clock);
@@ -266,6 +267,20 @@ std::vector<HapticSnapshot> run_and_keep(HapticRuntime& rt) {
   EXPECT_TRUE(stopped) << stopped.message();
   std::filesystem::remove(path);
   return rec.kept();
+}
+
+// a zero command is never cut to the Falcons' range: the stylus' first tick,
+// before it had a pose, said "saturated"
+TEST(HapticRuntime, TheStylusSaysNothingIsSaturatedBeforeItHasAPose) {
+  SimulatedClock clock;
+  EmulatedFalcon a(clock, hold_after_homing()), b(clock, hold_after_homing());
+  DualFalconDevice device({&a.driver, &b.driver}, seed_dual_falcon_geometry(), image());
+  ASSERT_TRUE(device.start(clock));
+  FunctionTask task([](const DeviceSample&, double, double) { return Wrench{Vec3(0.5, 0, 0), Vec3::Zero()}; });
+  HapticRuntime rt(clock, device, task, kept_for(0.2));
+  const std::vector<HapticSnapshot> kept = run_and_keep(rt);
+  ASSERT_FALSE(kept.empty());
+  for (const HapticSnapshot& k : kept) EXPECT_EQ(k.faults & kFaultSaturated, 0u) << "tick " << k.tick;
 }
 
 TEST(HapticRuntime, ADeviceErrorIsZeroForceAndOneCountedFaultWhileItLastsThenTheForceRampsBackIn) {
