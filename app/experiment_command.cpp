@@ -36,10 +36,8 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
   using engine::PlotPanel;
   using engine::PlotSeries;
   std::vector<PlotPanel> panels;
-  // the start's transient (the hand brought in from the homing strokes while
-  // the force ramps in) would set the scale of a run whose hand then holds
-  // still: the axes fit what follows the first second, the start drawn clipped
-  constexpr double kStartTransient_s = 1.0;
+  // the start's transient would set the scale of a run whose hand then holds
+  // still: the axes fit what follows it, the start drawn clipped
   const bool long_run = !rows.empty() && rows.back().t_s > 3.0 * kStartTransient_s;
   const char* names[3] = {"q4", "q5", "q6"};
   const char* axes[3] = {"x", "y", "z"};
@@ -51,6 +49,7 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
     p.series.push_back(PlotSeries{"displayed", {}, {}, kPalette[0]});
     p.series.push_back(PlotSeries{"operator's hand", {}, {}, kPalette[1]});
     if (long_run) p.fit_from_x = kStartTransient_s;
+    p.min_y_span = kFigureMinSpan_mN;
     panels.push_back(p);
   }
   PlotPanel ball{"ball on the plate", "time [s]", "[mm]", {}};

@@ -44,4 +44,9 @@ StickDrag stick_drag(double x, double y, double dt_s) {
   return {speed * x * dt_s, speed * y * dt_s};
 }
 
+void keep_within_reach(devices::HandPose& target, const Vec3& grip_m, double lead_m) {
+  const Vec3 lead = target.position_m - grip_m;
+  if (lead.norm() > lead_m) target.position_m = grip_m + lead * (lead_m / lead.norm());
+}
+
 }  // namespace falconry::app

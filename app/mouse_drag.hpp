@@ -40,4 +40,25 @@ struct StickDrag {
 };
 StickDrag stick_drag(double x, double y, double dt_s);
 
+// A mouse button's drag counts the motion made while it was held since the
+// last frame: the frame it goes down in carries the pointer's travel from
+// before the press (a move and a press between two frames once jumped the
+// grip 60 mm).
+struct HeldButton {
+  bool was_down = false;
+  bool drags(bool down) {
+    const bool held = down && was_down;
+    was_down = down;
+    return held;
+  }
+};
+
+// The mouse's aim kept within `lead_m` of where the grip is: a hand that aims
+// past what the device can reach (the stylus' sphere, a wall) pushes at most
+// its stiffness times this, not ever harder, and its aim comes back with the
+// grip instead of staying out of reach.
+void keep_within_reach(devices::HandPose& target, const Vec3& grip_m, double lead_m);
+// the lead for a hand of `stiffness_N_m` under a force limit: nine tenths of it
+inline double mouse_lead_m(double stiffness_N_m, double max_force_N) { return 0.9 * max_force_N / stiffness_N_m; }
+
 }  // namespace falconry::app

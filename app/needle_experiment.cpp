@@ -132,7 +132,8 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     sensed.series.push_back(std::move(a));
     shown.series.push_back(std::move(b));
   }
-  PlotSeries depth{"depth [mm]", {}, {}, kPalette[0]}, force{"sensor, resisting [N]", {}, {}, kPalette[1]},
+  // the sensor's drawn wider underneath: uncoupled, the displayed force is the sensor's, on top of it
+  PlotSeries depth{"depth [mm]", {}, {}, kPalette[0]}, force{"sensor, resisting [N]", {}, {}, kPalette[1], 5.0},
       display{"displayed, resisting [N]", {}, {}, kPalette[2]};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const double t = rows[i].t_s;
@@ -145,9 +146,11 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
   }
   deep.series = {depth};
   timeline.series = {force, display};
+  timeline.fit_from_x = kStartTransient_s;
   // every signal the hand gets: the torque too (a buzz in it once went unseen)
-  PlotPanel torque{"displayed torque, master (a tilted insertion turns the stylus to its lean)", "time [s]", "[mN m]",
-                   {}};
+  PlotPanel torque{"displayed torque, master", "time [s]", "[mN m]", {}};
+  torque.fit_from_x = kStartTransient_s;
+  torque.min_y_span = kFigureMinSpan_mN;
   const char* axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     PlotSeries tk{axes[k], {}, {}, kPalette[static_cast<std::size_t>(k)]};

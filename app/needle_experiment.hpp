@@ -19,6 +19,14 @@ namespace falconry::app {
 inline constexpr const char* kNeedleCsv = "needle.csv";
 inline constexpr const char* kNeedlePlot = "needle_force_depth.png";
 
+// the start's transient, which an experiment's time plots fit their axes
+// past (drawn clipped): the force ramping in (0.5 s, [safety] ramp_s) while
+// the emulated hand is brought in from the homing strokes (0.5 s)
+inline constexpr double kStartTransient_s = 1.0;
+// the narrowest force or torque axis of a figure, in mN or mN m: a tenth of a
+// newton's worth of room, so what a hand cannot feel stays a near-flat line
+inline constexpr double kFigureMinSpan_mN = 20.0;
+
 Status write_needle_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                             std::ostream& out);
 

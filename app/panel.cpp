@@ -203,9 +203,9 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     st.widgets["panel"] = {p.x, p.y, st.width, height};
   }
   // the sections scroll; the record line and the last message stay in view below them
-  const float wrap = ImGui::GetContentRegionAvail().x;
-  const float message_h =
-      st.message.empty() ? 0.0f : ImGui::CalcTextSize(st.message.c_str(), nullptr, false, wrap).y + ImGui::GetStyle().ItemSpacing.y;
+  // the message's room is fixed (three lines, a longer one scrolls), so the
+  // record button stays where it was whatever the message says
+  const float message_h = 3.0f * ImGui::GetTextLineHeightWithSpacing() + ImGui::GetStyle().ItemSpacing.y;
   const float footer_h = 2.0f * ImGui::GetFrameHeightWithSpacing() + ImGui::GetStyle().ItemSpacing.y + message_h;
   ImGui::BeginChild("sections", ImVec2(0.0f, -footer_h));
 
@@ -388,10 +388,12 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     ImGui::SameLine();
     ImGui::Checkbox("vsync", &st.vsync);
   }
+  ImGui::BeginChild("message", ImVec2(0.0f, message_h - ImGui::GetStyle().ItemSpacing.y));
   if (!st.message.empty()) {
     ImGui::TextWrapped("%s", st.message.c_str());
     remember(st, "message");
   }
+  ImGui::EndChild();
   ImGui::End();
 }
 

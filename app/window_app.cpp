@@ -52,6 +52,7 @@ struct Controls {
   engine::WalkCamera walk;
   bool walking = false;
   devices::HandPose target;
+  HeldButton left_button, right_button, middle_button;
 
   Mat4f view() const { return walking ? walk.view() : orbit.view(); }
 
@@ -65,10 +66,13 @@ struct Controls {
     const Vec3f right = v.block<1, 3>(0, 0).transpose(), up = v.block<1, 3>(1, 0).transpose(),
                 back = v.block<1, 3>(2, 0).transpose();
     const ViewAxes axes{right.cast<double>(), up.cast<double>(), back.cast<double>()};
+    // every frame, so a press over the panel does not drag the next frame
+    const bool drag_left = left_button.drags(in.left), drag_right = right_button.drags(in.right),
+               drag_middle = middle_button.drags(in.middle);
     if (!in.ui_wants_mouse) {
-      if (in.left) left_drag(target, m, sensitivity, tool_turns, axes, in.cursor_dx, in.cursor_dy);
-      if (in.right) right_drag(target, m, sensitivity, axes, in.cursor_dx, in.cursor_dy);
-      if (in.middle) {
+      if (drag_left) left_drag(target, m, sensitivity, tool_turns, axes, in.cursor_dx, in.cursor_dy);
+      if (drag_right) right_drag(target, m, sensitivity, axes, in.cursor_dx, in.cursor_dy);
+      if (drag_middle) {
         if (walking) walk.look(-0.005f * in.cursor_dx, -0.005f * in.cursor_dy);
         else if (in.shift) orbit.pan(-0.002f * in.cursor_dx, 0.002f * in.cursor_dy);
         else orbit.orbit(-0.008f * in.cursor_dx, 0.008f * in.cursor_dy);
@@ -211,6 +215,11 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
                         : scenes::MouseMapping{};
     const bool tool_turns = session.rig() && session.rig()->choice().kind != DeviceKind::kFalcon;
     controls.steer(in, dt, hand != nullptr, mapping, panel.mouse_sensitivity, tool_turns);
+    // the aim stays within the hand's reach of the grip: pushed against what
+    // the device cannot pass, it holds under the force limit and comes back
+    if (hand && latest)
+      keep_within_reach(controls.target, latest->tool_position_m,
+                        mouse_lead_m(so.hand.grip.stiffness_N_m, session.limits().max_force_N));
     if (hand && !hand->scripted()) {
       hand->set_target(controls.target);
       session.rig()->press_buttons(in.device_buttons);

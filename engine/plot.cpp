@@ -117,6 +117,10 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     }
   }
   if (!(x_min < x_max)) x_min = 0, x_max = 1;
+  if (y_min <= y_max && y_max - y_min < panel.min_y_span) {
+    const double mid = 0.5 * (y_min + y_max);
+    y_min = mid - 0.5 * panel.min_y_span, y_max = mid + 0.5 * panel.min_y_span;
+  }
   if (!(y_min < y_max)) {
     const double m = std::isfinite(y_min) ? y_min : 0.0;
     y_min = m - 1, y_max = m + 1;
@@ -170,8 +174,8 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     }
   }
   if (clipped) {
-    char note[64];
-    std::snprintf(note, sizeof note, "drawn clipped before %g", panel.fit_from_x);
+    char note[160];
+    std::snprintf(note, sizeof note, "drawn clipped for %s < %g", panel.x_label.c_str(), panel.fit_from_x);
     c.text(ax0 + 8, ay0 + 4, note, kInk);
   }
 }

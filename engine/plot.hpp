@@ -29,6 +29,10 @@ struct PlotPanel {
   // the y axis fits the samples from this x on; a start-up transient before
   // it is drawn clipped to the axis, and the panel says so
   double fit_from_x = -INFINITY;
+  // the y axis spans at least this much (in the panel's units): a signal far
+  // under what matters (a sub-milli-newton-metre noise) is drawn as the near
+  // flat line it is, not stretched over the panel
+  double min_y_span = 0.0;
 };
 
 // A fixed palette that reads on white and for common colour blindness (Okabe-Ito).

@@ -50,5 +50,39 @@ TEST(MouseDrag, AStickInsideItsDeadZoneMovesNothingAndFullTiltMovesAtItsSpeed) {
   EXPECT_EQ(stick_drag(std::nan(""), 0.0, 0.016).dx_px, 0.0) << "a broken reading moves nothing";
 }
 
+// the frame a button goes down in carries the pointer's travel from before
+// the press: it does not drag; the next frames do, until it is let go
+TEST(MouseDrag, APressDragsFromTheFrameAfterItAndNotBefore) {
+  HeldButton b;
+  EXPECT_FALSE(b.drags(false));
+  EXPECT_FALSE(b.drags(true)) << "the press";
+  EXPECT_TRUE(b.drags(true));
+  EXPECT_TRUE(b.drags(true));
+  EXPECT_FALSE(b.drags(false)) << "let go";
+  EXPECT_FALSE(b.drags(true)) << "pressed again: a new press";
+}
+
+// an aim past what the device can reach (the stylus' sphere) stays a lead's
+// length from the grip: the firm hand pushes under the force limit and its
+// aim comes back with the grip, instead of holding the device at the limit
+TEST(MouseDrag, TheAimStaysWithinTheHandsReachOfTheGrip) {
+  const devices::HandFeel firm = devices::firm_hand();
+  const double lead = mouse_lead_m(firm.grip.stiffness_N_m, 8.9);
+  EXPECT_LT(firm.grip.stiffness_N_m * lead, 8.9) << "the hand's push at full lead is under the limit";
+  EXPECT_NEAR(lead, 0.9 * 8.9 / 1000.0, 1e-12);
+  devices::HandPose aim;
+  aim.position_m = Vec3(0.05, -0.03, 0.05);  // 60 px too far, past the sphere
+  const Vec3 grip(0.01, 0.0, 0.0);
+  keep_within_reach(aim, grip, lead);
+  EXPECT_NEAR((aim.position_m - grip).norm(), lead, 1e-12);
+  EXPECT_GT((aim.position_m - grip).normalized().dot(Vec3(0.04, -0.03, 0.05).normalized()), 0.999)
+      << "toward where it aimed";
+  // an aim within reach is left where it is
+  devices::HandPose near;
+  near.position_m = grip + Vec3(0.002, 0.0, 0.0);
+  keep_within_reach(near, grip, lead);
+  EXPECT_EQ(near.position_m, grip + Vec3(0.002, 0.0, 0.0));
+}
+
 }  // namespace
 }  // namespace falconry::app

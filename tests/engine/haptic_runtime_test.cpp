@@ -311,7 +311,7 @@ TEST(HapticRuntime, ADeviceErrorIsZeroForceAndOneCountedFaultWhileItLastsThenThe
   // passed, and still named
   EXPECT_EQ(rt.fault_count(), 1u);
   EXPECT_EQ(rt.faults_seen(), kFaultDevice);
-  EXPECT_EQ(fault_text(rt.faults_seen()), " device-error(zero force: clear fault to retry)");
+  EXPECT_EQ(fault_text(rt.faults_seen()), " device-error(zero force while it lasts; a latched one waits for clear fault)");
 }
 
 // Faults injected from the task, on the haptic thread: the emulators are the

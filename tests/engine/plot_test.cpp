@@ -58,6 +58,26 @@ TEST(Plot, APanelFitsTheSamplesAfterItsStartAndClipsTheTransient) {
   EXPECT_EQ(count_colour(img, kPalette[2], 80, 110, 0, 27), 0);
 }
 
+// a noise far under the panel's narrowest span is drawn near its middle,
+// not stretched from top to bottom
+TEST(Plot, APanelsNarrowestSpanKeepsANoiseFlat) {
+  PlotSeries s{"noise", {}, {}, kPalette[3]};
+  for (int i = 0; i <= 100; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(i % 2 ? 0.3 : -0.3);
+  }
+  PlotPanel narrow{"t", "x", "y", {s}};
+  narrow.min_y_span = 20.0;
+  const Image img = render_plot({narrow}, 400, 300);
+  // the area is y 30 to 252; 0.6 of a 20-wide axis is 6 px round its middle (141)
+  EXPECT_EQ(count_colour(img, kPalette[3], 90, 380, 30, 125), 0);
+  EXPECT_EQ(count_colour(img, kPalette[3], 90, 380, 157, 252), 0);
+  EXPECT_GT(count_colour(img, kPalette[3], 90, 380, 130, 152), 100);
+  // without it, the noise fills the height
+  const Image stretched = render_plot({PlotPanel{"t", "x", "y", {s}}}, 400, 300);
+  EXPECT_GT(count_colour(stretched, kPalette[3], 90, 380, 30, 60), 0);
+}
+
 TEST(Plot, NonFiniteValuesBreakTheLine) {
   PlotSeries s{"gap", {0, 1, NAN, 2, 3}, {0, 0, NAN, 10, 10}, kPalette[0]};
   const Image img = render_plot({PlotPanel{"", "", "", {s}}}, 400, 300);
