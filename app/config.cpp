@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/toml_reader.hpp"
+#include "core/output_file.hpp"
 #include "scenes/registry.hpp"
 
 namespace falconry::app {
@@ -152,6 +153,9 @@ Status make_output_folder(const std::filesystem::path& folder) {
 
 Status make_run_folder(const std::filesystem::path& folder) {
   if (Status s = make_output_folder(folder); !s) return s;
+  // a named pipe among the files a run writes would be found only when it
+  // is written (a plot: after the whole run): refused before anything moves
+  if (Status s = hold_output_targets(folder); !s) return s;
   return lock_output_folder(folder);
 }
 

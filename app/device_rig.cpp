@@ -271,6 +271,13 @@ Status DeviceRig::start(const devices::StartProgress& progress) {
     f.homed = st.homed;
     status_.push_back(f);
   }
+  wrist_status_.clear();
+  if (parts_->wrist) {
+    const WristState& w = parts_->wrist->state();
+    wrist_status_ = parts_->wrist_stream->describe() + ": " + (w.connected() ? "answering" : "not answering") + ", " +
+                    std::to_string(w.states) + " joint states by the start" +
+                    (w.device_faults ? ", faults" + device_fault_text(w.device_faults) : std::string());
+  }
   if (s && hand_) hand_->take_over();
   return s;
 }

@@ -83,6 +83,8 @@ class DeviceRig {
     std::array<bool, 3> homed{};
   };
   const std::vector<FalconStatus>& falcons() const { return status_; }
+  // the wrist controller as start() left it (empty without one), for the panel
+  const std::string& wrist_status() const { return wrist_status_; }
   std::string describe() const;
   // each Falcon's and the wrist's counters, a line each (after the loop: the
   // haptic thread owns the drivers while it runs)
@@ -101,6 +103,7 @@ class DeviceRig {
   std::unique_ptr<Parts> parts_;
   devices::HapticDevice* device_ = nullptr;
   std::vector<FalconStatus> status_;
+  std::string wrist_status_;
   std::string image_source_;
 };
 

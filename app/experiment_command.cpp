@@ -138,7 +138,8 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
   if (!emulated_hand && choice.emulated) {
     err << "falconry: nobody holds an emulated device in a headless experiment; use --operator scripted or still "
            "with '"
-        << device << "', or --operator human with a real device\n";
+        << device << "', or --operator human with the real one (--device "
+        << (device.rfind("emulated-", 0) == 0 ? device.substr(9) : std::string("falcon")) << ")\n";
     return 2;
   }
   double seconds = o.duration_s;

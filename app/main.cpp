@@ -142,7 +142,14 @@ int falconry_main(int argc, char** argv) {
       return 2;
     }
     if (value.find_first_not_of(" ") == std::string::npos) {
-      std::cerr << "falconry: " << flag << " needs a path (got '" << value << "')\n";
+      std::cerr << "falconry: " << flag << " needs a value (got '" << value << "')\n";
+      return 2;
+    }
+    // "--out --headless": the flag that was meant taken as the path
+    if (value[0] == '-') {
+      std::cerr << "falconry: " << flag << " '" << printable(value)
+                << "' looks like a flag, not a value: give " << flag << " its value (a file named so: ./" << printable(value)
+                << ")\n";
       return 2;
     }
   }

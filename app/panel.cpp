@@ -238,6 +238,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       for (const auto& f : rig->falcons())
         ImGui::TextWrapped("%s: %s, firmware %s, homed %c%c%c", f.name.c_str(), f.phase.c_str(), f.firmware ? "yes" : "no",
                     f.homed[0] ? '1' : '-', f.homed[1] ? '2' : '-', f.homed[2] ? '3' : '-');
+      if (!rig->wrist_status().empty()) ImGui::TextWrapped("%s", rig->wrist_status().c_str());
     }
     if (s) {
       const engine::LoopSummary l = session.live_summary();

@@ -1,5 +1,10 @@
 #include "app/presets.hpp"
 
+#include <cerrno>
+#include <cstring>
+
+#include "core/output_file.hpp"
+
 #include <fstream>
 #include <iomanip>
 
@@ -18,15 +23,27 @@ std::vector<double> limit_values(const engine::ForceLimits& l) {
 
 Status save_preset(const std::filesystem::path& path, const scenes::Scene& scene, const scenes::ParamValues& values,
                    const engine::ForceLimits& limits) {
-  std::ofstream f(path);
-  if (!f) return Status::error("cannot write the preset '" + path.string() + "': check that its folder exists");
+  std::ofstream f;
+  errno = 0;
+  {
+    const OutputTarget target(path);
+    if (!target.status()) return target.status();
+    f.open(path);
+  }
+  if (!f)
+    return Status::error("cannot write the preset '" + path.string() + "'" +
+                         (errno ? std::string(": ") + std::strerror(errno) : std::string()) +
+                         "; check that its folder exists and is writable");
   const auto& params = scene.params();
   const std::vector<double> v(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(params.size()));
   f << "# Falconry gain preset (load it from the panel)\nscene = \"" << scene.name() << "\"\n\n"
     << params_toml(params, v, scene.name(), false) << '\n'
     << params_toml(param_specs(engine::force_limit_params()), limit_values(limits), "safety", false);
+  errno = 0;
   f.close();
-  if (!f) return Status::error("writing the preset '" + path.string() + "' failed (disk full?)");
+  if (!f)
+    return Status::error("writing the preset '" + path.string() + "' failed" +
+                         (errno ? std::string(" (") + std::strerror(errno) + ")" : std::string()));
   return Status::ok();
 }
 

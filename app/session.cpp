@@ -21,6 +21,9 @@ void install_interrupt_handler() {
   // a closed stdout (a pipe to `head`) fails the writes, which are checked;
   // it must not end the process with a device running
   std::signal(SIGPIPE, SIG_IGN);
+  // a file size limit (ulimit -f) fails the write with EFBIG, which is
+  // checked and said; SIGXFSZ's default would end the process mid-row
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 bool interrupted() { return g_interrupted.load(); }
 

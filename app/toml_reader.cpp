@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 namespace falconry::app {
 
@@ -14,6 +15,45 @@ std::string shortest(double v) {
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
+
+namespace {
+
+// The first key or table name of more than kMaxKeyParts dotted parts, as
+// "line N: ...", or empty. toml++ reads each part a level deeper, and some
+// ten thousand of them (80 kB, under the size cap) overflow the stack; every
+// key of Falconry's has at most four. (A line's dots are counted up to its
+// '=', '#' or ']'; the numbers of an array run on over lines have no '=' and
+// are let through whole by the 64.)
+constexpr int kMaxKeyParts = 64;
+std::string too_deep(const std::string& text) {
+  int line = 1;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    // the key part: a [table] header, or what comes before the first '=' (quotes skipped)
+    int dots = 0;
+    char quote = 0;
+    for (std::size_t i = at; i < end; ++i) {
+      const char c = text[i];
+      if (quote) {
+        if (c == '\\' && quote == '"') ++i;
+        else if (c == quote) quote = 0;
+        continue;
+      }
+      if (c == '"' || c == '\'') quote = c;
+      else if (c == '#' || c == '=' || c == ']') break;
+      else if (c == '.') ++dots;
+    }
+    if (dots >= kMaxKeyParts)
+      return "line " + std::to_string(line) + ": a key of " + std::to_string(dots + 1) +
+             " dotted parts (at most " + std::to_string(kMaxKeyParts) + "; Falconry's keys have one to four)";
+    at = end + 1;
+    ++line;
+  }
+  return {};
+}
+
+}  // namespace
 
 TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string()) {
   std::error_code ec;
@@ -40,8 +80,14 @@ TomlReader::TomlReader(const std::filesystem::path& path) : file_(path.string())
     status_ = Status::error("configuration file '" + file_ + "' cannot be read: " + std::strerror(errno));
     return;
   }
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (const std::string why = too_deep(text); !why.empty()) {
+    status_ = Status::error("configuration '" + file_ + "', " + why);
+    return;
+  }
   try {
-    root_ = toml::parse_file(file_);
+    root_ = toml::parse(text, file_);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     status_ = Status::error("configuration '" + file_ + "', line " + std::to_string(where.line) + ", column " +

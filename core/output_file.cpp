@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <memory>
+#include <mutex>
+#include <vector>
 #include <string>
 #include <utility>
 
@@ -27,6 +30,20 @@ OutputTarget::OutputTarget(const std::filesystem::path& path) {
 
 OutputTarget::~OutputTarget() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+Status hold_output_targets(const std::filesystem::path& folder) {
+  static std::mutex mutex;
+  static std::vector<std::unique_ptr<OutputTarget>> held;
+  const std::lock_guard lock(mutex);
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    if (!entry.is_fifo(ec)) continue;
+    auto target = std::make_unique<OutputTarget>(entry.path());
+    if (!target->status()) return target->status();
+    held.push_back(std::move(target));
+  }
+  return Status::ok();
 }
 
 }  // namespace falconry

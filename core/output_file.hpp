@@ -12,6 +12,8 @@ namespace falconry {
 // before its first row): that is refused, with what to do. A pipe with a
 // reader is held open until this goes, so the writer's own open follows before
 // the reader could see an end. A device, a regular file or no file is fine.
+// (A folder's files checked ahead, hold_output_targets below, are held for
+// the process' life instead.)
 class OutputTarget {
  public:
   explicit OutputTarget(const std::filesystem::path& path);
@@ -24,5 +26,11 @@ class OutputTarget {
   int fd_ = -1;
   Status status_ = Status::ok();
 };
+
+// Checks every file in `folder` as OutputTarget does, before a run moves
+// anything (a plot's pipe was found after the whole run); the pipes with a
+// reader are held open to the process' end, so their readers see no end
+// before the run writes them.
+Status hold_output_targets(const std::filesystem::path& folder);
 
 }  // namespace falconry

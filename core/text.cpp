@@ -14,6 +14,17 @@ unsigned c1_control(std::string_view text, std::size_t i) {
   return next >= 0x80 && next <= 0x9f ? next : 0;
 }
 
+// the bidirectional override or isolate (U+202A to U+202E, U+2066 to U+2069)
+// whose UTF-8 starts at text[i], or 0: it turns the rest of a terminal's line
+// around, so "serial ab<RLO>c" shows as another serial
+unsigned bidi_control(std::string_view text, std::size_t i) {
+  if (i + 2 >= text.size() || static_cast<unsigned char>(text[i]) != 0xe2) return 0;
+  const auto b1 = static_cast<unsigned char>(text[i + 1]), b2 = static_cast<unsigned char>(text[i + 2]);
+  if (b1 == 0x80 && b2 >= 0xaa && b2 <= 0xae) return 0x202au + (b2 - 0xaau);
+  if (b1 == 0x81 && b2 >= 0xa6 && b2 <= 0xa9) return 0x2066u + (b2 - 0xa6u);
+  return 0;
+}
+
 // the length of the well-formed UTF-8 sequence at text[i] (1 for ASCII), or 0
 std::size_t utf8_length(std::string_view text, std::size_t i) {
   const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
@@ -46,6 +57,9 @@ std::string printable(std::string_view text) {
     if (const unsigned c1 = c1_control(text, i)) {
       std::snprintf(buf, sizeof buf, "\\u%04X", c1);
       ++i;
+    } else if (const unsigned bidi = bidi_control(text, i)) {
+      std::snprintf(buf, sizeof buf, "\\u%04X", bidi);
+      i += 2;
     } else if (u < 0x20 || u == 0x7f) {
       std::snprintf(buf, sizeof buf, "\\u%04X", u);
     } else if (const std::size_t n = utf8_length(text, i); n == 0) {
@@ -65,7 +79,7 @@ std::string printable(std::string_view text) {
 bool has_control_character(std::string_view text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const auto u = static_cast<unsigned char>(text[i]);
-    if (u < 0x20 || u == 0x7f || c1_control(text, i)) return true;
+    if (u < 0x20 || u == 0x7f || c1_control(text, i) || bidi_control(text, i)) return true;
   }
   return false;
 }

@@ -7,14 +7,14 @@
 
 namespace falconry {
 
-// each control character (C0, DEL, C1) as the escape that writes it in TOML and JSON (a NUL
+// each control character (C0, DEL, C1, a bidirectional override) as the escape that writes it in TOML and JSON (a NUL
 // as \u0000, an escape as \u001B), so a terminal shows it instead of obeying
 // it, and a byte that is not UTF-8 as \xFF; past 200 bytes the rest is
 // counted, not shown
 std::string printable(std::string_view text);
 
-// whether `text` holds a control character, C0, DEL or UTF-8's C1 (a path or
-// a serial number with one is refused)
+// whether `text` holds a control character, C0, DEL, UTF-8's C1 or a
+// bidirectional override or isolate (a path or a serial number with one is refused)
 bool has_control_character(std::string_view text);
 
 }  // namespace falconry

@@ -258,6 +258,31 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& l
   return pid;
 }
 
+// a named pipe nobody reads among a run's files is refused before the
+// device moves (a plot's was found after the whole run), and a flag's value that is the next flag is said, not made a folder
+TEST_F(Cli, ANamedPipeInTheOutputFolderOrAFlagForAValueIsRefusedFirst) {
+  std::filesystem::create_directories(dir / "out");
+  ASSERT_EQ(mkfifo((dir / "out" / "falcon_run.png").c_str(), 0600), 0);
+  const Result pipe = run("run --device emulated --clock simulated --duration 0.5 --out " + (dir / "out").string());
+  EXPECT_EQ(pipe.exit_code, 2) << pipe.output;
+  EXPECT_THAT(pipe.output, HasSubstr("falcon_run.png' is a named pipe that nothing reads"));
+  EXPECT_THAT(pipe.output, ::testing::Not(HasSubstr("homed"))) << "before the device moves";
+  const Result flag = run("run --device emulated --clock simulated --duration 0.1 --out --headless");
+  EXPECT_EQ(flag.exit_code, 2) << flag.output;
+  EXPECT_THAT(flag.output, HasSubstr("--out '--headless' looks like a flag"));
+  EXPECT_FALSE(std::filesystem::exists("--headless"));
+}
+
+// a file size limit fails the CSV's write (EFBIG), said and counted; its
+// signal, SIGXFSZ, no longer ends the run mid-row without a word
+TEST_F(Cli, AFileSizeLimitIsAFailedWriteNotAKilledRun) {
+  FALCONRY_SKIP_UNDER_A_FILE_SIZE_LIMIT();
+  const Result r = run_limited("ulimit -f 50;", "run --device emulated --clock simulated --duration 2 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("failed (File too large): it holds the first "));
+  EXPECT_THAT(r.output, HasSubstr("device left at zero force"));
+}
+
 // two runs into one folder would each say "wrote" over the other's files: the
 // second is refused while the first runs, and takes the folder after it
 TEST_F(Cli, ASecondRunIntoAFolderInUseIsRefused) {
@@ -396,7 +421,7 @@ TEST_F(Cli, AnEmptyOutOrConfigIsRefused) {
   for (const char* args : {"run --device emulated --out ''", "--headless --out ' '", "--config ''"}) {
     const Result r = run(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
-    EXPECT_THAT(r.output, HasSubstr("needs a path")) << args;
+    EXPECT_THAT(r.output, HasSubstr("needs a value")) << args;
   }
 }
 

@@ -159,6 +159,15 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
               HasSubstr("wrist.serial = \"W\\u009B2J\" holds a control character"));
   EXPECT_THAT(refusal("[falcon]\nserial_2 = \"\\u0085\"\n", c), HasSubstr("falcon.serial_2 = \"\\u0085\""));
   EXPECT_EQ(c.serial, Config{}.serial);
+  // a key of 40 000 dotted parts (80 kB, under the size cap) overflowed the
+  // TOML reader's stack: refused by its line, as a key or as a table
+  std::string deep;
+  for (int i = 0; i < 40000; ++i) deep += "a.";
+  EXPECT_THAT(refusal("# deep\n" + deep + "b = 1\n", c), HasSubstr("line 2: a key of 40001 dotted parts"));
+  EXPECT_THAT(refusal("[" + deep + "b]\n", c), HasSubstr("line 1: a key of 40001 dotted parts"));
+  // numbers in an array, across lines, are not a key's parts
+  EXPECT_THAT(refusal("[falcon]\nkey = [0.1, 0.2,\n 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8]\n", c),
+              ::testing::Not(HasSubstr("dotted parts")));
   // a long unknown key is quoted in part, and counted
   const std::string long_key = refusal("[falcon]\n" + std::string(5000, 'k') + " = 1\n", c);
   EXPECT_LT(long_key.size(), 400u);

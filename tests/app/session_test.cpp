@@ -69,6 +69,12 @@ TEST(Session, TheMouseRotatesTheStylusAndTheWrist) {
     std::string error;
     ASSERT_TRUE(session.open("wall", device, error)) << error;
     ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << device << ": " << session.message();
+    // the panel's status has a line for the wrist controller, and only where there is one
+    if (std::string(device) == "emulated-falcon-wrist")
+      EXPECT_NE(session.rig()->wrist_status().find("wrist controller: answering"), std::string::npos)
+          << session.rig()->wrist_status();
+    else
+      EXPECT_TRUE(session.rig()->wrist_status().empty());
     session.rig()->hand()->set_target(devices::HandPose(Vec3::Zero(), turn));
     const engine::HapticSnapshot s = run_for(session, 2.0);
     const Eigen::Quaterniond q(s.orientation_wxyz[0], s.orientation_wxyz[1], s.orientation_wxyz[2],

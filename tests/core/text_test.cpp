@@ -23,6 +23,10 @@ TEST(Printable, ControlCharactersAndBytesThatAreNotUtf8AreEscapedAndTextIsKept) 
   EXPECT_EQ(printable("\xc0\x80"), "\\xC0\\x80");
   EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");
   EXPECT_EQ(printable("/tmp/\xff"), "/tmp/\\xFF");
+  // a right-to-left override would show "ab<RLO>c" as another serial
+  EXPECT_EQ(printable("ab\xe2\x80\xae" "c"), "ab\\u202Ec");
+  EXPECT_EQ(printable("\xe2\x81\xa6x"), "\\u2066x");
+  EXPECT_EQ(printable("\xe2\x80\x94"), "\xe2\x80\x94") << "an em dash is text";
   // past 200 bytes the rest is counted
   EXPECT_EQ(printable(std::string(250, 'k')), std::string(200, 'k') + "... (50 bytes more)");
 }
@@ -35,6 +39,8 @@ TEST(Printable, AControlCharacterIsFoundWhereverItIsAndTextIsNotOne) {
   EXPECT_TRUE(has_control_character("csi\xc2\x9b"));
   EXPECT_TRUE(has_control_character("nel\xc2\x85"));
   EXPECT_FALSE(has_control_character("nbsp\xc2\xa0")) << "U+00A0 is text";
+  EXPECT_TRUE(has_control_character("ab\xe2\x80\xae" "c"));
+  EXPECT_FALSE(has_control_character("em\xe2\x80\x94" "dash"));
 }
 
 }  // namespace
