@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
 #include <istream>
 #include <nlohmann/json.hpp>
@@ -147,6 +148,12 @@ FalconSample falcon_sample(const FalconModel& model, const Vec3* encoders, const
   if (inverse_kinematics(model, p, ik) != IkStatus::ok || !forward_jacobian(ik, J)) {
     throw BadRequest(name + ": position is out of reach");
   }
+  // as a single Falcon's answer says: a solution past the arms' stops is no pose
+  if (!model.within_travel(ik.theta_rad)) {
+    const FalconGeometry& g = model.geometry();
+    throw BadRequest(name + ": position is outside the arm travel (" + std::to_string(int(g.arm_travel_min_deg)) +
+                     " to " + std::to_string(int(g.arm_travel_max_deg)) + " degrees)");
+  }
   return {p, J};
 }
 
@@ -194,6 +201,14 @@ json dual_falcon(const KinModels& m, const json& request) {
 json falcon_wrist(const KinModels& m, const json& request) {
   const Vec3 p = vec3_field(request, "position_m");
   const Vec3 q = vec3_field(request, "wrist_angles_rad");
+  for (int i = 0; i < 3; ++i) {
+    if (q[i] < m.wrist.joint_min_rad[i] || q[i] > m.wrist.joint_max_rad[i]) {
+      char why[160];
+      std::snprintf(why, sizeof why, "'wrist_angles_rad' q%d = %g is outside the joint's travel (%g to %g rad)", 4 + i,
+                    q[i], m.wrist.joint_min_rad[i], m.wrist.joint_max_rad[i]);
+      throw BadRequest(why);
+    }
+  }
   const FalconSample falcon = falcon_sample(m.falcon, nullptr, &p, 0);
   const Mat3 Jw = wrist_jacobian(q);
   json out;
@@ -211,6 +226,9 @@ json falcon_wrist(const KinModels& m, const json& request) {
     out["wrist_torques_Nm"] = to_json(wrist.torque_Nm);
     out["motor_commands"] = to_json(computed(motor_commands(tau_falcon)));
     out["wrist_currents_A"] = to_json(wrist.current_A);
+    // as the Falcon's commands are: cut to the motors' current limit, all three by one scale
+    out["wrist_saturated"] = wrist.saturated;
+    out["wrist_scale"] = wrist.scale;
   }
   return out;
 }

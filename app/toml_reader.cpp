@@ -194,6 +194,12 @@ bool TomlReader::has_table(const std::string& path) const {
   return n && n->is_table();
 }
 
+bool TomlReader::leads_to_asked(const std::string& table) const {
+  const std::string prefix = table + ".";
+  const auto it = asked_.lower_bound(prefix);
+  return it != asked_.end() && it->compare(0, prefix.size(), prefix) == 0;
+}
+
 bool TomlReader::only_asked() {
   if (!ok()) return false;
   // every value at any depth must be a key that was read (a table is its keys)
@@ -205,8 +211,11 @@ bool TomlReader::only_asked() {
       // a quoted key with a dot in it ("safety.max_force_N" = 2) reads like a
       // path but is not one: nothing reads it
       if (key.str().find('.') != std::string_view::npos) unknown = full;
-      else if (const toml::table* sub = value.as_table()) self(self, *sub, full + ".");
-      else if (!asked_.count(full)) unknown = full;
+      else if (const toml::table* sub = value.as_table()) {
+        // an empty table has no key to find unknown: its name must lead to a key that was read
+        if (sub->empty() && !leads_to_asked(full)) unknown = full;
+        else self(self, *sub, full + ".");
+      } else if (!asked_.count(full)) unknown = full;
     }
   };
   walk(walk, root_, "");

@@ -50,6 +50,8 @@ class TomlReader {
   // after the reads: every key in the file must be one of the paths read
   // (so a misspelt key is an error, not a setting silently ignored)
   bool only_asked();
+  // whether a key under `table` was read (an empty table is known by where it leads)
+  bool leads_to_asked(const std::string& table) const;
 
  private:
   bool fail(const std::string& message);

@@ -159,6 +159,11 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
               HasSubstr("wrist.serial = \"W\\u009B2J\" holds a control character"));
   EXPECT_THAT(refusal("[falcon]\nserial_2 = \"\\u0085\"\n", c), HasSubstr("falcon.serial_2 = \"\\u0085\""));
   EXPECT_EQ(c.serial, Config{}.serial);
+  // an empty table of no known name is refused (it had no key to be found by);
+  // an empty known one is none
+  EXPECT_THAT(refusal("[wall.bogus]\n", c), HasSubstr("wall.bogus"));
+  EXPECT_THAT(refusal("[loop]\nfoo = {}\n", c), HasSubstr("loop.foo"));
+  EXPECT_TRUE(load_config(file("[wall]\n[loop]\n[safety]\n"), c));
   // a key of 40 000 dotted parts (80 kB, under the size cap) overflowed the
   // TOML reader's stack: refused by its line, as a key or as a table
   std::string deep;

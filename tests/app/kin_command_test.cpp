@@ -207,6 +207,28 @@ TEST(KinCommand, AMissingFieldIsNamed) {
   EXPECT_EQ(reply["error"].get<std::string>(), "missing 'position_m': an array of 3 numbers");
 }
 
+// what a single Falcon's answer refuses, the composite devices' do too: a
+// position past the arms' stops, a wrist angle past its joint's travel; and a
+// wrist torque cut to the motors' current limit says so
+TEST(KinCommand, TheCompositeDevicesRefuseWhatTheyCannotReachAndSayWhatTheyCut) {
+  const json alone = ask("{\"device\":\"falcon\",\"position_m\":[0,0,0.06]}");
+  ASSERT_FALSE(alone["reachable"].get<bool>()) << alone.dump();
+  const json stylus = ask("{\"device\":\"dual-falcon\",\"positions_m\":[[0,0,0.06],[0,0,0.12]]}");
+  EXPECT_NE(stylus.value("error", "").find("Falcon 1: position is outside the arm travel"), std::string::npos)
+      << stylus.dump();
+  const json wrist = ask("{\"device\":\"falcon-wrist\",\"position_m\":[0,0,0.06],\"wrist_angles_rad\":[0,0.9,0]}");
+  EXPECT_NE(wrist.value("error", "").find("outside the arm travel"), std::string::npos) << wrist.dump();
+  const json bent = ask("{\"device\":\"falcon-wrist\",\"position_m\":[0,0,0.12],\"wrist_angles_rad\":[0,100,0]}");
+  EXPECT_NE(bent.value("error", "").find("q5 = 100 is outside the joint's travel"), std::string::npos) << bent.dump();
+  const std::string at = "\"device\":\"falcon-wrist\",\"position_m\":[0,0,0.12],\"wrist_angles_rad\":[0,0.9,0]";
+  const json hard = ask("{" + at + ",\"torque_Nm\":[1,1,1]}");
+  ASSERT_TRUE(hard.contains("wrist_saturated")) << hard.dump();
+  EXPECT_TRUE(hard["wrist_saturated"].get<bool>());
+  EXPECT_LT(hard["wrist_scale"].get<double>(), 1.0);
+  const json light = ask("{" + at + ",\"torque_Nm\":[0,0.01,0]}");
+  EXPECT_FALSE(light["wrist_saturated"].get<bool>()) << light.dump();
+}
+
 // a misspelt key (force_n for force_N) is not answered as a request without
 // a force, and a key given twice is not read as its last value
 TEST(KinCommand, AnUnknownOrRepeatedKeyIsRefusedNamingIt) {
