@@ -71,6 +71,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   session.scene()->home_camera(camera);
   PanelState panel;
   panel.record_path = (o.config.out / "recording.csv").string();  // as the window's
+  panel.preset_path = (o.config.out / "falconry-preset.toml").string();
   panel.scene = o.scene;
   panel.device = session.device_name();
   const auto t0 = std::chrono::steady_clock::now();

@@ -236,7 +236,8 @@ json falcon_wrist(const KinModels& m, const json& request) {
 // a key a device's request does not read is refused with the keys it does
 // (a misspelt "force_n" must not be answered as if no force were asked)
 void only_keys(const json& request, const std::string& device, std::initializer_list<const char*> keys) {
-  for (const auto& [key, value] : request.items()) {
+  for (const auto& item : request.items()) {
+    const std::string& key = item.key();  // named, not a structured binding: clang 14 cannot capture one
     if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) != keys.end()) continue;
     std::string known;
     for (const char* k : keys) known += std::string(known.empty() ? "" : ", ") + '"' + k + '"';

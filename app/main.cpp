@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <initializer_list>
 #include <iostream>
 #include <utility>
@@ -27,6 +28,17 @@ int falconry_main(int argc, char** argv) {
   CLI::App cli{"Falconry: haptics for Novint Falcons and the multi-DOF devices built from them"};
   cli.require_subcommand(0, 1);
 
+  // a number as it is written in decimal: CLI11 reads 0x10 as 16, and says a
+  // word is "not in range"
+  const CLI::Validator decimal(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        std::strtod(text.c_str(), &end);
+        if (text.empty() || text.find_first_of("xX") != std::string::npos || end != text.c_str() + text.size())
+          return "'" + text + "' is not a decimal number";
+        return {};
+      },
+      "");
   std::string config_path;
   std::string firmware, serial, out_dir;
   double duration_s = -1, rate_hz = -1;
@@ -41,17 +53,19 @@ int falconry_main(int argc, char** argv) {
   cli.add_option("--firmware", firmware, "Novint's firmware image (needed for a real Falcon)");
   cli.add_option("--serial", serial, "which Falcon, by USB serial number (default: the first)");
   cli.add_option("--duration", duration_s, "seconds to run (an experiment: at most " + std::to_string(static_cast<int>(app::kMaxKeptDurationS)) + ")")
+      ->check(decimal)
       ->check(CLI::Range(app::kMinDurationS, app::kMaxDurationS));
-  cli.add_option("--rate", rate_hz, "haptic rate in Hz")->check(CLI::Range(engine::kMinRateHz, engine::kMaxRateHz));
+  cli.add_option("--rate", rate_hz, "haptic rate in Hz")
+      ->check(decimal)
+      ->check(CLI::Range(engine::kMinRateHz, engine::kMaxRateHz));
   int haptic_cpu = -2;
   cli.add_option("--haptic-cpu", haptic_cpu, "pin the haptic thread to this CPU (-1: do not pin)")
       ->check(CLI::Range(-1, app::kMaxCpu));
   cli.add_option("--out", out_dir, "folder for everything a run writes: CSVs, plots, frames, screenshots, recordings");
   cli.add_option("--clock", run.clock,
-                 "real, or simulated (emulated devices only: runs as fast as it can); a headless run is on simulated "
-                 "time unless this says real")
-      ->check(CLI::IsMember({"real", "simulated"}))
-      ->capture_default_str();
+                 "real, or simulated (emulated devices only: runs as fast as it can); default: real, but simulated "
+                 "for a headless run")
+      ->check(CLI::IsMember({"real", "simulated"}));
   cli.add_option("--spin", run.spin_us,
                  "microseconds to busy-wait before each deadline: a tighter period for a core's worth of CPU")
       ->check(CLI::Range(0, 900));

@@ -31,7 +31,7 @@ struct PlotHistory {
 struct PanelState {
   std::string scene;
   std::string device;
-  std::string preset_path = "falconry-preset.toml";
+  std::string preset_path = "falconry-out/falconry-preset.toml";  // the window starts it in its --out folder
   std::string record_path = "falconry-out/recording.csv";  // the window starts it in its --out folder
   std::string message;  // the last action's result
   double replay_t_s = -1.0;  // >= 0: a headless frame of a finished run, at this time of it

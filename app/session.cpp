@@ -226,7 +226,8 @@ std::string Session::report() const {
   if (!runtime_) return {};
   std::string r;
   if (const auto rt = runtime_->realtime()) r += "real-time: " + rt->to_string() + '\n';
-  r += "loop: " + runtime_->summary().to_string() + '\n';
+  const engine::LoopSummary loop = runtime_->summary();
+  r += "loop: " + (simulated_clock() ? loop.to_string_untimed() : loop.to_string()) + '\n';
   if (rig_) r += rig_->report();
   const engine::ForceGuard& g = runtime_->guard();
   r += "safety: " + std::to_string(g.non_finite_count()) + " non-finite wrenches, " +

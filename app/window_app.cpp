@@ -162,6 +162,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   panel.scene = o.scene;
   panel.device = o.device;
   panel.record_path = (o.config.out / "recording.csv").string();
+  panel.preset_path = (o.config.out / "falconry-preset.toml").string();  // beside them, not wherever it was started
   panel.map_widgets = !o.ui_map.empty();
   int code = 0;
   if (!session.open(o.scene, o.device, error)) {

@@ -81,4 +81,13 @@ std::string LoopSummary::to_string() const {
   return buf;
 }
 
+std::string LoopSummary::to_string_untimed() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "%llu ticks in %.3f s of simulated time: %.1f Hz (the simulated clock is not timed: it runs as fast "
+                "as it can)",
+                static_cast<unsigned long long>(ticks), elapsed_s, achieved_rate_hz);
+  return buf;
+}
+
 }  // namespace falconry::engine

@@ -43,6 +43,10 @@ struct LoopSummary {
   std::uint64_t overruns = 0;  // ticks whose work ran past the next deadline
 
   std::string to_string() const;
+  // on a simulated clock: the ticks and their simulated time only (its
+  // periods are exact and its compute time is not measured: zeros that read
+  // as measurements)
+  std::string to_string_untimed() const;
 };
 
 class LoopStatistics {

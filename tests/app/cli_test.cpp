@@ -73,6 +73,20 @@ class Cli : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir); }
 };
 
+// a word or a hex number where a decimal one goes is said as what it is
+// (CLI11 took 0x10 for 16 s, and called "abc" out of range)
+TEST_F(Cli, ANumberMustBeWrittenInDecimal) {
+  for (const std::string& value : {std::string("0x10"), std::string("abc"), std::string("1.5s")}) {
+    const Result r = run("run --device emulated --clock simulated --duration " + value + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << value << '\n' << r.output;
+    EXPECT_THAT(r.output, HasSubstr("'" + value + "' is not a decimal number")) << value;
+  }
+  const Result rate = run("--rate 1e3x --headless --frames 1 --out " + dir.string());
+  EXPECT_EQ(rate.exit_code, 2) << rate.output;
+  EXPECT_THAT(rate.output, HasSubstr("is not a decimal number"));
+  EXPECT_EQ(run("run --device emulated --clock simulated --duration 1e-1 --out " + dir.string()).exit_code, 0);
+}
+
 TEST_F(Cli, UnknownFlagIsExitTwoWithHelpPointer) {
   const Result r = run("--frobnicate");
   EXPECT_EQ(r.exit_code, 2);
@@ -178,7 +192,8 @@ TEST_F(Cli, EmulatedRunOnTheSimulatedClockWritesEveryTick) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("3 of 3 axes homed"));
   EXPECT_THAT(r.output, HasSubstr("2000 ticks"));
-  EXPECT_THAT(r.output, HasSubstr("1000.0 Hz achieved"));
+  EXPECT_THAT(r.output, HasSubstr("s of simulated time: 1000.0 Hz (the simulated clock is not timed"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("compute p50"))) << "no zeros that read as measurements";
   std::ifstream csv(dir / "falcon_run.csv");
   std::string header, line;
   std::getline(csv, header);
