@@ -53,6 +53,7 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
     panels.push_back(p);
   }
   PlotPanel ball{"ball on the plate", "time [s]", "[mm]", {}};
+  ball.min_y_span = kFigureMinSpan_mm;  // a micrometre's drift is no roll
   ball.series.push_back(PlotSeries{"x", {}, {}, kPalette[0]});
   ball.series.push_back(PlotSeries{"y", {}, {}, kPalette[2]});
   for (const engine::HapticSnapshot& s : rows) {

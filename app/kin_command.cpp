@@ -130,8 +130,9 @@ struct FalconSample {
   Mat3 dx_dtheta;
 };
 
+// `which`: the stylus' Falcon 1 or 2, or -1 for the wrist's one Falcon
 FalconSample falcon_sample(const FalconModel& model, const Vec3* encoders, const Vec3* position, int which) {
-  const std::string name = "Falcon " + std::to_string(which + 1);
+  const std::string name = which < 0 ? std::string("the Falcon") : "Falcon " + std::to_string(which + 1);
   Vec3 p;
   if (encoders) {
     Vec3 theta;
@@ -209,7 +210,7 @@ json falcon_wrist(const KinModels& m, const json& request) {
       throw BadRequest(why);
     }
   }
-  const FalconSample falcon = falcon_sample(m.falcon, nullptr, &p, 0);
+  const FalconSample falcon = falcon_sample(m.falcon, nullptr, &p, -1);
   const Mat3 Jw = wrist_jacobian(q);
   json out;
   out["tool_position_m"] = to_json(wrist_tool_position_m(m.wrist, p));
@@ -322,6 +323,10 @@ std::string kin_answer(const KinModels& models, const std::string& line) {
     }
   } catch (const json::parse_error& e) {
     out = json{{"error", std::string("not valid JSON: ") + e.what()}};
+  } catch (const json::out_of_range&) {
+    // the reader's own words name its exception; these say what to do
+    out = json{{"error", "a number too large to read (beyond 1.8e308): give values of a few newtons, metres or "
+                         "radians"}};
   } catch (const std::exception& e) {
     out = json{{"error", e.what()}};
   }

@@ -1,7 +1,9 @@
 // falconry: the command line.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <initializer_list>
 #include <iostream>
@@ -233,10 +235,13 @@ int falconry_main(int argc, char** argv) {
     }
   }
   // the written output must reach its reader
+  // (a reader that closed the pipe early, `| head`, lost the rest: said as such, with its cause)
   auto written = [](int code) {
+    errno = 0;
     std::cout.flush();
     if (!std::cout) {
-      std::cerr << "falconry: cannot write the output (is the disk full, or the pipe closed?)\n";
+      std::cerr << "falconry: cannot write the output (" << (errno ? std::strerror(errno) : "the write failed")
+                << ")\n";
       return code == 0 ? 2 : code;
     }
     return code;

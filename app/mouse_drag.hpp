@@ -58,7 +58,11 @@ struct HeldButton {
 // its stiffness times this, not ever harder, and its aim comes back with the
 // grip instead of staying out of reach.
 void keep_within_reach(devices::HandPose& target, const Vec3& grip_m, double lead_m);
-// the lead for a hand of `stiffness_N_m` under a force limit: nine tenths of it
-inline double mouse_lead_m(double stiffness_N_m, double max_force_N) { return 0.9 * max_force_N / stiffness_N_m; }
+// the lead for a hand whose grips (`grips` of them: the stylus is held by
+// both its own) each hold with `stiffness_N_m`, under a force limit: nine
+// tenths of the limit at full lead
+inline double mouse_lead_m(double stiffness_N_m, int grips, double max_force_N) {
+  return 0.9 * max_force_N / (grips * stiffness_N_m);
+}
 
 }  // namespace falconry::app

@@ -26,6 +26,8 @@ inline constexpr double kStartTransient_s = 1.0;
 // the narrowest force or torque axis of a figure, in mN or mN m: a tenth of a
 // newton's worth of room, so what a hand cannot feel stays a near-flat line
 inline constexpr double kFigureMinSpan_mN = 20.0;
+// and of a position axis, in mm
+inline constexpr double kFigureMinSpan_mm = 10.0;
 
 Status write_needle_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                             std::ostream& out);

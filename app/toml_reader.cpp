@@ -219,7 +219,9 @@ bool TomlReader::only_asked() {
     }
   };
   walk(walk, root_, "");
-  if (!unknown.empty()) return fail("unknown key '" + printable(unknown) + "'");
+  if (!unknown.empty())
+    return fail("unknown key '" + printable(unknown) + "' ('falconry params' lists the scenes' keys, "
+                "assets/config/falconry.toml the rest)");
   return true;
 }
 

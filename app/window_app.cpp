@@ -124,7 +124,9 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
         return 2;
       }
     }
-    if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec)) {
+    // (a file in --out is fine: --out is made below)
+    if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec) &&
+        p.parent_path().lexically_normal() != o.config.out.lexically_normal()) {
       err << "falconry: the folder of '" << file << "' is not there; make it first\n";
       return 2;
     }
@@ -218,9 +220,12 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     controls.steer(in, dt, hand != nullptr, mapping, panel.mouse_sensitivity, tool_turns);
     // the aim stays within the hand's reach of the grip: pushed against what
     // the device cannot pass, it holds under the force limit and comes back
-    if (hand && latest)
+    if (hand && latest) {
+      // the stylus is held by both its grips: the hand's stiffness at the handle is theirs together
+      const int grips = session.rig()->choice().kind == DeviceKind::kDualFalcon ? 2 : 1;
       keep_within_reach(controls.target, latest->tool_position_m,
-                        mouse_lead_m(so.hand.grip.stiffness_N_m, session.limits().max_force_N));
+                        mouse_lead_m(so.hand.grip.stiffness_N_m, grips, session.limits().max_force_N));
+    }
     if (hand && !hand->scripted()) {
       hand->set_target(controls.target);
       session.rig()->press_buttons(in.device_buttons);

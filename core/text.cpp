@@ -53,7 +53,7 @@ std::string printable(std::string_view text) {
   std::string out;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const unsigned u = static_cast<unsigned char>(text[i]);
-    char buf[8];
+    char buf[16];  // "\\u" and up to eight hex digits (an unsigned, as -Wformat-truncation counts)
     if (const unsigned c1 = c1_control(text, i)) {
       std::snprintf(buf, sizeof buf, "\\u%04X", c1);
       ++i;

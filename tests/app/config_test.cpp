@@ -175,7 +175,7 @@ TEST_F(ConfigTest, UnreachableHugeOrBlankIsRefusedWithTheReason) {
               ::testing::Not(HasSubstr("dotted parts")));
   // a long unknown key is quoted in part, and counted
   const std::string long_key = refusal("[falcon]\n" + std::string(5000, 'k') + " = 1\n", c);
-  EXPECT_LT(long_key.size(), 400u);
+  EXPECT_LT(long_key.size(), 500u);  // 200 bytes of the key, and the message round it
   EXPECT_THAT(long_key, HasSubstr("... (4807 bytes more)"));
   EXPECT_EQ(c.out, Config{}.out) << "nothing changed";
 }

@@ -227,6 +227,12 @@ TEST(KinCommand, TheCompositeDevicesRefuseWhatTheyCannotReachAndSayWhatTheyCut) 
   EXPECT_LT(hard["wrist_scale"].get<double>(), 1.0);
   const json light = ask("{" + at + ",\"torque_Nm\":[0,0.01,0]}");
   EXPECT_FALSE(light["wrist_saturated"].get<bool>()) << light.dump();
+  // the wrist's one Falcon is not "Falcon 1"
+  const json far = ask("{\"device\":\"falcon-wrist\",\"position_m\":[0,0,0.5],\"wrist_angles_rad\":[0,0.9,0]}");
+  EXPECT_EQ(far.value("error", "").rfind("the Falcon: ", 0), 0u) << far.dump();
+  // a number beyond a double: said what to do, not in the JSON library's words
+  const json huge = ask("{\"device\":\"falcon\",\"position_m\":[0,0,1e400]}");
+  EXPECT_EQ(huge.value("error", "").rfind("a number too large to read", 0), 0u) << huge.dump();
 }
 
 // a misspelt key (force_n for force_N) is not answered as a request without

@@ -67,9 +67,14 @@ TEST(MouseDrag, APressDragsFromTheFrameAfterItAndNotBefore) {
 // aim comes back with the grip, instead of holding the device at the limit
 TEST(MouseDrag, TheAimStaysWithinTheHandsReachOfTheGrip) {
   const devices::HandFeel firm = devices::firm_hand();
-  const double lead = mouse_lead_m(firm.grip.stiffness_N_m, 8.9);
+  const double lead = mouse_lead_m(firm.grip.stiffness_N_m, 1, 8.9);
   EXPECT_LT(firm.grip.stiffness_N_m * lead, 8.9) << "the hand's push at full lead is under the limit";
   EXPECT_NEAR(lead, 0.9 * 8.9 / 1000.0, 1e-12);
+  // the stylus is held by its two grips, each as firmly: half the lead (at 8 mm
+  // the two pushed 15 N against its sphere, held at the limit)
+  const double stylus = mouse_lead_m(firm.grip.stiffness_N_m, 2, 8.9);
+  EXPECT_LT(2.0 * firm.grip.stiffness_N_m * stylus, 8.9);
+  EXPECT_NEAR(stylus, 0.5 * lead, 1e-12);
   devices::HandPose aim;
   aim.position_m = Vec3(0.05, -0.03, 0.05);  // 60 px too far, past the sphere
   const Vec3 grip(0.01, 0.0, 0.0);
