@@ -287,6 +287,24 @@ std::vector<const engine::VirtualFixture*> DeviceRig::fixtures() const {
   return {constraint_.get()};
 }
 
+void DeviceRig::keep_in_reach(devices::HandPose& aim) const {
+  if (!constraint_) return;
+  const engine::SphericalConstraint& sphere = constraint_->constraint();
+  const double inside_m = sphere.radius_m - kReachMargin_m;
+  // a translation of the handle moves each grip rigidly (turned into its
+  // Falcon's frame): each grip past the sphere moves the aim back by its
+  // excess; a few passes settle both
+  for (int pass = 0; pass < 3; ++pass) {
+    const std::array<Vec3, 2> grips = grips_for_pose(parts_->geometry, aim.position_m, aim.orientation);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Vec3 out = grips[i] - sphere.centre_m;
+      const double excess = out.norm() - inside_m;
+      if (excess > 0.0)
+        aim.position_m -= excess * (parts_->geometry.falcons[i].device_R_falcon * out.normalized());
+    }
+  }
+}
+
 std::string DeviceRig::falcon_name(std::size_t i) const {
   const std::string what = parts_->falcon_transports[i]->describe();
   return parts_->falcons.size() == 2 ? "Falcon " + std::to_string(i + 1) + " of the stylus (" + what + ")" : what;

@@ -72,6 +72,12 @@ class DeviceRig {
   void press_buttons(std::uint8_t buttons);
   // what the emulated hand pushes with, for the record (nullptr for a real device)
   const devices::HandProbe* hand_probe() const { return probe_.get(); }
+  // An aim (the mouse's) moved back so that the stylus' grips stay kMargin_m
+  // inside their spherical constraint: a hand that aims past the sphere would
+  // hold the stylus against it, its couple cut at the torque limit. Other
+  // devices have no constraint: the aim is left as it is.
+  void keep_in_reach(devices::HandPose& aim) const;
+  static constexpr double kReachMargin_m = 0.002;
   // the device's virtual fixtures (the stylus' spherical constraint), for the runtime
   std::vector<const engine::VirtualFixture*> fixtures() const;
   // per Falcon, as start() left it (the haptic thread owns the drivers after):
@@ -99,7 +105,7 @@ class DeviceRig {
   std::unique_ptr<Clock> clock_;
   std::unique_ptr<devices::OperatorHand> hand_;
   std::unique_ptr<devices::HandProbe> probe_;
-  std::unique_ptr<engine::VirtualFixture> constraint_;
+  std::unique_ptr<engine::StylusSphericalConstraint> constraint_;  // the stylus' only
   std::unique_ptr<Parts> parts_;
   devices::HapticDevice* device_ = nullptr;
   std::vector<FalconStatus> status_;

@@ -220,6 +220,8 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     controls.steer(in, dt, hand != nullptr, mapping, panel.mouse_sensitivity, tool_turns);
     // the aim stays within the hand's reach of the grip: pushed against what
     // the device cannot pass, it holds under the force limit and comes back
+    // and within what the device reaches: the stylus' grips inside their sphere
+    if (hand) session.rig()->keep_in_reach(controls.target);
     if (hand && latest) {
       // the stylus is held by both its grips: the hand's stiffness at the handle is theirs together
       const int grips = session.rig()->choice().kind == DeviceKind::kDualFalcon ? 2 : 1;

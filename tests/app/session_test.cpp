@@ -88,6 +88,34 @@ TEST(Session, TheMouseRotatesTheStylusAndTheWrist) {
   }
 }
 
+// the mouse's aim pulled toward the user past the stylus' sphere is kept
+// inside it: held there, the firm hand no longer holds the stylus against the
+// sphere with its couple cut at the torque limit (15 206 of 17 143 ticks)
+TEST(Session, TheMousesAimStaysInsideTheStylusSphere) {
+  SessionOptions so = simulated();
+  so.hand = devices::firm_hand();
+  Session session(so);
+  std::string error;
+  ASSERT_TRUE(session.open("wall", "emulated-dual-falcon", error)) << error;
+  ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << session.message();
+  devices::HandPose aim(Vec3(0.03, 0.03, 0.02), Eigen::Quaterniond::Identity());  // 30 mm toward the user
+  session.rig()->keep_in_reach(aim);
+  EXPECT_LT(aim.position_m.x(), 0.03) << "moved back";
+  session.rig()->hand()->set_target(aim);
+  const engine::HapticSnapshot s = run_for(session, 3.0);
+  session.close();
+  EXPECT_EQ(s.faults & engine::kFaultLimited, 0u) << "resting at the aim, nothing is cut";
+  EXPECT_LT(s.force_N.norm(), 0.5) << "the sphere barely touched";
+  // a single Falcon has no sphere: its aim is its own
+  Session one(so);
+  ASSERT_TRUE(one.open("wall", "emulated", error)) << error;
+  ASSERT_EQ(one.wait_started(), SessionPhase::kRunning);
+  devices::HandPose free(Vec3(0.03, 0.03, 0.02), Eigen::Quaterniond::Identity());
+  one.rig()->keep_in_reach(free);
+  EXPECT_EQ(free.position_m, Vec3(0.03, 0.03, 0.02));
+  one.close();
+}
+
 TEST(Session, SwitchingDevicesStopsTheOldOneAtZeroForce) {
   Session session(simulated());
   std::string error;
