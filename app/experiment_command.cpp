@@ -30,8 +30,7 @@ constexpr const char* kBallBeamPlot = "ball_beam_torques.png";
 // the torques the hand gets: the wrist's joints 4-6, the stylus' torque
 // about x, y, z, or a single Falcon's force at the grip along x and y (its
 // lever turns the ball's torque into a force)
-Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector<engine::HapticSnapshot>& rows,
-                            bool wrist, bool lever) {
+Image ball_beam_plot(const std::vector<engine::HapticSnapshot>& rows, bool wrist, bool lever) {
   using engine::kPalette;
   using engine::PlotPanel;
   using engine::PlotSeries;
@@ -73,23 +72,19 @@ Status write_ball_beam_plot(const std::filesystem::path& path, const std::vector
     ball.series[1].y.push_back(1e3 * on[1]);
   }
   panels.push_back(ball);
-  return write_png(path, engine::render_plot(panels, 1200, 1400));
+  return engine::render_plot(panels, 1200, 1400);
 }
 
 Status write_ball_beam_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                                bool wrist, bool lever, std::ostream& out) {
-  // the plot first: on a disk that fills, the figure (a tenth of the CSV's size) is what is kept
-  const auto png = folder / kBallBeamPlot;
-  const Status png_status = write_ball_beam_plot(png, rows, wrist, lever);
-  if (png_status) out << "wrote " << png.string() << '\n';
-  const auto csv = folder / kBallBeamCsv;
-  // a CSV that fails (a full disk) does not cost the result line and the plot
   const char* header =
       "t_s,ball_x_m,ball_y_m,ball_z_m,ball_on_plate_x_m,ball_on_plate_y_m,virtual_tau_x_Nm,virtual_tau_y_Nm,"
       "virtual_tau_z_Nm,device_tau_x_Nm,device_tau_y_Nm,device_tau_z_Nm,tau4_Nm,tau5_Nm,tau6_Nm,hand_tau_x_Nm,"
       "hand_tau_y_Nm,hand_tau_z_Nm,hand_tau4_Nm,hand_tau5_Nm,hand_tau6_Nm,device_fx_N,device_fy_N,hand_fx_N,"
       "hand_fy_N,balance_s,falls\n";
-  const Status csv_status = engine::write_csv(csv, header, rows.size(), [&](std::ostream& f, std::size_t i) {
+  const Status status = engine::write_figure_and_csv(
+      folder / kBallBeamPlot, ball_beam_plot(rows, wrist, lever), folder / kBallBeamCsv, header, rows.size(),
+      [&](std::ostream& f, std::size_t i) {
     const engine::HapticSnapshot& s = rows[i];
     const scenes::BallBeamView v = engine::read_view<scenes::BallBeamView>(s);
     f << s.t_s << ',' << v.ball_m[0] << ',' << v.ball_m[1] << ',' << v.ball_m[2] << ',' << v.ball_on_plate_m[0] << ','
@@ -100,16 +95,15 @@ Status write_ball_beam_results(const std::filesystem::path& folder, const std::v
       << s.operator_joint_torque_Nm.x() << ',' << s.operator_joint_torque_Nm.y() << ','
       << s.operator_joint_torque_Nm.z() << ',' << s.force_N.x() << ',' << s.force_N.y() << ','
       << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << v.balance_s << ',' << v.falls << '\n';
-  });
-  if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
+      },
+      out);
   const scenes::BallBeamView last = engine::read_view<scenes::BallBeamView>(rows.back());
   out << "result: " << last.falls << " falls; ";
   if (last.waiting) out << "a new ball waiting for a level plate";
   else out << "this round " << last.balance_s << " s";
   if (last.falls > 0) out << "; best finished round " << last.best_s << " s";
   out << '\n';
-  if (!png_status) return csv_status ? png_status : Status::error(csv_status.message() + "; " + png_status.message());
-  return csv_status;
+  return status;
 }
 
 }  // namespace

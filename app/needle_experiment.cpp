@@ -160,18 +160,14 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     }
     torque.series.push_back(std::move(tk));
   }
-  const auto png = folder / kNeedlePlot;
-  // the plot before the CSV: on a disk that fills, the figure (a tenth of the CSV's size) is what is kept
-  const Status png_status = write_png(png, engine::render_plot({sensed, shown, deep, timeline, torque}, 1200, 1900));
-  if (png_status) out << "wrote " << png.string() << '\n';
-  const auto csv = folder / kNeedleCsv;
-  // a CSV that fails (a full disk) does not cost the table and the plot
   const char* header =
       "t_s,penetration,depth_m,dimple_m,layer,master_x_m,master_y_m,master_z_m,slave_x_m,slave_y_m,slave_z_m,"
       "command_x_m,command_y_m,command_z_m,sensor_fx_N,sensor_fy_N,sensor_fz_N,sensor_tx_Nm,sensor_ty_Nm,"
       "sensor_tz_Nm,sensor_axial_N,displayed_fx_N,displayed_fy_N,displayed_fz_N,displayed_tx_Nm,displayed_ty_Nm,"
       "displayed_tz_Nm,displayed_axial_N,hand_fx_N,hand_fy_N,hand_fz_N,scheme,slave_fault\n";
-  const Status csv_status = engine::write_csv(csv, header, rows.size(), [&](std::ostream& f, std::size_t i) {
+  return engine::write_figure_and_csv(
+      folder / kNeedlePlot, engine::render_plot({sensed, shown, deep, timeline, torque}, 1200, 1900),
+      folder / kNeedleCsv, header, rows.size(), [&](std::ostream& f, std::size_t i) {
     const engine::HapticSnapshot& s = rows[i];
     const NeedleView view = engine::read_view<NeedleView>(s);
     const Vec3 m = scenes::body_position(view.master_target), sl = scenes::body_position(view.tip),
@@ -186,11 +182,8 @@ Status write_needle_results(const std::filesystem::path& folder, const std::vect
     f << ',' << s.operator_force_N.x() << ',' << s.operator_force_N.y() << ',' << s.operator_force_N.z() << ','
       << (view.scheme == static_cast<std::int32_t>(scenes::TeleoperationScheme::kCoupled) ? "coupled" : "uncoupled")
       << ',' << ((s.faults & engine::kFaultSlave) ? 1 : 0) << '\n';
-  });
-  if (csv_status) out << "wrote " << rows.size() << " rows to " << csv.string() << '\n';
-
-  if (!png_status) return csv_status ? png_status : Status::error(csv_status.message() + "; " + png_status.message());
-  return csv_status;
+      },
+      out);
 }
 
 }  // namespace falconry::app

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ostream>
 
 namespace falconry::engine {
 
@@ -134,6 +135,17 @@ Status write_csv(const std::filesystem::path& csv, const char* header, std::size
     if (!f && !error_number) error_number = errno;
   }
   return close_csv(f, csv, rows, nullptr, error_number);
+}
+
+Status write_figure_and_csv(const std::filesystem::path& png, const Image& figure, const std::filesystem::path& csv,
+                            const char* header, std::size_t rows,
+                            const std::function<void(std::ostream&, std::size_t)>& row, std::ostream& out) {
+  const Status png_status = write_png(png, figure);
+  if (png_status) out << "wrote " << png.string() << '\n';
+  const Status csv_status = write_csv(csv, header, rows, row);
+  if (csv_status) out << "wrote " << rows << " rows to " << csv.string() << '\n';
+  if (!png_status) return csv_status ? png_status : Status::error(csv_status.message() + "; " + png_status.message());
+  return csv_status;
 }
 
 Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64_t rows, std::uint64_t* kept,

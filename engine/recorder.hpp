@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/image.hpp"
 #include "core/status.hpp"
 #include "core/exchange.hpp"
 #include "engine/snapshot.hpp"
@@ -36,6 +37,13 @@ Status close_csv(std::ofstream& f, const std::filesystem::path& csv, std::uint64
 // that cannot be opened is said.
 Status write_csv(const std::filesystem::path& csv, const char* header, std::size_t rows,
                  const std::function<void(std::ostream&, std::size_t)>& row);
+// A run's results: its figure first (on a disk that fills, the figure, a
+// tenth of the CSV's size, is what is kept), then its CSV as write_csv writes
+// it; each file written is said on `out`, and a failure of either does not
+// cost the other (both are in the status).
+Status write_figure_and_csv(const std::filesystem::path& png, const Image& figure, const std::filesystem::path& csv,
+                            const char* header, std::size_t rows,
+                            const std::function<void(std::ostream&, std::size_t)>& row, std::ostream& out);
 
 class Recorder {
  public:
