@@ -27,6 +27,8 @@ add_library(falconry_app STATIC
   params_command.cpp
   experiment_command.cpp
   needle_experiment.cpp
+  zwidth_demo.cpp
+  demo_command.cpp
   panel.cpp
   mouse_drag.cpp
   feel_matrix.cpp

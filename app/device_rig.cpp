@@ -1,6 +1,8 @@
 #include "app/device_rig.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <utility>
 
 #include "app/device_config.hpp"
 #include "devices/composite/dual_falcon_device.hpp"
@@ -177,6 +179,12 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const RigOptions& o, Status& status
       };
       auto emulator = std::make_unique<FalconEmulator>(model(), clock);
       p.grip_hands.push_back(std::make_unique<ScriptedHand>(model(), std::move(grip), start, o.hand.grip));
+      if (!o.hand.holds) {
+        // no hand: it lets go over the take-over, from where homing left it
+        p.grip_hands.back()->set_grip_strength([hand, since](double t) {
+          return hand->in_control() && *since >= 0.0 ? 1.0 - (t - *since) / kTakeOver_s : 1.0;
+        });
+      }
       emulator->set_actor(p.grip_hands.back().get());
       p.emulators.push_back(emulator.get());
       p.falcon_transports.push_back(std::move(emulator));
@@ -280,6 +288,34 @@ Status DeviceRig::start(const devices::StartProgress& progress) {
   }
   if (s && hand_) hand_->take_over();
   return s;
+}
+
+double DeviceRig::mechanism_damping_N_s_m(const Vec3& tool_m, const Vec3& n) const {
+  const double c = MechanismParams{}.viscous_Nm_s;
+  // each Falcon's grip, and the direction, in its own device frame
+  std::vector<std::pair<Vec3, Vec3>> grips;
+  switch (options_.choice.kind) {
+    case DeviceKind::kFalcon:
+      grips.emplace_back(tool_m, n);
+      break;
+    case DeviceKind::kFalconWrist:
+      grips.emplace_back(falcon_from_tool_m(parts_->wrist_params, tool_m + tool_home_device_m(parts_->wrist_params)), n);
+      break;
+    case DeviceKind::kDualFalcon: {
+      const std::array<Vec3, 2> g = grips_for_pose(parts_->geometry, tool_m, Eigen::Quaterniond::Identity());
+      for (std::size_t i = 0; i < 2; ++i)
+        grips.emplace_back(g[i], parts_->geometry.falcons[i].device_R_falcon.transpose() * n);
+      break;
+    }
+  }
+  double b = 0.0;
+  for (const auto& [grip, along] : grips) {
+    FalconIk ik;
+    if (inverse_kinematics(model(), device_to_mechanism(model(), grip), ik) != IkStatus::ok)
+      return std::numeric_limits<double>::quiet_NaN();
+    b += c * (ik.dtheta_dx * device_vector_to_mechanism(along)).squaredNorm();
+  }
+  return b;
 }
 
 std::vector<const engine::VirtualFixture*> DeviceRig::fixtures() const {

@@ -78,6 +78,14 @@ class DeviceRig {
   // devices have no constraint: the aim is left as it is.
   void keep_in_reach(devices::HandPose& aim) const;
   static constexpr double kReachMargin_m = 0.002;
+  // The damping the device's own mechanism puts against the tool moving along
+  // `direction` (a unit vector) at `tool_m` (the sample's position, device
+  // frame), N s/m: the emulator's joint friction (MechanismParams::viscous_Nm_s
+  // on each motor joint) reflected through each Falcon's Jacobian to the tool,
+  //   b = c sum_i |dtheta_i/dx n_i|^2
+  // (the stylus' two Falcons both move with the handle). On a real device it
+  // is what the emulator assumes, not a measurement. NaN where an arm cannot reach.
+  double mechanism_damping_N_s_m(const Vec3& tool_m, const Vec3& direction) const;
   // the device's virtual fixtures (the stylus' spherical constraint), for the runtime
   std::vector<const engine::VirtualFixture*> fixtures() const;
   // per Falcon, as start() left it (the haptic thread owns the drivers after):

@@ -12,6 +12,7 @@
 #include "app/config.hpp"
 #include "app/device_config.hpp"
 #include "app/device_rig.hpp"
+#include "app/demo_command.hpp"
 #include "app/experiment_command.hpp"
 #include "app/headless_command.hpp"
 #include "app/kin_command.hpp"
@@ -110,6 +111,20 @@ int falconry_main(int argc, char** argv) {
                            "needle: every insertion through the first one's hole (default: a new site each time)");
   experiment_cmd->add_flag("--session-csv", experiment.session_csv,
                            "also write every tick's every column to session.csv (10-20 MB; the figures do not need it)");
+  auto* demo_cmd = cli.add_subcommand("demo", "a gain-tuning demo, headless: a CSV, a picture and a summary (--list names them)");
+  demo_cmd->fallthrough();
+  app::DemoOptions demo;
+  bool demo_list = false;
+  demo_cmd->add_option("name", demo.name, "which demo")->check(CLI::IsMember(app::demo_names()));
+  demo_cmd->add_flag("--list", demo_list, "every demo, with a line on what it shows");
+  demo_cmd->add_option("--hand", demo.hand,
+                       "zwidth: none (the device alone), soft or firm (an emulated hand holds it)")
+      ->check(CLI::IsMember({"none", "soft", "firm"}))
+      ->capture_default_str();
+  demo_cmd->footer(
+      "falconry's options, before or after 'demo':\n"
+      "  --device D (default: emulated)   --rate HZ   --out DIR   --config FILE   --firmware FILE   --serial S\n"
+      "(emulated devices run on simulated time; a real one in real time, and nobody holds it)");
   // falconry's own options work after a command's name too (fallthrough): say which
   run_cmd->footer(
       "falconry's options, before or after 'run':\n"
@@ -202,6 +217,10 @@ int falconry_main(int argc, char** argv) {
              "is not for 'experiment' (its name is its scene; it runs headless, on simulated time with the scripted "
              "operator and on real time with a human); drop it"))
     return 2;
+  if (demo_cmd->parsed() &&
+      refuse({"--scene", "--clock", "--duration", "--frames", "--no-panel", "--ui-map", "--screenshot", "--headless"},
+             "is not for 'demo' (each demo sets its own scene and length and runs headless); drop it"))
+    return 2;
   for (const auto* cmd : {kin_cmd, params_cmd, devices_cmd}) {
     if (cmd->parsed() &&
         refuse({"--device", "--scene", "--firmware", "--serial", "--duration", "--rate", "--haptic-cpu", "--out",
@@ -247,6 +266,20 @@ int falconry_main(int argc, char** argv) {
     return code;
   };
 
+  if (demo_cmd->parsed() && demo_list) {
+    if (demo_cmd->count("name") || demo_cmd->count("--hand")) {
+      std::cerr << "falconry: demo --list takes nothing else; drop the rest, or drop --list to run one\n";
+      return 2;
+    }
+    for (const app::DemoInfo& d : app::demo_list()) std::cout << d.name << "  " << d.shows << '\n';
+    return written(0);
+  }
+  if (demo_cmd->parsed() && !demo_cmd->count("name")) {
+    std::cerr << "falconry: demo needs a name; the demos are:";
+    for (const std::string& n : app::demo_names()) std::cerr << ' ' << n;
+    std::cerr << " (falconry demo --list says what each shows)\n";
+    return 2;
+  }
   if (kin_cmd->parsed()) {
     app::KinModels models;
     Status s = app::load_dual_falcon(dual_path, models.dual);
@@ -275,6 +308,11 @@ int falconry_main(int argc, char** argv) {
     return 2;
   }
   if (run_cmd->parsed()) return written(app::run_falcon(run, std::cout, std::cerr));
+  if (demo_cmd->parsed()) {
+    demo.config = run.config;
+    if (cli.count("--device")) demo.device = run.device;
+    return written(app::run_demo(demo, std::cout, std::cerr));
+  }
   if (experiment_cmd->parsed()) {
     experiment.config = run.config;
     if (cli.count("--device")) experiment.device = run.device;

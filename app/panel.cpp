@@ -177,6 +177,8 @@ void PlotHistory::add(const engine::HapticSnapshot& s) {
     position[k].v[static_cast<std::size_t>(next)] = static_cast<float>(s.tool_position_m[static_cast<int>(k)]);
   }
   for (std::size_t k = 0; k < 9; ++k) joint[k].v[static_cast<std::size_t>(next)] = static_cast<float>(s.joint_torque_Nm[k]);
+  t_s.v[static_cast<std::size_t>(next)] = static_cast<float>(s.t_s);
+  dissipated_J.v[static_cast<std::size_t>(next)] = static_cast<float>(engine::dissipated_energy_J(s));
   next = (next + 1) % kHistory;
   count = std::min(count + 1, kHistory);
 }
@@ -185,6 +187,21 @@ void PlotHistory::ordered(const Series& series, std::vector<float>& out) const {
   out.resize(static_cast<std::size_t>(count));
   const int first = count < kHistory ? 0 : next;
   for (int i = 0; i < count; ++i) out[static_cast<std::size_t>(i)] = series.v[static_cast<std::size_t>((first + i) % kHistory)];
+}
+
+EnergyTrend energy_trend(const PlotHistory& h) {
+  EnergyTrend e;
+  std::vector<float> t, d;
+  h.ordered(h.t_s, t);
+  h.ordered(h.dissipated_J, d);
+  if (d.empty()) return e;
+  double highest = d.front();
+  for (float v : d) {
+    highest = std::max(highest, double(v));
+    e.generated_J = std::max(e.generated_J, highest - v);
+  }
+  e.seconds = t.back() - t.front();
+  return e;
 }
 
 void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* s, float width, float height,
@@ -334,6 +351,43 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       st.message = r ? "loaded " + st.preset_path : r.message();
     }
     if (s) ImGui::Text("in effect on the haptic thread: %llu sets taken", static_cast<unsigned long long>(s->params_applied));
+  }
+
+  // --- tuning: what the passivity observer sees ---
+  if (s && ImGui::CollapsingHeader("Tune", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const EnergyTrend e = energy_trend(st.history);
+    ImGui::PushTextWrapPos(0.0f);
+    if (e.generated_J > kGeneratingMuch_J)
+      ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1), "GENERATING ENERGY: %.1f mJ over the last %.0f s. Lower the "
+                         "stiffness, add damping, or turn the passivity controller on", 1e3 * e.generated_J, e.seconds);
+    else if (e.generated_J > kGeneratingSome_J)
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "generating a little: %.1f mJ over the last %.0f s (the hand's "
+                         "damping takes it up)", 1e3 * e.generated_J, e.seconds);
+    else
+      ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "passive over the last %.0f s: nothing generated", e.seconds);
+    remember(st, "tune.energy");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Hannaford and Ryu's passivity observer on the tool: the work the hand did on the device, less "
+                        "what the scene's springs hold.\nIt only rises while the rendering is passive; each fall is "
+                        "energy the rendering made.");
+    ImGui::PopTextWrapPos();
+    std::vector<float> d;
+    st.history.ordered(st.history.dissipated_J, d);
+    for (float& v : d) v *= 1e3f;
+    char overlay[96];
+    std::snprintf(overlay, sizeof overlay, "dissipated %.1f mJ", 1e3 * engine::dissipated_energy_J(*s));
+    plot_line("energy", d, overlay, 1.0f, 40);
+    remember(st, "tune.energy_plot");
+    bool controller = session.passivity_controller();
+    if (ImGui::Checkbox("passivity controller", &controller)) session.set_passivity_controller(controller);
+    remember(st, "tune.controller");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("adds a damper on the tool while the observer counts generated energy, to dissipate it "
+                        "(Hannaford and Ryu 2002); off by default");
+    if (s->controller_damping_N_s_m > 0.0 || s->controller_damping_Nm_s_rad > 0.0) {
+      ImGui::SameLine();
+      ImGui::Text("damping %.1f N s/m, %.2f N m s/rad", s->controller_damping_N_s_m, s->controller_damping_Nm_s_rad);
+    }
   }
 
   // --- plots ---

@@ -23,10 +23,24 @@ struct PlotHistory {
   int next = 0;
   std::array<Series, 3> force, torque, position;
   std::array<Series, 9> joint;
+  Series t_s, dissipated_J;  // the passivity observer's (engine::dissipated_energy_J)
   void add(const engine::HapticSnapshot& s);
   // oldest first, into `out` (count values)
   void ordered(const Series& series, std::vector<float>& out) const;
 };
+
+// What the passivity observer saw over a history: the largest fall of the
+// port's dissipated energy below its highest before it (energy the rendering
+// generated), over how many seconds.
+struct EnergyTrend {
+  double generated_J = 0.0;
+  double seconds = 0.0;
+};
+EnergyTrend energy_trend(const PlotHistory& history);
+// the panel's words for it: a stable contact's impact on a damped wall makes
+// a few millijoules (the hand absorbs them); a buzz makes tens in seconds
+inline constexpr double kGeneratingSome_J = 1e-3;
+inline constexpr double kGeneratingMuch_J = 10e-3;
 
 struct PanelState {
   std::string scene;

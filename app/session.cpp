@@ -50,7 +50,7 @@ std::string Session::message() const {
 bool Session::open(const std::string& scene, const std::string& device, std::string& error) {
   // everything that can be checked without the hardware first: a bad name
   // leaves what runs alone
-  const scenes::SceneKind* kind = scenes::find_scene(scene);
+  const scenes::SceneKind* kind = options_.kind ? options_.kind : scenes::find_scene(scene);
   if (!kind) {
     error = "unknown scene '" + scene + "'; the scenes are:";
     for (const std::string& n : scenes::scene_names()) error += " " + n;
@@ -130,6 +130,7 @@ bool Session::open(const std::string& scene, const std::string& device, std::str
   opts.hand = rig_->hand_probe();
   opts.probe = options_.probe;
   opts.wait_for_recorder = options_.clock == "simulated";
+  opts.passivity_controller = controller_on_;
   runtime_ = std::make_unique<engine::HapticRuntime>(rig_->clock(), rig_->device(), *scene_, opts);
   if (options_.keep_every || !options_.record_csv.empty()) {
     const std::filesystem::path csv = !options_.write_csv           ? std::filesystem::path()
@@ -307,6 +308,11 @@ void Session::set_limits(const engine::ForceLimits& limits) {
 
 void Session::clear_fault() {
   if (runtime_) runtime_->clear_fault();
+}
+
+void Session::set_passivity_controller(bool on) {
+  controller_on_ = on;
+  if (runtime_) runtime_->set_passivity_controller(on);
 }
 
 bool Session::start_recording(const std::filesystem::path& csv, std::string& error) {

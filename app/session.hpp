@@ -46,6 +46,9 @@ struct SessionOptions {
   std::function<devices::PoseTrajectory(scenes::Scene&)> script_for{};
   // changes to a scene's settings after its file and the configuration are read (an experiment's flags)
   std::function<void(scenes::SceneSettings&)> adjust_settings{};
+  // a scene that is not in the registry (a demo's probe): opened whatever
+  // scene name open() is given (it outlives the session)
+  const scenes::SceneKind* kind = nullptr;
   Nanos duration = Nanos::max();
   // A recording from the first tick to the last, when either is set: every
   // row to `record_csv` (default <out>/session.csv), and every Nth kept in
@@ -108,6 +111,9 @@ class Session {
   const scenes::ParamValues& started_params() const { return started_; }
   const engine::ForceLimits& started_limits() const { return options_.config.limits; }
   void clear_fault();
+  // the passivity controller on the tool's port (engine/passivity_observer.hpp), kept across switches
+  void set_passivity_controller(bool on);
+  bool passivity_controller() const { return controller_on_; }
   double rate_hz() const { return options_.config.rate_hz; }
   bool simulated_clock() const { return options_.clock == "simulated"; }
 
@@ -150,6 +156,7 @@ class Session {
   scenes::ParamValues started_{};
   Status recording_status_;  // how the run's recording ended
   engine::ForceLimits limits_{};
+  bool controller_on_ = false;
 };
 
 }  // namespace falconry::app

@@ -7,6 +7,7 @@
 
 #include "core/exchange.hpp"
 #include "engine/loop_statistics.hpp"
+#include "engine/passivity_observer.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/teleoperation.hpp"
@@ -45,6 +46,36 @@ void BM_EngineTick(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EngineTick);
+
+// The passivity observer on one port, a tick's worth: the pose in (a
+// translation and a turn), the wrench out; Arg 1 adds the passivity
+// controller's wrench (the observer kept negative, so it works every tick).
+// Target: under 0.2 us a tick (DESIGN.md).
+void BM_PassivityObserverTick(benchmark::State& state) {
+  PassivityObserver o;
+  const bool controller = state.range(0) != 0;
+  std::int64_t k = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    const double t = double(k) * 1e-3;
+    const Vec3 p(0.01 * std::sin(t), 0.02 * std::cos(t), 0.0);
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(0.1 * std::sin(t), Vec3::UnitZ()));
+    benchmark::DoNotOptimize(p);
+    benchmark::DoNotOptimize(q);
+    o.observe(p, q);
+    Vec3 f = -2000.0 * p, tau = Vec3(0, 0, 0.3 * std::sin(t + 0.5));
+    if (controller) {
+      const PassivityControl c = passivity_control(o, 1e-3);
+      f += c.wrench.force_N;
+      tau += c.wrench.torque_Nm;
+    }
+    o.sent(f, tau);
+    sum += o.energy().total_J();
+    ++k;
+  }
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_PassivityObserverTick)->Arg(0)->Arg(1);
 
 // What the haptic thread pays once a second to publish the loop's figures to
 // the panel: a summary of its histograms after a minute of ticks. Arg: one

@@ -10,6 +10,7 @@ add_library(falconry_engine STATIC
   teleoperation.cpp
   physics_world.cpp
   haptic_runtime.cpp
+  passivity_observer.cpp
 )
 target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB PkgConfig::BULLET)
 

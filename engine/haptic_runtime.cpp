@@ -12,7 +12,9 @@ HapticRuntime::HapticRuntime(Clock& clock, devices::HapticDevice& device, Haptic
       options_(std::move(options)),
       loop_(clock, LoopOptions{options_.rate_hz}),
       guard_(options_.limits),
-      limits_inbox_(options_.limits) {}
+      limits_inbox_(options_.limits) {
+  controller_on_.store(options_.passivity_controller, std::memory_order_release);
+}
 
 HapticRuntime::~HapticRuntime() { stop(); }
 
@@ -22,6 +24,7 @@ void HapticRuntime::start(Recorder* recorder) {
   recorder_.store(recorder);
   loop_.rearm();
   seen_valid_ = false;
+  observer_.reset();
   device_status_.store(devices::DeviceStatus::ok, std::memory_order_release);
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] {
@@ -78,7 +81,9 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   const devices::DeviceSample& sample = device_.sample();
   const double t_s = to_seconds(t.now - t0_);
   Wrench wanted;
+  PassivityControl control;
   if (sample.valid) {
+    observer_.observe(sample.position_m, sample.orientation);
     wanted = task_.tick(sample, t_s, t.dt_s);
     // the fixtures join before the guard: limited and ramped like the rest
     for (const VirtualFixture* f : options_.fixtures) {
@@ -86,6 +91,15 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
       wanted.force_N += w.force_N;
       wanted.torque_Nm += w.torque_Nm;
     }
+    // the passivity controller sees the whole port (task and fixtures), and
+    // is limited and ramped like them
+    if (controller_on_.load(std::memory_order_acquire)) {
+      control = passivity_control(observer_, t.dt_s);
+      wanted.force_N += control.wrench.force_N;
+      wanted.torque_Nm += control.wrench.torque_Nm;
+    }
+  } else {
+    observer_.lose_pose();
   }
   const Nanos period = t.index ? t.now - last_start_ : loop_.period();
   last_start_ = t.now;
@@ -108,6 +122,7 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   last_status_ = status;
   device_status_.store(status, std::memory_order_release);
   const devices::DeviceOutput& o = device_.output();
+  observer_.sent(o.force_N, o.torque_Nm);
 
   HapticSnapshot& s = snapshots_.back();
   s.t_s = t_s;
@@ -121,6 +136,12 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   s.torque_Nm = o.torque_Nm;
   s.joint_torque_Nm = o.joint_torque_Nm;
   s.motor_commands = o.motor_commands;
+  s.energy_J = observer_.energy().translation_J;
+  s.energy_rotation_J = observer_.energy().rotation_J;
+  s.stored_energy_J = task_.stored_energy_J();
+  s.controller_damping_N_s_m = control.damping_N_s_m;
+  s.controller_damping_Nm_s_rad = control.damping_Nm_s_rad;
+  s.controller_on = controller_on_.load(std::memory_order_relaxed);
   s.period_error_us = 1e-3 * double((period - loop_.period()).count());
   s.compute_us = 1e-3 * double((clock_.now() - t.now).count());
   // a device that has not yet reported a position in its first few ticks is

@@ -17,6 +17,7 @@
 #include "devices/haptic_device.hpp"
 #include "engine/haptic_loop.hpp"
 #include "engine/haptic_task.hpp"
+#include "engine/passivity_observer.hpp"
 #include "engine/recorder.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
@@ -50,6 +51,9 @@ struct RuntimeOptions {
   // losing the row. On the real clock a row that does not fit is lost,
   // counted, and reported when the recording stops.
   bool wait_for_recorder = false;
+  // Hannaford and Ryu's passivity controller on the tool's port from the
+  // first tick (the observer runs always; the panel can switch this live)
+  bool passivity_controller = false;
 };
 
 class HapticRuntime {
@@ -84,6 +88,8 @@ class HapticRuntime {
   // UI side: clears latched faults (the guard's, the device's) at the next
   // tick; the force ramps in again
   void clear_fault() { clear_requested_.store(true, std::memory_order_release); }
+  // UI side: the passivity controller on or off, from the next tick
+  void set_passivity_controller(bool on) { controller_on_.store(on, std::memory_order_release); }
 
   // UI side: the loop's figures so far, refreshed once a second by the haptic thread
   const LoopSummary& live_summary() {
@@ -120,6 +126,8 @@ class HapticRuntime {
   std::uint64_t params_applied_ = 0;
   TripleBuffer<LoopSummary> summaries_{LoopSummary{}};
   std::atomic<bool> clear_requested_{false};
+  std::atomic<bool> controller_on_{false};
+  PassivityObserver observer_;
   std::atomic<Recorder*> recorder_{nullptr};
   std::atomic<std::uint64_t> ticks_done_{0};
   std::atomic<devices::DeviceStatus> device_status_{devices::DeviceStatus::ok};

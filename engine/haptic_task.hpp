@@ -29,6 +29,10 @@ class HapticTask {
   virtual void annotate(HapticSnapshot& snapshot) const = 0;
   // faults only the task can see (kFault* bits), as of its last tick
   virtual std::uint32_t faults() const { return 0; }
+  // the energy the task's springs hold as of its last tick (a wall's K p^2 / 2),
+  // so the passivity observer's count can tell a spring giving back what it
+  // took from energy the rendering made; 0 for a task that does not say
+  virtual double stored_energy_J() const { return 0.0; }
 };
 
 }  // namespace falconry::engine

@@ -63,6 +63,35 @@ class Canvas {
     }
   }
 
+  void mark(double x, double y, PlotSeries::Mark m, double size, Rgb c) {
+    const double r = 0.5 * size;
+    switch (m) {
+      case PlotSeries::Mark::kLine:
+        return;
+      case PlotSeries::Mark::kDot:
+      case PlotSeries::Mark::kRing:
+        for (int py = int(std::floor(y - r - 1)); py <= int(std::ceil(y + r + 1)); ++py) {
+          for (int px = int(std::floor(x - r - 1)); px <= int(std::ceil(x + r + 1)); ++px) {
+            const double d = std::hypot(px + 0.5 - x, py + 0.5 - y);
+            const double cover = m == PlotSeries::Mark::kDot ? std::clamp(r + 0.5 - d, 0.0, 1.0)
+                                                             : std::clamp(1.25 - std::abs(d - r + 1.0), 0.0, 1.0);
+            if (cover > 0) blend(px, py, c, cover);
+          }
+        }
+        return;
+      case PlotSeries::Mark::kCross:
+        line(x - r, y - r, x + r, y + r, c, 2.5);
+        line(x - r, y + r, x + r, y - r, c, 2.5);
+        return;
+      case PlotSeries::Mark::kDiamond:
+        line(x, y - r, x + r, y, c, 3.0);
+        line(x + r, y, x, y + r, c, 3.0);
+        line(x, y + r, x - r, y, c, 3.0);
+        line(x - r, y, x, y - r, c, 3.0);
+        return;
+    }
+  }
+
   static int text_width(const std::string& s) {
     std::vector<char> buf(s.begin(), s.end());
     buf.push_back('\0');
@@ -105,15 +134,17 @@ void for_ticks(double lo, double hi, double step, Each&& each) {
 }
 
 void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right, int bottom) {
+  // on a logarithmic axis everything below is in decades (log10 of the value)
+  auto fy = [&](double y) { return !panel.log_y ? y : y > 0.0 ? std::log10(y) : NAN; };
   double x_min = INFINITY, x_max = -INFINITY, y_min = INFINITY, y_max = -INFINITY;
   for (const PlotSeries& s : panel.series) {
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      if (!std::isfinite(s.x[i]) || !std::isfinite(fy(s.y[i]))) continue;
       x_min = std::min(x_min, s.x[i]);
       x_max = std::max(x_max, s.x[i]);
       if (s.x[i] < panel.fit_from_x) continue;
-      y_min = std::min(y_min, s.y[i]);
-      y_max = std::max(y_max, s.y[i]);
+      y_min = std::min(y_min, fy(s.y[i]));
+      y_max = std::max(y_max, fy(s.y[i]));
     }
   }
   if (!(x_min < x_max)) x_min = 0, x_max = 1;
@@ -127,9 +158,47 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
   }
   const double pad = 0.05 * (y_max - y_min);
   y_min -= pad, y_max += pad;
+  // marks are drawn whole: room for half of one at each end of the x axis
+  bool marks = false;
+  for (const PlotSeries& s : panel.series) marks = marks || s.mark != PlotSeries::Mark::kLine;
+  if (marks) {
+    const double x_pad = 0.04 * (x_max - x_min);
+    x_min -= x_pad, x_max += x_pad;
+  }
 
+  // the legend goes beside the title, right-aligned; when both do not fit,
+  // it flows from the left in rows of its own under the title
+  const int ax0 = left + 80, ax1 = right - 10;
+  int legend_w = 0;
+  for (const PlotSeries& s : panel.series)
+    if (!s.label.empty()) legend_w += Canvas::text_width(s.label) + 34;
+  const bool legend_rows = Canvas::text_width(panel.title) + legend_w + 100 > right - left;
+  struct Entry {
+    const PlotSeries* series;
+    int x, y;
+  };
+  std::vector<Entry> legend;
+  int rows = 0;
+  if (legend_rows) {
+    int x = ax0;
+    rows = 1;
+    for (const PlotSeries& s : panel.series) {
+      if (s.label.empty()) continue;
+      const int w = Canvas::text_width(s.label) + 34;
+      if (x + w > ax1 && x > ax0) x = ax0, ++rows;
+      legend.push_back({&s, x, top + 6 + 24 * rows});
+      x += w;
+    }
+  } else {
+    int x = ax1;
+    for (auto it = panel.series.rbegin(); it != panel.series.rend(); ++it) {
+      if (it->label.empty()) continue;
+      x -= Canvas::text_width(it->label) + 34;
+      legend.push_back({&*it, x, top + 6});
+    }
+  }
   // plot area inside the axes
-  const int ax0 = left + 80, ax1 = right - 10, ay0 = top + 30, ay1 = bottom - 48;
+  const int ay0 = top + 30 + 24 * rows + (rows ? 16 : 0), ay1 = bottom - 48;
   auto X = [&](double x) { return ax0 + (x - x_min) / (x_max - x_min) * (ax1 - ax0); };
   auto Y = [&](double y) { return ay1 - (y - y_min) / (y_max - y_min) * (ay1 - ay0); };
 
@@ -139,24 +208,40 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     const std::string l = tick_label(t, xs);
     c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
   });
-  for_ticks(y_min, y_max, ys, [&](double t) {
-    c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
-    const std::string l = tick_label(t, ys);
-    c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
-  });
+  if (panel.log_y) {
+    // a grid line at 1, 2 and 5 of each decade, labelled at each decade (and
+    // at 2 and 5 when the axis spans under two decades)
+    const bool few = y_max - y_min < 2.0;
+    for (int decade = int(std::floor(y_min)); decade <= int(std::ceil(y_max)); ++decade) {
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double t = decade + std::log10(m);
+        if (t < y_min || t > y_max) continue;
+        c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
+        if (m != 1.0 && !few) continue;
+        char l[32];
+        std::snprintf(l, sizeof l, "%g", m * std::pow(10.0, decade));
+        c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
+      }
+    }
+  } else {
+    for_ticks(y_min, y_max, ys, [&](double t) {
+      c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
+      const std::string l = tick_label(t, ys);
+      c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
+    });
+  }
   c.line(ax0, ay0, ax0, ay1, kInk, 1.5);
   c.line(ax0, ay1, ax1, ay1, kInk, 1.5);
 
   c.text(ax0, top + 6, panel.title, kInk);
   c.text((ax0 + ax1 - Canvas::text_width(panel.x_label)) / 2, ay1 + 26, panel.x_label, kInk);
-  c.text(ax0 - 8 - Canvas::text_width(panel.y_label), ay0 - 22, panel.y_label, kInk);
+  c.text(std::max(left + 4, ax0 - 8 - Canvas::text_width(panel.y_label)), ay0 - 22, panel.y_label, kInk);
 
-  // legend, top right
-  int lx = ax1;
-  for (auto it = panel.series.rbegin(); it != panel.series.rend(); ++it) {
-    lx -= Canvas::text_width(it->label) + 34;
-    c.line(lx, top + 13, lx + 20, top + 13, it->color, 3.0);
-    c.text(lx + 24, top + 6, it->label, kInk);
+  for (const Entry& e : legend) {
+    const PlotSeries& s = *e.series;
+    if (s.mark == PlotSeries::Mark::kLine) c.line(e.x, e.y + 7, e.x + 20, e.y + 7, s.color, 3.0);
+    else c.mark(e.x + 10, e.y + 7, s.mark, std::min(s.size, 14.0), s.color);
+    c.text(e.x + 24, e.y, s.label, kInk);
   }
 
   // samples outside the fitted range (before fit_from_x) are drawn at its edge
@@ -168,9 +253,15 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
   };
   for (const PlotSeries& s : panel.series) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
+    if (s.mark != PlotSeries::Mark::kLine) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::isfinite(s.x[i]) && std::isfinite(fy(s.y[i]))) c.mark(X(s.x[i]), Y(clip(fy(s.y[i]))), s.mark, s.size, s.color);
+      continue;
+    }
     for (std::size_t i = 1; i < n; ++i) {
-      if (!std::isfinite(s.y[i - 1]) || !std::isfinite(s.y[i])) continue;
-      c.line(X(s.x[i - 1]), Y(clip(s.y[i - 1])), X(s.x[i]), Y(clip(s.y[i])), s.color, s.width);
+      const double a = fy(s.y[i - 1]), b = fy(s.y[i]);
+      if (!std::isfinite(a) || !std::isfinite(b)) continue;
+      c.line(X(s.x[i - 1]), Y(clip(a)), X(s.x[i]), Y(clip(b)), s.color, s.width);
     }
   }
   if (clipped) {

@@ -19,6 +19,10 @@ struct PlotSeries {
   std::vector<double> y;
   Rgb color{0, 0, 0};
   double width = 2.0;  // the line's, in pixels
+  // a scatter instead of a line: each sample drawn as this mark, `size` pixels across
+  enum class Mark { kLine, kDot, kRing, kCross, kDiamond };
+  Mark mark = Mark::kLine;
+  double size = 10.0;
 };
 
 struct PlotPanel {
@@ -33,6 +37,8 @@ struct PlotPanel {
   // under what matters (a sub-milli-newton-metre noise) is drawn as the near
   // flat line it is, not stretched over the panel
   double min_y_span = 0.0;
+  // a logarithmic y axis (its samples must be > 0; the others are not drawn)
+  bool log_y = false;
 };
 
 // A fixed palette that reads on white and for common colour blindness (Okabe-Ito).

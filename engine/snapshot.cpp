@@ -17,6 +17,10 @@ std::string fault_text(std::uint32_t f) {
   return s.empty() ? " none" : s;
 }
 
+double dissipated_energy_J(const HapticSnapshot& s) {
+  return s.energy_J + s.energy_rotation_J - s.stored_energy_J;
+}
+
 namespace {
 
 void add_vec3(std::vector<SnapshotField>& f, const std::string& prefix, const std::string& unit,
@@ -53,6 +57,11 @@ std::vector<SnapshotField> make_fields() {
   add_vec3(f, "hand_f", "_N", &HapticSnapshot::operator_force_N);
   add_vec3(f, "hand_tau", "_Nm", &HapticSnapshot::operator_torque_Nm);
   add_vec3(f, "hand_joint", "_Nm", &HapticSnapshot::operator_joint_torque_Nm);
+  f.push_back({"energy_J", [](const HapticSnapshot& s) { return s.energy_J; }});
+  f.push_back({"energy_rot_J", [](const HapticSnapshot& s) { return s.energy_rotation_J; }});
+  f.push_back({"stored_energy_J", [](const HapticSnapshot& s) { return s.stored_energy_J; }});
+  f.push_back({"pc_damping_N_s_m", [](const HapticSnapshot& s) { return s.controller_damping_N_s_m; }});
+  f.push_back({"pc_damping_Nm_s_rad", [](const HapticSnapshot& s) { return s.controller_damping_Nm_s_rad; }});
   f.push_back({"buttons", [](const HapticSnapshot& s) { return double(s.buttons); }});
   f.push_back({"period_error_us", [](const HapticSnapshot& s) { return s.period_error_us; }});
   f.push_back({"compute_us", [](const HapticSnapshot& s) { return s.compute_us; }});

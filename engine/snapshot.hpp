@@ -37,6 +37,14 @@ inline constexpr std::uint32_t kFaultLimited = 1u << 7;
 // where the fault holds until cleared), or " none"
 std::string fault_text(std::uint32_t faults);
 
+// What a snapshot's port has dissipated so far: the observer's count less
+// what the task's springs still hold. It never falls while the rendering is
+// passive; where it falls, the rendering generated the difference. (A spring
+// giving back what it stored lowers the observer's count alone: that is no
+// generation.)
+struct HapticSnapshot;
+double dissipated_energy_J(const HapticSnapshot& s);
+
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 20;
 // room for the scene's view (its own trivially copyable struct)
@@ -62,6 +70,16 @@ struct HapticSnapshot {
   Vec3 torque_Nm = Vec3::Zero();
   std::array<double, 9> joint_torque_Nm{};  // Falcon 1, then Falcon 2 or the wrist, then the wrist
   std::array<std::int16_t, 6> motor_commands{};
+  // the passivity observer on the tool's port (passivity_observer.hpp): the
+  // work the hand did on the device since the start, in translation and in
+  // rotation (< 0: the device has generated energy)
+  double energy_J = 0.0;
+  double energy_rotation_J = 0.0;
+  double stored_energy_J = 0.0;  // what the task's springs hold now (HapticTask::stored_energy_J)
+  // the passivity controller's damper this tick (0 when off or not needed)
+  double controller_damping_N_s_m = 0.0;
+  double controller_damping_Nm_s_rad = 0.0;
+  bool controller_on = false;
   // the world
   Vec3 operator_force_N = Vec3::Zero();  // an emulated operator's hand, for the record
   Vec3 operator_torque_Nm = Vec3::Zero();  // and its torque, where the hand can twist

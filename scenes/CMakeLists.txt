@@ -3,6 +3,7 @@ add_library(falconry_scenes STATIC
   registry.cpp
   wall/virtual_wall.cpp
   wall/wall_scene.cpp
+  wall/zwidth_probe.cpp
   ball_beam/ball_beam_config.cpp
   ball_beam/ball_beam.cpp
   ball_beam/ball_beam_player.cpp

@@ -33,6 +33,12 @@ HandFeel firm_hand() {
   return f;
 }
 
+HandFeel no_hand() {
+  HandFeel f;
+  f.holds = false;
+  return f;
+}
+
 OperatorHand::OperatorHand(PoseTrajectory script) : script_(std::move(script)), mouse_(HandPose()) {}
 
 void OperatorHand::set_target(const HandPose& pose) {
@@ -49,6 +55,11 @@ HandPose OperatorHand::target(double t_s) {
 Vec3 WristHand::torque_Nm(Nanos t, const Vec3& q, const Vec3& qd) {
   const Mat3 j = wrist_jacobian(q);
   const Vec3 omega = j * qd;  // frame F
+  if (!holds_ && hand_.in_control()) {
+    last_torque_Nm_.setZero();
+    last_joint_torque_Nm_.setZero();
+    return Vec3::Zero();
+  }
   Vec3 torque_f = -damping_Nm_s_rad * omega;  // holds still while the Falcon homes
   if (hand_.in_control()) {
     const HandPose target = hand_.target(to_seconds(t - start_));

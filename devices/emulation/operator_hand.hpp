@@ -46,13 +46,17 @@ HandPose scripted_pose(double t_s);
 //         in as a hand on the device does (chosen; measured: through the soft
 //         wrist hand the ball's torque tipped the plate faster than a player
 //         with a human's 200 ms reaction could catch it).
+//   none: strokes the grip through homing, then lets go over half a second:
+//         nothing holds the device (the Z-width demo's device alone).
 struct HandFeel {
   HandParams grip;
   double wrist_Nm_rad = 1.5;
   double wrist_Nm_s_rad = 0.01;
+  bool holds = true;  // false: no hand once homing is done
 };
 HandFeel soft_hand();
 HandFeel firm_hand();
+HandFeel no_hand();
 
 class OperatorHand {
  public:
@@ -82,7 +86,7 @@ class WristHand final : public JointActor {
  public:
   WristHand(OperatorHand& hand, const WristParams& params, Nanos start, const HandFeel& feel = soft_hand())
       : stiffness_Nm_rad(feel.wrist_Nm_rad), damping_Nm_s_rad(feel.wrist_Nm_s_rad), hand_(hand), params_(params),
-        start_(start) {}
+        start_(start), holds_(feel.holds) {}
   Vec3 torque_Nm(Nanos t, const Vec3& q_rad, const Vec3& qd_rad_s) override;
   double stiffness_Nm_rad;
   double damping_Nm_s_rad;
@@ -96,6 +100,7 @@ class WristHand final : public JointActor {
   OperatorHand& hand_;
   WristParams params_;
   Nanos start_;
+  bool holds_;
 };
 
 }  // namespace falconry::devices

@@ -1,5 +1,6 @@
 #include "devices/emulation/scripted_hand.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -15,6 +16,7 @@ Vec3 ScriptedHand::force_mech_N(Nanos t, const Vec3& position_mech_m, const Vec3
   const Vec3 p = mechanism_to_device(model_, position_mech_m);
   const Vec3 v = mechanism_vector_to_device(velocity_mech_m_s);
   Vec3 f = params_.stiffness_N_m * (target_m(t) - p) - params_.damping_N_s_m * v;
+  if (strength_) f *= std::clamp(strength_(to_seconds(t - start_)), 0.0, 1.0);
   const double norm = f.norm();
   if (norm > params_.max_force_N) f *= params_.max_force_N / norm;
   last_force_N_ = f;

@@ -27,12 +27,16 @@ class ScriptedHand final : public GripActor {
   // the force the hand last applied, device frame (what a force sensor in the grip would read)
   const Vec3& last_force_N() const { return last_force_N_; }
   Vec3 target_m(Nanos t) const;
+  // how firmly it holds at `t_s` since it started, 0..1 (default: always 1);
+  // a hand that lets go after homing scales its spring and damper down to none
+  void set_grip_strength(std::function<double(double t_s)> strength) { strength_ = std::move(strength); }
 
  private:
   const FalconModel& model_;
   HandTrajectory trajectory_;
   Nanos start_;
   HandParams params_;
+  std::function<double(double)> strength_;
   Vec3 last_force_N_ = Vec3::Zero();
 };
 

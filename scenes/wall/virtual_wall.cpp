@@ -13,6 +13,7 @@ WallContact wall_force(const VirtualWallParams& wall, const Vec3& position_m, co
   const double into = -n.dot(velocity_m_s);  // > 0 moving deeper
   double magnitude = wall.stiffness_N_m * c.penetration_m + (into > 0.0 ? wall.damping_N_s_m * into : 0.0);
   c.force_N = magnitude * n;
+  c.stored_energy_J = 0.5 * wall.stiffness_N_m * c.penetration_m * c.penetration_m;
   return c;
 }
 

@@ -18,6 +18,7 @@ struct VirtualWallParams {
 struct WallContact {
   Vec3 force_N = Vec3::Zero();
   double penetration_m = 0.0;  // > 0 inside the wall
+  double stored_energy_J = 0.0;  // the spring's, K p^2 / 2
 };
 
 WallContact wall_force(const VirtualWallParams& wall, const Vec3& position_m, const Vec3& velocity_m_s);

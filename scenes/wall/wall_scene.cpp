@@ -37,6 +37,7 @@ WallScene::WallScene(const VirtualWallParams& wall) : TableScene(wall_params(), 
 Wrench WallScene::tick(const devices::DeviceSample& s, double, double) {
   const WallContact c = wall_force(config_, s.position_m, s.velocity_m_s);
   penetration_m_ = c.penetration_m;
+  stored_J_ = c.stored_energy_J;
   return Wrench{c.force_N, Vec3::Zero()};
 }
 

@@ -27,6 +27,7 @@ class WallScene final : public TableScene<VirtualWallParams> {
   std::string title() const override { return kTitle; }
   Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) override;
   void annotate(engine::HapticSnapshot& snapshot) const override;
+  double stored_energy_J() const override { return stored_J_; }
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
   void home_camera(engine::OrbitCamera& camera) const override;
   std::optional<engine::PassivityCheck> passivity(const ParamValues& values, double period_s) const override;
@@ -35,6 +36,7 @@ class WallScene final : public TableScene<VirtualWallParams> {
 
  private:
   double penetration_m_ = 0.0;
+  double stored_J_ = 0.0;
 };
 
 SceneKind wall_kind();

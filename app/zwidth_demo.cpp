@@ -1,0 +1,255 @@
+#include "app/zwidth_demo.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/session.hpp"
+#include "devices/emulation/falcon_emulator.hpp"
+#include "engine/plot.hpp"
+#include "engine/recorder.hpp"
+
+namespace falconry::app {
+
+namespace {
+constexpr const char* kCsv = "zwidth.csv";
+constexpr const char* kPlot = "zwidth.png";
+constexpr const char* kSummary = "zwidth_summary.json";
+
+devices::HandFeel feel_for(const std::string& hand) {
+  if (hand == "soft") return devices::soft_hand();
+  if (hand == "firm") return devices::firm_hand();
+  return devices::no_hand();
+}
+}  // namespace
+
+ZWidthGrid default_zwidth_grid() {
+  ZWidthGrid g;
+  for (int k = 0; k <= 16; ++k) g.stiffness_N_m.push_back(50.0 * std::pow(2.0, 0.5 * k));
+  g.damping_N_s_m = {0.0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
+  return g;
+}
+
+bool zwidth_stable(const scenes::ZWidthTrial& t) {
+  return t.touched && t.judged_losses == 0 && t.mean_penetration_m > 0.0 &&
+         (t.amplitude_m < kZWidthStillAmplitude_m || t.amplitude_m < kZWidthDecay * t.earlier_amplitude_m);
+}
+
+bool zwidth_passive(const scenes::ZWidthTrial& t) { return t.generated_J <= kZWidthGeneratedPart * t.taken_J; }
+
+double ZWidthResult::colgate_schenkel_K_N_m(bool with_hand) const {
+  return 2.0 * (physical_damping_N_s_m + (with_hand ? hand_damping_N_s_m : 0.0)) / period_s();
+}
+
+double ZWidthResult::delayed_bound_K_N_m(bool with_hand) const {
+  return (physical_damping_N_s_m + (with_hand ? hand_damping_N_s_m : 0.0)) / (0.5 * period_s() + loop_delay_s);
+}
+
+bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std::string& error) {
+  DeviceChoice choice;
+  if (Status s = parse_device(o.device, choice); !s) {
+    error = s.message();
+    return false;
+  }
+  if (o.hand != "none" && o.hand != "soft" && o.hand != "firm") {
+    error = "--hand must be none, soft or firm (got '" + o.hand + "')";
+    return false;
+  }
+  if (!choice.emulated && o.hand != "none") {
+    error = "--hand " + o.hand + " is an emulated operator's; on '" + o.device +
+            "' give --hand none and let go of the grip while the probe runs";
+    return false;
+  }
+  if (o.grid.stiffness_N_m.empty() || o.grid.damping_N_s_m.empty()) {
+    error = "the grid has no points";
+    return false;
+  }
+  std::vector<scenes::ZWidthPoint> points;
+  for (double B : o.grid.damping_N_s_m)
+    for (double K : o.grid.stiffness_N_m) points.push_back({K, B});
+  const scenes::ZWidthSchedule schedule;
+  const scenes::SceneKind kind = scenes::zwidth_kind(points, schedule);
+
+  SessionOptions so;
+  so.config = o.config;
+  so.clock = choice.emulated ? "simulated" : "real";
+  so.kind = &kind;
+  so.scripted = choice.emulated;
+  so.hand = feel_for(o.hand);
+  so.duration = from_seconds(schedule.lead_s + double(points.size()) * schedule.trial_s() + schedule.lift_s);
+  Session session(so);
+  if (!session.open(scenes::ZWidthProbe::kName, o.device, error)) return false;
+  out << "demo zwidth: " << points.size() << " contacts (" << o.grid.stiffness_N_m.size() << " stiffnesses x "
+      << o.grid.damping_N_s_m.size() << " dampings) on " << session.device_name() << ", hand " << o.hand << ", "
+      << o.config.rate_hz << " Hz, " << to_seconds(so.duration) << " s of " << so.clock << " time\n"
+      << std::flush;
+  std::ostringstream report, problems;
+  const int code = session.run_and_report(report, problems);
+  r.loop_report = report.str();
+  if (code != 0) {
+    error = problems.str().empty() ? "the sweep did not run to its end" : problems.str();
+    while (!error.empty() && error.back() == '\n') error.pop_back();
+    return false;
+  }
+  const auto& probe = static_cast<const scenes::ZWidthProbe&>(*session.scene());
+  r.device = session.device_name();
+  r.hand = o.hand;
+  r.rate_Hz = o.config.rate_hz;
+  const Vec3 rest(0, 0, schedule.floor_m);
+  r.physical_damping_N_s_m = session.rig()->mechanism_damping_N_s_m(rest, Vec3::UnitZ());
+  r.hand_damping_N_s_m = o.hand == "none" ? 0.0 : so.hand.grip.damping_N_s_m * (choice.kind == DeviceKind::kDualFalcon ? 2 : 1);
+  const double T = 1.0 / o.config.rate_hz;
+  const double latency = choice.emulated ? to_seconds(devices::EmulatorOptions{}.reply_latency) : T;
+  r.loop_delay_s = std::max(1.0, std::ceil(latency / T - 1e-9)) * T;
+  r.grid_step = o.grid.stiffness_N_m.size() > 1 ? o.grid.stiffness_N_m[1] / o.grid.stiffness_N_m[0] : 0.0;
+  r.points.clear();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    ZWidthPointResult p;
+    p.point = points[i];
+    p.trial = probe.trials()[i];
+    p.stable = zwidth_stable(p.trial);
+    p.passive = zwidth_passive(p.trial);
+    r.points.push_back(p);
+  }
+  r.max_stable_K_at_B0_N_m = 0.0;
+  if (o.grid.damping_N_s_m.front() == 0.0) {
+    for (const ZWidthPointResult& p : r.points) {
+      if (p.point.damping_N_s_m != 0.0) continue;
+      if (!p.stable) break;
+      r.max_stable_K_at_B0_N_m = p.point.stiffness_N_m;
+    }
+  }
+  return true;
+}
+
+namespace {
+
+Image zwidth_plot(const ZWidthResult& r) {
+  using engine::kPalette;
+  using engine::PlotPanel;
+  using engine::PlotSeries;
+  using Mark = PlotSeries::Mark;
+  char title[200];
+  std::snprintf(title, sizeof title, "Z-width of %s at %g Hz, %s: the wall's stiffness K against its damping B",
+                r.device.c_str(), r.rate_Hz, r.hand == "none" ? "no hand" : (r.hand + " hand").c_str());
+  PlotPanel p{title, "virtual damping B [N s/m]", "K [N/m]", {}};
+  p.log_y = true;
+  PlotSeries stable{"stable", {}, {}, kPalette[2]};
+  stable.mark = Mark::kDot;
+  PlotSeries unstable{"unstable", {}, {}, kPalette[1]};
+  unstable.mark = Mark::kCross;
+  PlotSeries active{"wall generated energy", {}, {}, {40, 40, 40}};
+  active.mark = Mark::kRing;
+  active.size = 16.0;
+  for (const ZWidthPointResult& q : r.points) {
+    PlotSeries& s = q.stable ? stable : unstable;
+    s.x.push_back(q.point.damping_N_s_m);
+    s.y.push_back(q.point.stiffness_N_m);
+    if (!q.passive) {
+      active.x.push_back(q.point.damping_N_s_m);
+      active.y.push_back(q.point.stiffness_N_m);
+    }
+  }
+  // Colgate and Schenkel: K = 2 (b - B) / T, for B < b (the device's b, and with the hand's)
+  // (drawn over the grid's stiffnesses: on a log axis it falls to K = 0 at B = b)
+  double k_lo = INFINITY, k_hi = 0.0;
+  for (const ZWidthPointResult& q : r.points) k_lo = std::min(k_lo, q.point.stiffness_N_m), k_hi = std::max(k_hi, q.point.stiffness_N_m);
+  auto bound = [&](double b, const std::string& label, Rgb colour) {
+    PlotSeries line{label, {}, {}, colour};
+    line.width = 2.5;
+    const double top = r.points.empty() ? 1.0 : r.points.back().point.damping_N_s_m;
+    for (int i = 0; i <= 400; ++i) {
+      const double B = std::min(b, top) * i / 400.0;
+      const double K = 2.0 * (b - B) / r.period_s();
+      if (K < 0.7 * k_lo) break;
+      if (K > 1.4 * k_hi) continue;
+      line.x.push_back(B);
+      line.y.push_back(K);
+    }
+    return line;
+  };
+  char label[96];
+  std::snprintf(label, sizeof label, "b > KT/2 + |B|, b = %.2f", r.physical_damping_N_s_m);
+  p.series.push_back(bound(r.physical_damping_N_s_m, label, kPalette[0]));
+  if (r.hand_damping_N_s_m > 0.0) {
+    std::snprintf(label, sizeof label, "with the hand's, b = %.2f", r.physical_damping_N_s_m + r.hand_damping_N_s_m);
+    p.series.push_back(bound(r.physical_damping_N_s_m + r.hand_damping_N_s_m, label, kPalette[5]));
+  }
+  p.series.push_back(stable);
+  p.series.push_back(unstable);
+  p.series.push_back(active);
+  const scenes::VirtualWallParams shipped;
+  PlotSeries defaults{"wall defaults", {shipped.damping_N_s_m}, {shipped.stiffness_N_m}, kPalette[3]};
+  defaults.mark = Mark::kDiamond;
+  defaults.size = 22.0;
+  p.series.push_back(defaults);
+  return engine::render_plot({p}, 1200, 800);
+}
+
+}  // namespace
+
+Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, std::ostream& out) {
+  const char* header =
+      "K_N_m,B_N_s_m,stable,passive,touched,amplitude_m,earlier_amplitude_m,mean_penetration_m,contact_losses,judged_losses,"
+      "generated_J,taken_J,peak_force_N,limited_ticks\n";
+  Status status = engine::write_figure_and_csv(
+      folder / kPlot, zwidth_plot(r), folder / kCsv, header, r.points.size(),
+      [&](std::ostream& f, std::size_t i) {
+        const ZWidthPointResult& p = r.points[i];
+        f << p.point.stiffness_N_m << ',' << p.point.damping_N_s_m << ',' << int(p.stable) << ',' << int(p.passive)
+          << ',' << int(p.trial.touched) << ',' << p.trial.amplitude_m << ',' << p.trial.earlier_amplitude_m << ',' << p.trial.mean_penetration_m << ','
+          << p.trial.contact_losses << ',' << p.trial.judged_losses << ',' << p.trial.generated_J << ',' << p.trial.taken_J << ','
+          << p.trial.peak_force_N << ',' << p.trial.limited_ticks << '\n';
+      },
+      out);
+  const bool hand = r.hand_damping_N_s_m > 0.0;
+  nlohmann::json j;
+  j["device"] = r.device;
+  j["rate_Hz"] = r.rate_Hz;
+  j["hand"] = r.hand;
+  j["physical_damping_Ns_m"] = r.physical_damping_N_s_m;
+  j["physical_damping_source"] =
+      "the emulator's joint friction (2e-3 N m s/rad a motor joint) reflected through each Falcon's Jacobian at the "
+      "floor's centre, along its normal";
+  j["hand_damping_Ns_m"] = r.hand_damping_N_s_m;
+  j["loop_delay_s"] = r.loop_delay_s;
+  j["max_stable_K_at_B0_N_m"] = r.max_stable_K_at_B0_N_m;
+  j["grid_step"] = r.grid_step;
+  j["colgate_schenkel_K_at_B0_N_m"] = r.colgate_schenkel_K_N_m(hand);
+  j["delayed_bound_K_at_B0_N_m"] = r.delayed_bound_K_N_m(hand);
+  int stable = 0, passive = 0;
+  for (const ZWidthPointResult& p : r.points) stable += p.stable, passive += p.passive;
+  j["points"] = r.points.size();
+  j["stable_points"] = stable;
+  j["passive_points"] = passive;
+  j["criterion"] = "stable: over the contact's last 0.5 s the tool never leaves the floor, and its height varies by "
+                   "under 0.3 mm peak to peak or by under 0.8 of what it varied by over the 0.5 s before; passive: what the passivity observer counted the wall dissipating never fell by more than 2 % of what "
+                   "the contact took in";
+  {
+    const std::filesystem::path path = folder / kSummary;
+    std::ofstream f(path);
+    f << j.dump(2) << '\n';
+    f.close();
+    if (!f) {
+      const std::string why = std::strerror(errno);
+      const Status failed = Status::error("could not write '" + path.string() + "': " + why);
+      status = status ? failed : Status::error(status.message() + "; " + failed.message());
+    } else {
+      out << "wrote " << path.string() << '\n';
+    }
+  }
+  out << std::setprecision(4) << "result: " << stable << " of " << r.points.size() << " contacts stable; at B = 0 up to K = "
+      << r.max_stable_K_at_B0_N_m << " N/m (grid step x" << r.grid_step << "); Colgate and Schenkel's 2b/T = "
+      << r.colgate_schenkel_K_N_m(hand) << " N/m for b = " << r.physical_damping_N_s_m + (hand ? r.hand_damping_N_s_m : 0.0)
+      << " N s/m" << (hand ? " (the device's and the hand's)" : "") << ", with the loop's " << 1e3 * r.loop_delay_s
+      << " ms delay b/(T/2 + d) = " << r.delayed_bound_K_N_m(hand) << " N/m\n";
+  return status;
+}
+
+}  // namespace falconry::app

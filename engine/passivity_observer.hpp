@@ -1,0 +1,82 @@
+// The time-domain passivity observer of Hannaford and Ryu (2002) on one
+// device port, and their passivity controller, which adds the damping the
+// observer says is missing (off unless asked for).
+//
+// The port is the device's tool: the wrench the device rendered, and the
+// tool's motion. What the observer counts is the work the hand did on the
+// device since it started: each tick, the wrench sent the tick before (a
+// zero-order hold keeps it on the motors until the next command) times the
+// displacement since then,
+//     E(n) = -sum_k  F(k-1) . (x(k) - x(k-1))  +  tau(k-1) . theta(k-1 -> k).
+// E >= 0 at every n is passivity: the device never gave back more than it took
+// (a spring's stored energy is in E until it returns). E < 0: the rendering
+// has generated E of energy. With the held wrench against the displacement
+// that follows it, a zero-order-held spring shows the energy it really adds
+// (K/2 per squared step), which a backward-difference observer, F(k) against
+// x(k) - x(k-1), would hide. Plain data and arithmetic: no allocation.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "core/eigen_types.hpp"
+
+namespace falconry::engine {
+
+// what the observer has counted, joules
+struct PortEnergy {
+  double translation_J = 0.0;
+  double rotation_J = 0.0;
+  double total_J() const { return translation_J + rotation_J; }
+};
+
+class PassivityObserver {
+ public:
+  // forgets the pose, the held wrench and the energy
+  void reset() { *this = PassivityObserver(); }
+  // the tool's pose read this tick, before its wrench is sent
+  void observe(const Vec3& position_m, const Eigen::Quaterniond& orientation);
+  // no pose this tick (a fault): the next pose starts a new count of motion
+  // (the held wrench was zero while it lasted: the runtime sends none)
+  void lose_pose() { has_pose_ = false; }
+  // the wrench the device rendered this tick, held until the next
+  void sent(const Vec3& force_N, const Vec3& torque_Nm) {
+    held_force_N_ = force_N;
+    held_torque_Nm_ = torque_Nm;
+  }
+
+  const PortEnergy& energy() const { return energy_; }
+  // the tool's motion over the last tick (zero before two poses)
+  const Vec3& step_m() const { return step_m_; }
+  const Vec3& turn_rad() const { return turn_rad_; }
+
+ private:
+  PortEnergy energy_{};
+  Vec3 last_position_m_ = Vec3::Zero();
+  Eigen::Quaterniond last_orientation_ = Eigen::Quaterniond::Identity();
+  Vec3 held_force_N_ = Vec3::Zero();
+  Vec3 held_torque_Nm_ = Vec3::Zero();
+  Vec3 step_m_ = Vec3::Zero();
+  Vec3 turn_rad_ = Vec3::Zero();
+  bool has_pose_ = false;
+};
+
+// Hannaford and Ryu's passivity controller: when the observed energy is
+// negative, a damper on the port's motion that dissipates it within one tick,
+// alpha = -E / (T |v|^2), capped (a tool almost at rest would otherwise ask for
+// an unbounded damper; the force guard's limits still apply after it).
+struct PassivityControl {
+  Wrench wrench{};                  // add to the task's wrench, before the guard
+  double damping_N_s_m = 0.0;       // alpha on translation, this tick
+  double damping_Nm_s_rad = 0.0;    // and on rotation
+};
+
+// Chosen caps: the wall's damping slider's top and twice the coupling's
+// rotational damper of seed 000's Table 1 (1.2 N m s/rad).
+inline constexpr double kMaxControllerDamping_N_s_m = 40.0;
+inline constexpr double kMaxControllerDamping_Nm_s_rad = 2.4;
+
+// the controller's wrench for this tick, from what `observer` counted up to
+// the pose it was given this tick and the tool's motion over the last period
+PassivityControl passivity_control(const PassivityObserver& observer, double period_s);
+
+}  // namespace falconry::engine
