@@ -28,6 +28,7 @@ add_library(falconry_app STATIC
   experiment_command.cpp
   needle_experiment.cpp
   zwidth_demo.cpp
+  coupling_demo.cpp
   demo_command.cpp
   panel.cpp
   mouse_drag.cpp

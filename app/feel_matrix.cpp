@@ -15,14 +15,6 @@
 
 namespace falconry::app {
 
-namespace {
-
-// rms, and rms and power share above about 30 Hz: what is left of each
-// component after a centred moving average over 33 ms (a box's first null)
-struct Spectrum {
-  double rms = 0.0, buzz = 0.0, share = 0.0;
-};
-
 Spectrum spectrum(const std::vector<Vec3>& x, double dt_s) {
   Spectrum s;
   const auto half = static_cast<std::size_t>(std::lround(0.0165 / dt_s));
@@ -47,8 +39,6 @@ Spectrum spectrum(const std::vector<Vec3>& x, double dt_s) {
   s.share = hf + lf > 0.0 ? hf / (hf + lf) : 0.0;  // of the varying part's power: 0 to 1
   return s;
 }
-
-}  // namespace
 
 const char* to_string(FeelHand h) {
   switch (h) {

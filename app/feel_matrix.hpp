@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/eigen_types.hpp"
+
 namespace falconry::app {
 
 // The hands (chosen):
@@ -50,6 +52,14 @@ struct FeelResult {
   bool ball_dropped = false;                 // and whether a ball ever dropped (the plate was level for 0.3 s)
   int insertions = -1, insertions_in_wax = -1;  // the needle's
 };
+
+// rms, and rms and power share above about 30 Hz: what is left of each
+// component after a centred moving average over 33 ms (a box's first null),
+// for samples `dt_s` apart
+struct Spectrum {
+  double rms = 0.0, buzz = 0.0, share = 0.0;
+};
+Spectrum spectrum(const std::vector<Vec3>& x, double dt_s);
 
 // `seconds` of simulated time (the needle: its scripted plan's length)
 FeelResult run_feel(const FeelCase& c, const std::string& device, FeelHand hand, double seconds = 20.0,

@@ -51,19 +51,13 @@ Vec3 needle_axis(const NeedleView& v) {
   return q.normalized() * Vec3::UnitX();
 }
 
-// the forces resisting the insertion (along the needle, toward its holder):
-// the sensor's and the displayed
-struct Resisting {
-  double sensor_N = 0.0, shown_N = 0.0;
-};
+}  // namespace
 
 Resisting resisting(const engine::HapticSnapshot& s) {
   const NeedleView v = engine::read_view<NeedleView>(s);
   const Vec3 axis = needle_axis(v);
   return Resisting{-Eigen::Map<const Vec3>(v.sensor_force_N.data()).dot(axis), -s.force_N.dot(axis)};
 }
-
-}  // namespace
 
 Status write_needle_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                             std::ostream& out) {

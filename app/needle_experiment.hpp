@@ -29,6 +29,13 @@ inline constexpr double kFigureMinSpan_mN = 20.0;
 // and of a position axis, in mm
 inline constexpr double kFigureMinSpan_mm = 10.0;
 
+// the forces resisting the insertion (along the needle, toward its holder):
+// the sensor's and the displayed, of a needle scene's snapshot
+struct Resisting {
+  double sensor_N = 0.0, shown_N = 0.0;
+};
+Resisting resisting(const engine::HapticSnapshot& s);
+
 Status write_needle_results(const std::filesystem::path& folder, const std::vector<engine::HapticSnapshot>& rows,
                             std::ostream& out);
 

@@ -136,12 +136,13 @@ void for_ticks(double lo, double hi, double step, Each&& each) {
 void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right, int bottom) {
   // on a logarithmic axis everything below is in decades (log10 of the value)
   auto fy = [&](double y) { return !panel.log_y ? y : y > 0.0 ? std::log10(y) : NAN; };
+  auto fx = [&](double x) { return !panel.log_x ? x : x > 0.0 ? std::log10(x) : NAN; };
   double x_min = INFINITY, x_max = -INFINITY, y_min = INFINITY, y_max = -INFINITY;
   for (const PlotSeries& s : panel.series) {
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(fy(s.y[i]))) continue;
-      x_min = std::min(x_min, s.x[i]);
-      x_max = std::max(x_max, s.x[i]);
+      if (!std::isfinite(fx(s.x[i])) || !std::isfinite(fy(s.y[i]))) continue;
+      x_min = std::min(x_min, fx(s.x[i]));
+      x_max = std::max(x_max, fx(s.x[i]));
       if (s.x[i] < panel.fit_from_x) continue;
       y_min = std::min(y_min, fy(s.y[i]));
       y_max = std::max(y_max, fy(s.y[i]));
@@ -163,7 +164,8 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
   for (const PlotSeries& s : panel.series) marks = marks || s.mark != PlotSeries::Mark::kLine;
   if (marks) {
     const double x_pad = 0.04 * (x_max - x_min);
-    x_min -= x_pad, x_max += x_pad;
+    // and a label's room beside the rightmost
+    x_min -= x_pad, x_max += panel.labels.empty() ? x_pad : 3.0 * x_pad;
   }
 
   // the legend goes beside the title, right-aligned; when both do not fit,
@@ -203,26 +205,37 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
   auto Y = [&](double y) { return ay1 - (y - y_min) / (y_max - y_min) * (ay1 - ay0); };
 
   const double xs = tick_step(x_max - x_min, 8), ys = tick_step(y_max - y_min, 5);
-  for_ticks(x_min, x_max, xs, [&](double t) {
-    c.line(X(t), ay0, X(t), ay1, kGrid, 1.0);
-    const std::string l = tick_label(t, xs);
-    c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
-  });
-  if (panel.log_y) {
-    // a grid line at 1, 2 and 5 of each decade, labelled at each decade (and
-    // at 2 and 5 when the axis spans under two decades)
-    const bool few = y_max - y_min < 2.0;
-    for (int decade = int(std::floor(y_min)); decade <= int(std::ceil(y_max)); ++decade) {
+  // a logarithmic axis' grid: 1, 2 and 5 of each decade, each decade
+  // labelled (and 2 and 5 when the axis spans under two decades)
+  auto log_ticks = [](double lo, double hi, auto&& each) {
+    const bool few = hi - lo < 2.0;
+    for (int decade = int(std::floor(lo)); decade <= int(std::ceil(hi)); ++decade) {
       for (double m : {1.0, 2.0, 5.0}) {
         const double t = decade + std::log10(m);
-        if (t < y_min || t > y_max) continue;
-        c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
-        if (m != 1.0 && !few) continue;
-        char l[32];
-        std::snprintf(l, sizeof l, "%g", m * std::pow(10.0, decade));
-        c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
+        if (t < lo || t > hi) continue;
+        char l[32] = "";
+        if (m == 1.0 || few) std::snprintf(l, sizeof l, "%g", m * std::pow(10.0, decade));
+        each(t, std::string(l));
       }
     }
+  };
+  if (panel.log_x) {
+    log_ticks(x_min, x_max, [&](double t, const std::string& l) {
+      c.line(X(t), ay0, X(t), ay1, kGrid, 1.0);
+      c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
+    });
+  } else {
+    for_ticks(x_min, x_max, xs, [&](double t) {
+      c.line(X(t), ay0, X(t), ay1, kGrid, 1.0);
+      const std::string l = tick_label(t, xs);
+      c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
+    });
+  }
+  if (panel.log_y) {
+    log_ticks(y_min, y_max, [&](double t, const std::string& l) {
+      c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
+      c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
+    });
   } else {
     for_ticks(y_min, y_max, ys, [&](double t) {
       c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
@@ -255,14 +268,19 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     const std::size_t n = std::min(s.x.size(), s.y.size());
     if (s.mark != PlotSeries::Mark::kLine) {
       for (std::size_t i = 0; i < n; ++i)
-        if (std::isfinite(s.x[i]) && std::isfinite(fy(s.y[i]))) c.mark(X(s.x[i]), Y(clip(fy(s.y[i]))), s.mark, s.size, s.color);
+        if (std::isfinite(fx(s.x[i])) && std::isfinite(fy(s.y[i])))
+          c.mark(X(fx(s.x[i])), Y(clip(fy(s.y[i]))), s.mark, s.size, s.color);
       continue;
     }
     for (std::size_t i = 1; i < n; ++i) {
-      const double a = fy(s.y[i - 1]), b = fy(s.y[i]);
-      if (!std::isfinite(a) || !std::isfinite(b)) continue;
-      c.line(X(s.x[i - 1]), Y(clip(a)), X(s.x[i]), Y(clip(b)), s.color, s.width);
+      const double a = fy(s.y[i - 1]), b = fy(s.y[i]), xa = fx(s.x[i - 1]), xb = fx(s.x[i]);
+      if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(xa) || !std::isfinite(xb)) continue;
+      c.line(X(xa), Y(clip(a)), X(xb), Y(clip(b)), s.color, s.width);
     }
+  }
+  for (const PlotPanel::Label& l : panel.labels) {
+    if (!std::isfinite(fx(l.x)) || !std::isfinite(fy(l.y))) continue;
+    c.text(int(X(fx(l.x))) + 10, int(Y(fy(l.y))) - 16, l.text, kInk);
   }
   if (clipped) {
     char note[160];

@@ -37,8 +37,15 @@ struct PlotPanel {
   // under what matters (a sub-milli-newton-metre noise) is drawn as the near
   // flat line it is, not stretched over the panel
   double min_y_span = 0.0;
-  // a logarithmic y axis (its samples must be > 0; the others are not drawn)
+  // logarithmic axes (their samples must be > 0; the others are not drawn)
+  bool log_x = false;
   bool log_y = false;
+  // text beside a point of the panel (its axes' units), drawn after the series
+  struct Label {
+    double x = 0.0, y = 0.0;
+    std::string text;
+  };
+  std::vector<Label> labels{};
 };
 
 // A fixed palette that reads on white and for common colour blindness (Okabe-Ito).
