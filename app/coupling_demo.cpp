@@ -248,18 +248,7 @@ Status write_coupling(const std::filesystem::path& folder, const CouplingResult&
   }
   j["criterion"] = "stable: no buzz the hand feels (over 10 % of the displayed force's varying power above 30 Hz and "
                    "over 20 mN rms), never cut at the force limit, and the slave never out of reach";
-  const std::filesystem::path path = folder / kSummary;
-  {
-    std::ofstream f(path);
-    f << j.dump(2) << '\n';
-    f.close();
-    if (!f) {
-      const Status failed = Status::error("could not write '" + path.string() + "': " + std::strerror(errno));
-      status = status ? failed : Status::error(status.message() + "; " + failed.message());
-    } else {
-      out << "wrote " << path.string() << '\n';
-    }
-  }
+  status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
   out << std::setprecision(3);
   for (const CouplingPoint& p : r.points) {
     if (p.damping_factor != 1.0) continue;

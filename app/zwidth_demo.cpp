@@ -229,21 +229,10 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
   j["stable_points"] = stable;
   j["passive_points"] = passive;
   j["criterion"] = "stable: over the contact's last 0.5 s the tool never leaves the floor, and its height varies by "
-                   "under 0.3 mm peak to peak or by under 0.8 of what it varied by over the 0.5 s before; passive: what the passivity observer counted the wall dissipating never fell by more than 2 % of what "
-                   "the contact took in";
-  {
-    const std::filesystem::path path = folder / kSummary;
-    std::ofstream f(path);
-    f << j.dump(2) << '\n';
-    f.close();
-    if (!f) {
-      const std::string why = std::strerror(errno);
-      const Status failed = Status::error("could not write '" + path.string() + "': " + why);
-      status = status ? failed : Status::error(status.message() + "; " + failed.message());
-    } else {
-      out << "wrote " << path.string() << '\n';
-    }
-  }
+                   "under 0.3 mm peak to peak or by under 0.8 of what it varied by over the 0.5 s before; passive: "
+                   "what the passivity observer counted the wall dissipating never fell by more than 2 % of what the "
+                   "contact took in";
+  status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
   out << std::setprecision(4) << "result: " << stable << " of " << r.points.size() << " contacts stable; at B = 0 up to K = "
       << r.max_stable_K_at_B0_N_m << " N/m (grid step x" << r.grid_step << "); Colgate and Schenkel's 2b/T = "
       << r.colgate_schenkel_K_N_m(hand) << " N/m for b = " << r.physical_damping_N_s_m + (hand ? r.hand_damping_N_s_m : 0.0)

@@ -119,6 +119,19 @@ void Recorder::drain() {
   file_.flush();
 }
 
+Status write_summary(const std::filesystem::path& path, const std::string& text, const Status& so_far,
+                     std::ostream& out) {
+  std::ofstream f(path);
+  f << text;
+  f.close();
+  if (f) {
+    out << "wrote " << path.string() << '\n';
+    return so_far;
+  }
+  const std::string failed = "could not write '" + path.string() + "': " + std::strerror(errno);
+  return Status::error(so_far ? failed : so_far.message() + "; " + failed);
+}
+
 Status write_csv(const std::filesystem::path& csv, const char* header, std::size_t rows,
                  const std::function<void(std::ostream&, std::size_t)>& row) {
   std::ofstream f;

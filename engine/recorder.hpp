@@ -45,6 +45,11 @@ Status write_figure_and_csv(const std::filesystem::path& png, const Image& figur
                             const char* header, std::size_t rows,
                             const std::function<void(std::ostream&, std::size_t)>& row, std::ostream& out);
 
+// A small text file (a run's summary), said on `out` when written; a failure
+// is added to `so_far` (the figure's and the CSV's) rather than replacing it.
+Status write_summary(const std::filesystem::path& path, const std::string& text, const Status& so_far,
+                     std::ostream& out);
+
 class Recorder {
  public:
   // 2^15 rows: half a minute at 1 kHz of slack for a stalled disk
