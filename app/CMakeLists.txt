@@ -29,7 +29,9 @@ add_library(falconry_app STATIC
   needle_experiment.cpp
   zwidth_demo.cpp
   coupling_demo.cpp
+  torque_display_demo.cpp
   demo_command.cpp
+  demo_runs.cpp
   panel.cpp
   mouse_drag.cpp
   feel_matrix.cpp

@@ -151,6 +151,20 @@ Status make_output_folder(const std::filesystem::path& folder) {
   return Status::ok();
 }
 
+Status check_output_names(const std::filesystem::path& folder, const std::vector<const char*>& names) {
+  for (const char* name : names) {
+    std::error_code ec;
+    const auto path = folder / name;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+      std::string m = "'";  // appended, not one expression: GCC 12's -Wrestrict misfires on the latter at -O3
+      m += path.string();
+      m += "' is there and is not a file; move it or choose another --out";
+      return Status::error(m);
+    }
+  }
+  return Status::ok();
+}
+
 Status make_run_folder(const std::filesystem::path& folder) {
   if (Status s = make_output_folder(folder); !s) return s;
   // a named pipe among the files a run writes would be found only when it

@@ -65,6 +65,9 @@ Status make_output_folder(const std::filesystem::path& folder);
 // refused if another Falconry process holds it (two runs into one folder would
 // each say "wrote" over the other's files).
 Status make_run_folder(const std::filesystem::path& folder);
+// A run's output names in `folder` that a folder or a device has taken would
+// fail only after the run: an error naming the first, before it.
+Status check_output_names(const std::filesystem::path& folder, const std::vector<const char*>& names);
 // At a failed exit: removes the folders make_output_folder made that are still
 // empty (a refused run leaves nothing behind).
 void remove_unused_output_folders();

@@ -1,8 +1,6 @@
 #include "app/coupling_demo.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -12,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/demo_runs.hpp"
 #include "app/feel_matrix.hpp"
 #include "app/needle_experiment.hpp"
 #include "app/session.hpp"
@@ -75,6 +74,8 @@ void measure(const std::vector<engine::HapticSnapshot>& rows, double rate_hz, Co
 
 }  // namespace
 
+std::vector<const char*> coupling_outputs() { return {kCsv, kPlot, kSummary}; }
+
 bool coupling_stable(const CouplingPoint& p) {
   const bool buzz = p.force_buzz_share > kBuzzShare && p.force_buzz_N > kBuzzFloor_N;
   return !buzz && p.limited_fraction == 0.0 && !p.slave_fault;
@@ -108,9 +109,11 @@ bool run_coupling(const CouplingOptions& o, CouplingResult& r, std::ostream& out
   const scenes::NeedlePlan plan = one_insertion();
   const double seconds = scenes::needle_plan_seconds(plan) + 0.5;
   out << "demo coupling: " << o.grid.stiffness_factor.size() * o.grid.damping_factor.size()
-      << " scripted insertions (coupled scheme, Table 1's K_c = " << r.table1_stiffness_N_m
-      << " N/m and B_c = " << r.table1_damping_N_s_m << " N s/m times " << o.grid.stiffness_factor.front() << " to "
-      << o.grid.stiffness_factor.back() << ") on " << r.device << ", " << seconds << " s of simulated time each\n"
+      << " scripted insertions (coupled scheme; seed 000's Table 1 K_c = " << r.table1_stiffness_N_m << " N/m times "
+      << o.grid.stiffness_factor.front() << " to " << o.grid.stiffness_factor.back() << ", B_c = "
+      << r.table1_damping_N_s_m << " N s/m times " << o.grid.damping_factor.front() << " to "
+      << o.grid.damping_factor.back() << ") on " << r.device << " at " << r.rate_Hz << " Hz, " << seconds
+      << " s of simulated time each\n"
       << std::flush;
   r.points.clear();
   for (double kf : o.grid.stiffness_factor) {
@@ -123,63 +126,36 @@ bool run_coupling(const CouplingOptions& o, CouplingResult& r, std::ostream& out
       r.points.push_back(p);
     }
   }
-  // each point its own session on its own simulated clock: two at a time (a
-  // session's thread waits on its haptic thread as much as it works)
-  std::atomic<std::size_t> next{0};
   std::vector<std::string> errors(r.points.size());
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < r.points.size();) {
-      CouplingPoint& p = r.points[i];
-      if (interrupted()) {
-        errors[i] = "stopped by a signal";
-        continue;
-      }
-      SessionOptions so;
-      so.config = o.config;
-      so.clock = "simulated";
-      so.duration = from_seconds(seconds);
-      so.keep_every = 1;
-      so.write_csv = false;
-      so.script_for = [plan](scenes::Scene& scene) {
-        return scenes::needle_player(static_cast<scenes::NeedleScene&>(scene), plan);
-      };
-      const double kf = p.stiffness_factor, bf = p.damping_factor;
-      so.adjust_settings = [&table1, kf, bf](scenes::SceneSettings& s) {
-        auto set = [&](const char* key, double value) { s.set(*s.find(key), value); };
-        set("teleoperation.scheme", 1.0);
-        set("coupling.stiffness_N_m", kf * table1.coupling.stiffness.force);
-        set("coupling.stiffness_Nm_rad", kf * table1.coupling.stiffness.moment);
-        set("coupling.damping_N_s_m", bf * table1.coupling.damping.force);
-        set("coupling.damping_Nm_s_rad", bf * table1.coupling.damping.moment);
-        set("coupling.master_damping_N_s_m", bf * table1.coupling.displayed_damping.force);
-      };
-      Session session(so);
-      std::string why;
-      if (!session.open(scenes::NeedleScene::kName, o.device, why)) {
-        errors[i] = why;
-        continue;
-      }
-      std::ostringstream report, problems;
-      if (session.run_and_report(report, problems) != 0 || session.kept().empty()) {
-        std::ostringstream e;
-        e << "the run at K_c x" << kf << ", B_c x" << bf << " failed: " << problems.str();
-        errors[i] = e.str();
-        while (!errors[i].empty() && errors[i].back() == '\n') errors[i].pop_back();
-        continue;
-      }
-      measure(session.kept(), o.config.rate_hz, p);
-      p.stable = coupling_stable(p);
-    }
-  };
-  std::thread second(work);
-  work();
-  second.join();
-  for (const std::string& e : errors) {
-    if (e.empty()) continue;
-    error = e;
-    return false;
-  }
-  return true;
+  run_two_at_a_time(r.points.size(), [&](std::size_t i) {
+    CouplingPoint& p = r.points[i];
+    if (interrupted()) return;  // not begun: left out
+    SessionOptions so = sweep_session(o.config, seconds);
+    so.script_for = [plan](scenes::Scene& scene) {
+      return scenes::needle_player(static_cast<scenes::NeedleScene&>(scene), plan);
+    };
+    const double kf = p.stiffness_factor, bf = p.damping_factor;
+    so.adjust_settings = [&table1, kf, bf](scenes::SceneSettings& s) {
+      auto set = [&](const char* key, double value) { s.set(*s.find(key), value); };
+      set("teleoperation.scheme", 1.0);
+      set("coupling.stiffness_N_m", kf * table1.coupling.stiffness.force);
+      set("coupling.stiffness_Nm_rad", kf * table1.coupling.stiffness.moment);
+      set("coupling.damping_N_s_m", bf * table1.coupling.damping.force);
+      set("coupling.damping_Nm_s_rad", bf * table1.coupling.damping.moment);
+      set("coupling.master_damping_N_s_m", bf * table1.coupling.displayed_damping.force);
+    };
+    Session session(so);
+    std::ostringstream what;
+    what << "the insertion at K_c x" << kf << ", B_c x" << bf;
+    const auto* rows = run_sweep_point(session, scenes::NeedleScene::kName, o.device, what.str(), errors[i]);
+    if (!rows) return;
+    measure(*rows, o.config.rate_hz, p);
+    p.stable = coupling_stable(p);
+    p.left_at_zero = session.rig()->device().output().force_N == Vec3::Zero() &&
+                     session.rig()->device().output().torque_Nm == Vec3::Zero();
+    p.done = true;
+  });
+  return finish_sweep(r.points, errors, r.planned_points, r.stopped_early, "insertion", error);
 }
 
 std::vector<engine::PlotPanel> coupling_panels(const CouplingResult& r) {
@@ -190,6 +166,10 @@ std::vector<engine::PlotPanel> coupling_panels(const CouplingResult& r) {
   auto map = [&](const char* title, const char* unit, double scale, double CouplingPoint::*value) {
     PlotPanel p{title, "coupling stiffness K_c [N/m]", "B_c [N s/m]", {}};
     p.log_x = p.log_y = true;
+    for (const CouplingPoint& q : r.points) {
+      if (std::find(p.x_ticks.begin(), p.x_ticks.end(), q.stiffness_N_m) == p.x_ticks.end()) p.x_ticks.push_back(q.stiffness_N_m);
+      if (std::find(p.y_ticks.begin(), p.y_ticks.end(), q.damping_N_s_m) == p.y_ticks.end()) p.y_ticks.push_back(q.damping_N_s_m);
+    }
     PlotSeries stable{"stable", {}, {}, kPalette[2]}, unstable{"buzzes, limited or faulted", {}, {}, kPalette[1]};
     stable.mark = Mark::kDot;
     unstable.mark = Mark::kCross;
@@ -203,17 +183,21 @@ std::vector<engine::PlotPanel> coupling_panels(const CouplingResult& r) {
     }
     p.series.push_back(stable);
     p.series.push_back(unstable);
-    PlotSeries table1{"Table 1", {r.table1_stiffness_N_m}, {r.table1_damping_N_s_m}, kPalette[3]};
+    PlotSeries table1{"seed 000's Table 1", {r.table1_stiffness_N_m}, {r.table1_damping_N_s_m}, kPalette[3]};
     table1.mark = Mark::kDiamond;
     table1.size = 24.0;
     p.series.push_back(table1);
     return p;
   };
   char t1[200], t2[200];
-  std::snprintf(t1, sizeof t1, "%s at %g Hz: the force the hand misses (displayed less sensed, rms in tissue)",
-                r.device.c_str(), r.rate_Hz);
+  std::snprintf(t1, sizeof t1, "needle insertion, coupled scheme, %s at %g Hz: the force the hand misses%s",
+                r.device.c_str(), r.rate_Hz, r.stopped_early ? " (stopped early)" : "");
   std::snprintf(t2, sizeof t2, "how far the slave's tip trails the master's target (rms over the insertion)");
-  return {map(t1, "N", 1.0, &CouplingPoint::force_error_rms_N), map(t2, "mm", 1e3, &CouplingPoint::position_error_rms_m)};
+  PlotPanel force = map(t1, "N", 1.0, &CouplingPoint::force_error_rms_N);
+  force.note = "each point: the displayed force less the tip sensor's, resisting the insertion, rms while in tissue";
+  PlotPanel trail = map(t2, "mm", 1e3, &CouplingPoint::position_error_rms_m);
+  trail.note = "a cross: the hand feels a buzz (over 10 % of the force's power above 30 Hz), or a limit or fault";
+  return {force, trail};
 }
 
 Status write_coupling(const std::filesystem::path& folder, const CouplingResult& r, std::ostream& out) {
@@ -240,6 +224,8 @@ Status write_coupling(const std::filesystem::path& folder, const CouplingResult&
   j["table1_Kc_N_m"] = r.table1_stiffness_N_m;
   j["table1_Bc_N_s_m"] = r.table1_damping_N_s_m;
   j["points"] = r.points.size();
+  j["complete"] = !r.stopped_early;
+  if (r.stopped_early) j["planned_points"] = r.planned_points;
   j["stable_points"] = std::count_if(r.points.begin(), r.points.end(), [](const CouplingPoint& p) { return p.stable; });
   if (table1 != r.points.end()) {
     j["table1_force_error_rms_N"] = table1->force_error_rms_N;
@@ -249,12 +235,29 @@ Status write_coupling(const std::filesystem::path& folder, const CouplingResult&
   j["criterion"] = "stable: no buzz the hand feels (over 10 % of the displayed force's varying power above 30 Hz and "
                    "over 20 mN rms), never cut at the force limit, and the slave never out of reach";
   status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
-  out << std::setprecision(3);
+  if (r.stopped_early)
+    out << "stopped early by a signal: " << r.points.size() << " of " << r.planned_points
+        << " insertions measured; the files hold only those\n";
+  const auto stable = std::count_if(r.points.begin(), r.points.end(), [](const CouplingPoint& p) { return p.stable; });
+  const auto at_zero = std::count_if(r.points.begin(), r.points.end(), [](const CouplingPoint& p) { return p.left_at_zero; });
+  out << std::setprecision(3) << "result: " << stable << " of " << r.points.size() << " insertions stable; "
+      << (at_zero == static_cast<long>(r.points.size()) ? "every run ended with the master at zero force"
+                                                          : "a run ended with the master NOT at zero force")
+      << "\nat Table 1's B_c (" << r.table1_damping_N_s_m << " N s/m):\n";
   for (const CouplingPoint& p : r.points) {
     if (p.damping_factor != 1.0) continue;
-    out << "K_c x" << p.stiffness_factor << " (" << p.stiffness_N_m << " N/m): force error " << p.force_error_rms_N
+    out << "  K_c x" << p.stiffness_factor << " (" << p.stiffness_N_m << " N/m): force error " << p.force_error_rms_N
         << " N rms of " << p.sensor_rms_N << ", tip " << 1e3 * p.position_error_rms_m << " mm behind, "
         << (p.stable ? "stable" : "NOT stable") << '\n';
+  }
+  for (const CouplingPoint& p : r.points) {
+    if (p.stable) continue;
+    out << "NOT stable: K_c " << p.stiffness_N_m << " N/m, B_c " << p.damping_N_s_m << " N s/m ("
+        << (p.slave_fault ? "the slave faulted"
+            : p.limited_fraction > 0 ? "the force was cut at its limit"
+                                     : "a buzz of " + std::to_string(static_cast<int>(std::lround(1e3 * p.force_buzz_N))) +
+                                           " mN above 30 Hz")
+        << ")\n";
   }
   return status;
 }

@@ -50,6 +50,8 @@ struct CouplingPoint {
   bool slave_fault = false;
   bool reached_wax = false;
   bool stable = false;
+  bool done = false;  // its insertion ran to its end (a signal may stop the sweep first)
+  bool left_at_zero = false;  // the master's output at the run's end
 };
 
 // The stated criterion: stable when the hand feels no buzz (feel_matrix's
@@ -62,10 +64,16 @@ struct CouplingResult {
   double rate_Hz = 0.0;
   double table1_stiffness_N_m = 0.0, table1_damping_N_s_m = 0.0;
   std::vector<CouplingPoint> points;
+  // a signal ended the sweep: only the points it finished are in `points`
+  bool stopped_early = false;
+  std::size_t planned_points = 0;
 };
 
 // the picture's two maps (force error, position error), Table 1's point marked on each
 std::vector<engine::PlotPanel> coupling_panels(const CouplingResult& result);
+
+// the files write_coupling writes
+std::vector<const char*> coupling_outputs();
 
 bool run_coupling(const CouplingOptions& options, CouplingResult& result, std::ostream& out, std::string& error);
 // coupling.csv, coupling.png and coupling_summary.json into `folder`, the summary on `out`

@@ -5,6 +5,8 @@
 
 #include "app/coupling_demo.hpp"
 #include "app/device_rig.hpp"
+#include "app/session.hpp"
+#include "app/torque_display_demo.hpp"
 #include "app/zwidth_demo.hpp"
 
 namespace falconry::app {
@@ -14,6 +16,9 @@ const std::vector<DemoInfo>& demo_list() {
       {"zwidth",
        "the stiffness and damping a device renders stably (its Z-width), touched at each point of a grid, against "
        "Colgate and Schenkel's passivity bound b > KT/2 + |B|"},
+      {"torque-display",
+       "the ball and beam's torque display gain from 0 to 6, with the scripted player and a still hand: the torque "
+       "the hand gets, how often the device's limit cuts it, and whether the hand still holds the plate"},
       {"coupling",
        "seed 000's needle insertion at coupling gains around Table 1's: the force the hand misses, how far the slave "
        "trails, and where the loop buzzes"},
@@ -29,36 +34,18 @@ std::vector<std::string> demo_names() {
 
 namespace {
 
-int zwidth_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
-  ZWidthOptions z;
-  z.config = o.config;
-  if (!o.device.empty()) z.device = o.device;
-  z.hand = o.hand;
-  ZWidthResult result;
+// a demo's sweep, then its files: `run(options, result, out, error)`, then `write(folder, result, out)`
+template <class Options, class Result, class Run, class Write>
+int sweep_and_write(Options options, const DemoOptions& o, Run run, Write write, std::ostream& out, std::ostream& err) {
+  options.config = o.config;
+  if (!o.device.empty()) options.device = o.device;
+  Result result;
   std::string error;
-  if (!run_zwidth(z, result, out, error)) {
+  if (!run(options, result, out, error)) {
     err << "falconry: " << error << '\n';
-    return 2;
+    return interrupted() ? 130 : 2;
   }
-  out << result.loop_report;
-  if (Status s = write_zwidth(o.config.out, result, out); !s) {
-    err << "falconry: " << s.message() << '\n';
-    return 2;
-  }
-  return 0;
-}
-
-int coupling_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
-  CouplingOptions c;
-  c.config = o.config;
-  if (!o.device.empty()) c.device = o.device;
-  CouplingResult result;
-  std::string error;
-  if (!run_coupling(c, result, out, error)) {
-    err << "falconry: " << error << '\n';
-    return 2;
-  }
-  if (Status s = write_coupling(o.config.out, result, out); !s) {
+  if (Status s = write(o.config.out, result, out); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
@@ -75,7 +62,7 @@ int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
     err << " (falconry demo --list says what each shows)\n";
     return 2;
   }
-  if (o.name != "zwidth" && o.hand != "none") {
+  if (o.name != "zwidth" && o.hand_given) {
     err << "falconry: --hand is the zwidth demo's; the " << o.name << " demo brings its own operator: drop it\n";
     return 2;
   }
@@ -89,8 +76,28 @@ int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
-  if (o.name == "coupling") return coupling_demo(o, out, err);
-  return zwidth_demo(o, out, err);
+  // an output name taken by a folder or a device would fail only after the sweep: say so before it
+  const std::vector<const char*> outputs = o.name == "coupling"         ? coupling_outputs()
+                                           : o.name == "torque-display" ? torque_display_outputs()
+                                                                        : zwidth_outputs();
+  if (Status s = check_output_names(o.config.out, outputs); !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
+  }
+  if (o.name == "coupling")
+    return sweep_and_write<CouplingOptions, CouplingResult>({}, o, run_coupling, write_coupling, out, err);
+  if (o.name == "torque-display")
+    return sweep_and_write<TorqueDisplayOptions, TorqueDisplayResult>({}, o, run_torque_display, write_torque_display,
+                                                                      out, err);
+  ZWidthOptions z;
+  z.hand = o.hand;
+  return sweep_and_write<ZWidthOptions, ZWidthResult>(
+      z, o, run_zwidth,
+      [](const std::filesystem::path& folder, const ZWidthResult& r, std::ostream& said) {
+        said << r.loop_report;
+        return write_zwidth(folder, r, said);
+      },
+      out, err);
 }
 
 }  // namespace falconry::app

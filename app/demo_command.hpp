@@ -23,6 +23,7 @@ struct DemoOptions {
   std::string name;
   std::string device;  // empty: the demo's own
   std::string hand = "none";
+  bool hand_given = false;  // --hand was on the command line
 };
 
 // 0 when it ran, 2 on bad input or a run that failed (what on `err`)

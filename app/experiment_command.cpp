@@ -173,14 +173,11 @@ int run_experiment(const ExperimentOptions& o, std::ostream& out, std::ostream& 
     return 2;
   }
   // an output name taken by a folder or a device fails only after the run: say so before it
-  const std::array<const char*, 2> needle_outputs{kNeedleCsv, kNeedlePlot}, ball_beam_outputs{kBallBeamCsv, kBallBeamPlot};
-  for (const char* name : needle ? needle_outputs : ball_beam_outputs) {
-    std::error_code ec;
-    const auto path = o.config.out / name;
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-      err << "falconry: '" << path.string() << "' is there and is not a file; move it or choose another --out\n";
-      return 2;
-    }
+  if (Status s = check_output_names(o.config.out, needle ? std::vector<const char*>{kNeedleCsv, kNeedlePlot}
+                                                          : std::vector<const char*>{kBallBeamCsv, kBallBeamPlot});
+      !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
   }
   SessionOptions so;
   so.config = o.config;

@@ -115,7 +115,8 @@ int falconry_main(int argc, char** argv) {
   demo_cmd->fallthrough();
   app::DemoOptions demo;
   bool demo_list = false;
-  demo_cmd->add_option("name", demo.name, "which demo")->check(CLI::IsMember(app::demo_names()));
+  // the demo's name is checked by run_demo, which lists the demos and points to --list
+  demo_cmd->add_option("name", demo.name, "which demo (falconry demo --list names them)");
   demo_cmd->add_flag("--list", demo_list, "every demo, with a line on what it shows");
   demo_cmd->add_option("--hand", demo.hand,
                        "zwidth: none (the device alone), soft or firm (an emulated hand holds it)")
@@ -236,6 +237,11 @@ int falconry_main(int argc, char** argv) {
   if (cli.count("--serial") && cli.count("--device") && run.device.rfind("emulated", 0) == 0 &&
       refuse({"--serial"}, "names a real Falcon; an emulated device has none: drop it"))
     return 2;
+  // a demo on an emulated device runs on simulated time, where nothing is timed or plugged in
+  if (demo_cmd->parsed() && (!cli.count("--device") || run.device.rfind("emulated", 0) == 0) &&
+      refuse({"--spin", "--haptic-cpu", "--serial"},
+             "is for a real device on the real clock; a demo on an emulated device runs on simulated time: drop it"))
+    return 2;
   if (run.clock == "simulated" &&
       refuse({"--spin", "--haptic-cpu"}, "is for the real clock; the simulated one is not timed: drop it"))
     return 2;
@@ -267,11 +273,17 @@ int falconry_main(int argc, char** argv) {
   };
 
   if (demo_cmd->parsed() && demo_list) {
-    if (demo_cmd->count("name") || demo_cmd->count("--hand")) {
+    bool extra = demo_cmd->count("name") || demo_cmd->count("--hand");
+    for (const char* f : {"--out", "--device", "--config", "--rate", "--spin", "--haptic-cpu", "--firmware", "--serial"})
+      extra = extra || cli.count(f);
+    if (extra) {
       std::cerr << "falconry: demo --list takes nothing else; drop the rest, or drop --list to run one\n";
       return 2;
     }
-    for (const app::DemoInfo& d : app::demo_list()) std::cout << d.name << "  " << d.shows << '\n';
+    std::size_t wide = 0;
+    for (const app::DemoInfo& d : app::demo_list()) wide = std::max(wide, d.name.size());
+    for (const app::DemoInfo& d : app::demo_list())
+      std::cout << d.name << std::string(wide + 2 - d.name.size(), ' ') << d.shows << '\n';
     return written(0);
   }
   if (demo_cmd->parsed() && !demo_cmd->count("name")) {
@@ -310,6 +322,7 @@ int falconry_main(int argc, char** argv) {
   if (run_cmd->parsed()) return written(app::run_falcon(run, std::cout, std::cerr));
   if (demo_cmd->parsed()) {
     demo.config = run.config;
+    demo.hand_given = demo_cmd->count("--hand") > 0;
     if (cli.count("--device")) demo.device = run.device;
     return written(app::run_demo(demo, std::cout, std::cerr));
   }

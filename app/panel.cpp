@@ -358,13 +358,14 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     const EnergyTrend e = energy_trend(st.history);
     ImGui::PushTextWrapPos(0.0f);
     if (e.generated_J > kGeneratingMuch_J)
-      ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1), "GENERATING ENERGY: %.1f mJ over the last %.0f s. Lower the "
-                         "stiffness, add damping, or turn the passivity controller on", 1e3 * e.generated_J, e.seconds);
+      ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1), "GENERATING ENERGY: what the scene dissipated fell by %.1f mJ "
+                         "within the plot's %.0f s. Lower the stiffness, add damping, or turn the passivity "
+                         "controller on", 1e3 * e.generated_J, e.seconds);
     else if (e.generated_J > kGeneratingSome_J)
-      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "generating a little: %.1f mJ over the last %.0f s (the hand's "
-                         "damping takes it up)", 1e3 * e.generated_J, e.seconds);
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "generating a little: a fall of %.1f mJ within the plot's %.0f s "
+                         "(the hand's damping takes it up)", 1e3 * e.generated_J, e.seconds);
     else
-      ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "passive over the last %.0f s: nothing generated", e.seconds);
+      ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "passive within the plot's %.0f s: nothing generated", e.seconds);
     remember(st, "tune.energy");
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("Hannaford and Ryu's passivity observer on the tool: the work the hand did on the device, less "
@@ -375,7 +376,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     st.history.ordered(st.history.dissipated_J, d);
     for (float& v : d) v *= 1e3f;
     char overlay[96];
-    std::snprintf(overlay, sizeof overlay, "dissipated %.1f mJ", 1e3 * engine::dissipated_energy_J(*s));
+    std::snprintf(overlay, sizeof overlay, "dissipated since the start: %.1f mJ", 1e3 * engine::dissipated_energy_J(*s));
     plot_line("energy", d, overlay, 1.0f, 40);
     remember(st, "tune.energy_plot");
     bool controller = session.passivity_controller();
@@ -385,8 +386,12 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       ImGui::SetTooltip("adds a damper on the tool while the observer counts generated energy, to dissipate it "
                         "(Hannaford and Ryu 2002); off by default");
     if (s->controller_damping_N_s_m > 0.0 || s->controller_damping_Nm_s_rad > 0.0) {
-      ImGui::SameLine();
-      ImGui::Text("damping %.1f N s/m, %.2f N m s/rad", s->controller_damping_N_s_m, s->controller_damping_Nm_s_rad);
+      // it pays back what was generated since the start, not only within the plot
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::Text("paying back %.1f mJ generated since the start: damping %.1f N s/m, %.2f N m s/rad",
+                  -1e3 * std::min(0.0, s->energy_J) - 1e3 * std::min(0.0, s->energy_rotation_J),
+                  s->controller_damping_N_s_m, s->controller_damping_Nm_s_rad);
+      ImGui::PopTextWrapPos();
     }
   }
 

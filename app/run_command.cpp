@@ -58,7 +58,8 @@ Status write_plot(const std::filesystem::path& path, const std::vector<engine::H
 const std::vector<std::string> kRunFields = {
     "t_s", "tool_x_m", "tool_y_m", "tool_z_m", "tool_vx_m_s", "tool_vy_m_s", "tool_vz_m_s", "fx_N", "fy_N", "fz_N",
     "penetration_m", "joint1_Nm", "joint2_Nm", "joint3_Nm", "cmd1", "cmd2", "cmd3", "buttons", "hand_fx_N", "hand_fy_N",
-    "hand_fz_N", "period_error_us", "compute_us", "faults", "device_faults"};
+    "hand_fz_N", "energy_J", "stored_energy_J", "pc_damping_N_s_m", "period_error_us", "compute_us", "faults",
+    "device_faults"};
 
 }  // namespace
 

@@ -264,6 +264,13 @@ int Session::run_and_report(std::ostream& out, std::ostream& err) {
   return interrupted() && !began ? 130 : 2;
 }
 
+std::string Session::reason(const std::string& e) {
+  std::string r = e;
+  for (std::size_t at; (at = r.find("falconry: ")) != std::string::npos;) r.erase(at, 10);
+  while (!r.empty() && r.back() == '\n') r.pop_back();
+  return r;
+}
+
 std::string Session::exit_line() {
   if (!rig_) return "no device was opened";
   const devices::DeviceOutput& d = rig_->device().output();

@@ -83,6 +83,9 @@ class Session {
   // command's output: 0 when it ran (to its end or to a signal), 2 when it
   // failed (the reason on `err`), 130 when a signal came before it ran
   int run_and_report(std::ostream& out, std::ostream& err);
+  // what run_and_report wrote on `err`, without its "falconry: " and its
+  // newline, for a caller that says it in a message of its own
+  static std::string reason(const std::string& err_text);
   // "device left at zero force ...", from the device's last output
   std::string exit_line();
   // after the loop: what happened, for the end of a run (real-time grant,

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +30,8 @@ devices::HandFeel feel_for(const std::string& hand) {
 }
 }  // namespace
 
+std::vector<const char*> zwidth_outputs() { return {kCsv, kPlot, kSummary}; }
+
 ZWidthGrid default_zwidth_grid() {
   ZWidthGrid g;
   for (int k = 0; k <= 16; ++k) g.stiffness_N_m.push_back(50.0 * std::pow(2.0, 0.5 * k));
@@ -37,7 +40,7 @@ ZWidthGrid default_zwidth_grid() {
 }
 
 bool zwidth_stable(const scenes::ZWidthTrial& t) {
-  return t.touched && t.judged_losses == 0 && t.mean_penetration_m > 0.0 &&
+  return t.touched && t.judged_losses == 0 && t.judged_limited_ticks == 0 && t.mean_penetration_m > 0.0 &&
          (t.amplitude_m < kZWidthStillAmplitude_m || t.amplitude_m < kZWidthDecay * t.earlier_amplitude_m);
 }
 
@@ -66,6 +69,14 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
             "' give --hand none and let go of the grip while the probe runs";
     return false;
   }
+  if (o.config.limits.max_force_N < kZWidthMinForceLimit_N) {
+    std::ostringstream e;
+    e << "the Z-width probe lifts the tool against its weight and holds it on the wall: it needs a force limit of "
+         "at least "
+      << kZWidthMinForceLimit_N << " N ([safety] max_force_N is " << o.config.limits.max_force_N << ")";
+    error = e.str();
+    return false;
+  }
   if (o.grid.stiffness_N_m.empty() || o.grid.damping_N_s_m.empty()) {
     error = "the grid has no points";
     return false;
@@ -92,12 +103,14 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
   std::ostringstream report, problems;
   const int code = session.run_and_report(report, problems);
   r.loop_report = report.str();
-  if (code != 0) {
-    error = problems.str().empty() ? "the sweep did not run to its end" : problems.str();
-    while (!error.empty() && error.back() == '\n') error.pop_back();
+  const auto& probe = static_cast<const scenes::ZWidthProbe&>(*session.scene());
+  const std::size_t done = probe.completed_trials();
+  if (code != 0 || (interrupted() && done == 0)) {
+    error = interrupted() ? "stopped by a signal before the first contact was measured; nothing written"
+            : problems.str().empty() ? "the sweep did not run to its end"
+                                     : Session::reason(problems.str());
     return false;
   }
-  const auto& probe = static_cast<const scenes::ZWidthProbe&>(*session.scene());
   r.device = session.device_name();
   r.hand = o.hand;
   r.rate_Hz = o.config.rate_hz;
@@ -109,7 +122,9 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
   r.loop_delay_s = std::max(1.0, std::ceil(latency / T - 1e-9)) * T;
   r.grid_step = o.grid.stiffness_N_m.size() > 1 ? o.grid.stiffness_N_m[1] / o.grid.stiffness_N_m[0] : 0.0;
   r.points.clear();
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  r.planned_points = points.size();
+  r.stopped_early = done < points.size();
+  for (std::size_t i = 0; i < done; ++i) {
     ZWidthPointResult p;
     p.point = points[i];
     p.trial = probe.trials()[i];
@@ -118,13 +133,20 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
     r.points.push_back(p);
   }
   r.max_stable_K_at_B0_N_m = 0.0;
+  // the boundary is known once an unstable K is found, or the whole column ran
+  r.max_stable_K_at_B0_N_m = 0.0;
+  bool found = !r.stopped_early || r.points.size() >= o.grid.stiffness_N_m.size();
   if (o.grid.damping_N_s_m.front() == 0.0) {
     for (const ZWidthPointResult& p : r.points) {
       if (p.point.damping_N_s_m != 0.0) continue;
-      if (!p.stable) break;
+      if (!p.stable) {
+        found = true;
+        break;
+      }
       r.max_stable_K_at_B0_N_m = p.point.stiffness_N_m;
     }
   }
+  if (!found) r.max_stable_K_at_B0_N_m = std::numeric_limits<double>::quiet_NaN();
   return true;
 }
 
@@ -135,11 +157,27 @@ Image zwidth_plot(const ZWidthResult& r) {
   using engine::PlotPanel;
   using engine::PlotSeries;
   using Mark = PlotSeries::Mark;
-  char title[200];
-  std::snprintf(title, sizeof title, "Z-width of %s at %g Hz, %s: the wall's stiffness K against its damping B",
-                r.device.c_str(), r.rate_Hz, r.hand == "none" ? "no hand" : (r.hand + " hand").c_str());
+  char title[240];
+  std::snprintf(title, sizeof title, "Z-width of %s at %g Hz, %s: the wall's stiffness K against its damping B%s",
+                r.device.c_str(), r.rate_Hz, r.hand == "none" ? "no hand" : (r.hand + " hand").c_str(),
+                r.stopped_early ? " (stopped early: part of the grid)" : "");
   PlotPanel p{title, "virtual damping B [N s/m]", "K [N/m]", {}};
   p.log_y = true;
+  p.note = "stable: in the last 0.5 s of each 2.5 s contact it rests or rings down, on the floor, under the limit\n"
+           "ring: the passivity observer saw the wall generate over 2 % of the contact's energy";
+  // the boundary at B = 0, and the first K past it, said in numbers
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const ZWidthPointResult& q = r.points[i];
+    if (q.point.damping_N_s_m != 0.0 || q.stable) continue;
+    char text[64];
+    if (i > 0 && r.points[i - 1].stable && r.points[i - 1].point.damping_N_s_m == 0.0) {
+      std::snprintf(text, sizeof text, "%.0f N/m: the last stable at B = 0", r.points[i - 1].point.stiffness_N_m);
+      p.labels.push_back({0.0, r.points[i - 1].point.stiffness_N_m, text});
+    }
+    std::snprintf(text, sizeof text, "%.0f N/m: unstable", q.point.stiffness_N_m);
+    p.labels.push_back({0.0, q.point.stiffness_N_m, text});
+    break;
+  }
   PlotSeries stable{"stable", {}, {}, kPalette[2]};
   stable.mark = Mark::kDot;
   PlotSeries unstable{"unstable", {}, {}, kPalette[1]};
@@ -175,7 +213,7 @@ Image zwidth_plot(const ZWidthResult& r) {
     return line;
   };
   char label[96];
-  std::snprintf(label, sizeof label, "b > KT/2 + |B|, b = %.2f", r.physical_damping_N_s_m);
+  std::snprintf(label, sizeof label, "passive: b > KT/2 + B, b = %.2f", r.physical_damping_N_s_m);
   p.series.push_back(bound(r.physical_damping_N_s_m, label, kPalette[0]));
   if (r.hand_damping_N_s_m > 0.0) {
     std::snprintf(label, sizeof label, "with the hand's, b = %.2f", r.physical_damping_N_s_m + r.hand_damping_N_s_m);
@@ -197,7 +235,7 @@ Image zwidth_plot(const ZWidthResult& r) {
 Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, std::ostream& out) {
   const char* header =
       "K_N_m,B_N_s_m,stable,passive,touched,amplitude_m,earlier_amplitude_m,mean_penetration_m,contact_losses,judged_losses,"
-      "generated_J,taken_J,peak_force_N,limited_ticks\n";
+      "generated_J,taken_J,peak_force_N,limited_ticks,judged_limited_ticks\n";
   Status status = engine::write_figure_and_csv(
       folder / kPlot, zwidth_plot(r), folder / kCsv, header, r.points.size(),
       [&](std::ostream& f, std::size_t i) {
@@ -205,7 +243,7 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
         f << p.point.stiffness_N_m << ',' << p.point.damping_N_s_m << ',' << int(p.stable) << ',' << int(p.passive)
           << ',' << int(p.trial.touched) << ',' << p.trial.amplitude_m << ',' << p.trial.earlier_amplitude_m << ',' << p.trial.mean_penetration_m << ','
           << p.trial.contact_losses << ',' << p.trial.judged_losses << ',' << p.trial.generated_J << ',' << p.trial.taken_J << ','
-          << p.trial.peak_force_N << ',' << p.trial.limited_ticks << '\n';
+          << p.trial.peak_force_N << ',' << p.trial.limited_ticks << ',' << p.trial.judged_limited_ticks << '\n';
       },
       out);
   const bool hand = r.hand_damping_N_s_m > 0.0;
@@ -219,25 +257,40 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
       "floor's centre, along its normal";
   j["hand_damping_Ns_m"] = r.hand_damping_N_s_m;
   j["loop_delay_s"] = r.loop_delay_s;
-  j["max_stable_K_at_B0_N_m"] = r.max_stable_K_at_B0_N_m;
+  if (std::isfinite(r.max_stable_K_at_B0_N_m)) j["max_stable_K_at_B0_N_m"] = r.max_stable_K_at_B0_N_m;
+  else j["max_stable_K_at_B0_N_m"] = nullptr;  // a signal ended the sweep before the boundary was found
   j["grid_step"] = r.grid_step;
-  j["colgate_schenkel_K_at_B0_N_m"] = r.colgate_schenkel_K_N_m(hand);
+  j["colgate_schenkel_K_at_B0_N_m"] = r.colgate_schenkel_K_N_m(false);
+  if (hand) j["colgate_schenkel_K_at_B0_with_hand_N_m"] = r.colgate_schenkel_K_N_m(true);
   j["delayed_bound_K_at_B0_N_m"] = r.delayed_bound_K_N_m(hand);
+  j["delayed_bound_note"] =
+      "b > K (T/2 + d) + |B|: the bound with the loop's delay d (the position a force is computed from is d old), a "
+      "sufficient condition for the device's viscous damping alone; the emulated Falcon's dry friction holds it "
+      "stable past it, and the measured boundary follows 2b/T";
   int stable = 0, passive = 0;
   for (const ZWidthPointResult& p : r.points) stable += p.stable, passive += p.passive;
   j["points"] = r.points.size();
+  j["complete"] = !r.stopped_early;
+  if (r.stopped_early) j["planned_points"] = r.planned_points;
   j["stable_points"] = stable;
   j["passive_points"] = passive;
-  j["criterion"] = "stable: over the contact's last 0.5 s the tool never leaves the floor, and its height varies by "
+  j["criterion"] = "stable: over the contact's last 0.5 s the tool never leaves the floor, the force is never cut at the "
+                   "limit, and its height varies by "
                    "under 0.3 mm peak to peak or by under 0.8 of what it varied by over the 0.5 s before; passive: "
                    "what the passivity observer counted the wall dissipating never fell by more than 2 % of what the "
                    "contact took in";
   status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
-  out << std::setprecision(4) << "result: " << stable << " of " << r.points.size() << " contacts stable; at B = 0 up to K = "
-      << r.max_stable_K_at_B0_N_m << " N/m (grid step x" << r.grid_step << "); Colgate and Schenkel's 2b/T = "
-      << r.colgate_schenkel_K_N_m(hand) << " N/m for b = " << r.physical_damping_N_s_m + (hand ? r.hand_damping_N_s_m : 0.0)
-      << " N s/m" << (hand ? " (the device's and the hand's)" : "") << ", with the loop's " << 1e3 * r.loop_delay_s
-      << " ms delay b/(T/2 + d) = " << r.delayed_bound_K_N_m(hand) << " N/m\n";
+  if (r.stopped_early)
+    out << "stopped early by a signal: " << r.points.size() << " of " << r.planned_points
+        << " contacts measured; the files hold only those\n";
+  out << std::fixed << std::setprecision(0) << "result: " << stable << " of " << r.points.size()
+      << " contacts stable; at B = 0 ";
+  if (std::isfinite(r.max_stable_K_at_B0_N_m)) out << "up to K = " << r.max_stable_K_at_B0_N_m << " N/m";
+  else out << "the boundary was not reached before the signal";
+  out << std::fixed << std::setprecision(0) << " (grid step x" << std::setprecision(3) << r.grid_step
+      << std::setprecision(0) << "); Colgate and Schenkel's 2b/T = " << r.colgate_schenkel_K_N_m(hand) << " N/m for b = "
+      << std::setprecision(2) << r.physical_damping_N_s_m + (hand ? r.hand_damping_N_s_m : 0.0) << " N s/m"
+      << (hand ? " (the device's and the hand's)" : " (the device's own)") << '\n' << std::defaultfloat;
   return status;
 }
 

@@ -27,7 +27,7 @@ ZWidthGrid default_zwidth_grid();
 
 // The stated criterion: a contact is stable when, over its judged part (its
 // last 0.5 s, after 2 s to settle), the tool stays on the floor (it never
-// leaves it), and either rests (its height varies by less than
+// leaves it), the wall's force is never cut at the force limit, and either rests (its height varies by less than
 // kZWidthStillAmplitude_m peak to peak) or is still ringing down (by less
 // than kZWidthDecay of what it varied by over the half second before). A
 // limit cycle, a buzz or a bounce does neither. Chosen from the measured
@@ -75,6 +75,9 @@ struct ZWidthResult {
   double max_stable_K_at_B0_N_m = 0.0;
   double grid_step = 0.0;  // the ratio of neighbouring K: the boundary's resolution
   std::string loop_report;   // the session's report at its end
+  // a signal ended the sweep: only the points it finished are in `points`
+  bool stopped_early = false;
+  std::size_t planned_points = 0;
 
   double period_s() const { return 1.0 / rate_Hz; }
   // Colgate and Schenkel's K at B = 0, 2 b / T, for the device's b (and the hand's, when it holds)
@@ -83,8 +86,18 @@ struct ZWidthResult {
   double delayed_bound_K_N_m(bool with_hand) const;
 };
 
+// The force limit the probe needs: to lift the tool against its weight and
+// hold a stiff wall's contact (chosen: three times the heaviest emulated
+// tool's weight, the stylus' 0.6 N).
+inline constexpr double kZWidthMinForceLimit_N = 2.0;
+
 // Runs the sweep (headless; simulated time on emulated devices); false and
-// `error` on bad input or a device that does not come up.
+// `error` on bad input or a device that does not come up. A signal ends it
+// early: the points finished are kept (stopped_early), none when it came
+// before the first (false, and `error` says so).
+// the files write_zwidth writes
+std::vector<const char*> zwidth_outputs();
+
 bool run_zwidth(const ZWidthOptions& options, ZWidthResult& result, std::ostream& out, std::string& error);
 // zwidth.csv, zwidth.png and zwidth_summary.json into `folder`, and the summary on `out`
 Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& result, std::ostream& out);

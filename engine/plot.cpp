@@ -158,7 +158,9 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     y_min = m - 1, y_max = m + 1;
   }
   const double pad = 0.05 * (y_max - y_min);
-  y_min -= pad, y_max += pad;
+  // room under the samples for the note's lines
+  const double note_lines = panel.note.empty() ? 0.0 : 1.0 + double(std::count(panel.note.begin(), panel.note.end(), '\n'));
+  y_min -= pad + 0.07 * note_lines * (y_max - y_min), y_max += pad;
   // marks are drawn whole: room for half of one at each end of the x axis
   bool marks = false;
   for (const PlotSeries& s : panel.series) marks = marks || s.mark != PlotSeries::Mark::kLine;
@@ -207,7 +209,16 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
   const double xs = tick_step(x_max - x_min, 8), ys = tick_step(y_max - y_min, 5);
   // a logarithmic axis' grid: 1, 2 and 5 of each decade, each decade
   // labelled (and 2 and 5 when the axis spans under two decades)
-  auto log_ticks = [](double lo, double hi, auto&& each) {
+  auto log_ticks = [](double lo, double hi, const std::vector<double>& given, auto&& each) {
+    if (!given.empty()) {
+      for (double v : given) {
+        if (!(v > 0.0) || std::log10(v) < lo || std::log10(v) > hi) continue;
+        char l[32];
+        std::snprintf(l, sizeof l, "%g", v);
+        each(std::log10(v), std::string(l));
+      }
+      return;
+    }
     const bool few = hi - lo < 2.0;
     for (int decade = int(std::floor(lo)); decade <= int(std::ceil(hi)); ++decade) {
       for (double m : {1.0, 2.0, 5.0}) {
@@ -220,7 +231,7 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     }
   };
   if (panel.log_x) {
-    log_ticks(x_min, x_max, [&](double t, const std::string& l) {
+    log_ticks(x_min, x_max, panel.x_ticks, [&](double t, const std::string& l) {
       c.line(X(t), ay0, X(t), ay1, kGrid, 1.0);
       c.text(int(X(t)) - Canvas::text_width(l) / 2, ay1 + 6, l, kInk);
     });
@@ -232,7 +243,7 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     });
   }
   if (panel.log_y) {
-    log_ticks(y_min, y_max, [&](double t, const std::string& l) {
+    log_ticks(y_min, y_max, panel.y_ticks, [&](double t, const std::string& l) {
       c.line(ax0, Y(t), ax1, Y(t), kGrid, 1.0);
       c.text(ax0 - 8 - Canvas::text_width(l), int(Y(t)) - 6, l, kInk);
     });
@@ -278,9 +289,27 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
       c.line(X(xa), Y(clip(a)), X(xb), Y(clip(b)), s.color, s.width);
     }
   }
+  // a label on a white ground, so the marks under it do not hide it
   for (const PlotPanel::Label& l : panel.labels) {
     if (!std::isfinite(fx(l.x)) || !std::isfinite(fy(l.y))) continue;
-    c.text(int(X(fx(l.x))) + 10, int(Y(fy(l.y))) - 16, l.text, kInk);
+    const int lx = int(X(fx(l.x))) + 10, ly = int(Y(fy(l.y))) - 16;
+    c.fill_rect(lx - 3, ly - 2, lx + Canvas::text_width(l.text) + 3, ly + 16, kWhite);
+    c.text(lx, ly, l.text, kInk);
+  }
+  // the note's lines, the last just above the x axis, on a white ground
+  if (!panel.note.empty()) {
+    std::vector<std::string> lines;
+    for (std::size_t at = 0; at <= panel.note.size();) {
+      const std::size_t end = std::min(panel.note.find('\n', at), panel.note.size());
+      lines.push_back(panel.note.substr(at, end - at));
+      at = end + 1;
+    }
+    int ly = ay1 - 20 * static_cast<int>(lines.size());
+    for (const std::string& line : lines) {
+      c.fill_rect(ax0 + 5, ly - 2, ax0 + 11 + Canvas::text_width(line), ly + 18, kWhite);
+      c.text(ax0 + 8, ly, line, kInk);
+      ly += 20;
+    }
   }
   if (clipped) {
     char note[160];

@@ -46,6 +46,10 @@ struct PlotPanel {
     std::string text;
   };
   std::vector<Label> labels{};
+  // a logarithmic axis' grid and labels at these values instead of its decades (a grid's own rows)
+  std::vector<double> x_ticks{}, y_ticks{};
+  // a line of text at the plot's bottom left, inside its axes (what a mark means)
+  std::string note{};
 };
 
 // A fixed palette that reads on white and for common colour blindness (Okabe-Ito).

@@ -10,8 +10,9 @@ const std::vector<Param<BallBeamConfig>>& ball_beam_params() {
   constexpr Use setup = Use::setup;
   static const std::vector<P> table = {
       // what the hand feels: the panel's
-      {{"feel.torque_gain", "torque display gain", "", 0.0, 3.0, seed,
-        "seed 001 displays the virtual torque itself: the ball's torque, times k, times this (1), is displayed"},
+      {{"feel.torque_gain", "torque display gain", "", 0.0, 6.0, seed,
+        "seed 001 displays the virtual torque itself: the ball's torque, times k, times this (1), is displayed; up to "
+        "6, where the scripted game's torque is cut at the device's limit most of the time (demo torque-display)"},
        FALCONRY_FIELD(BallBeamConfig, torque_gain)},
       {{"feel.centring_Nm_rad", "centring spring", "N m/rad", 0.0, 0.3, chosen,
         "a spring toward the level plate: off, as in seed 001 (a still hand keeps the ball without it)"},

@@ -28,6 +28,12 @@ double ZWidthProbe::duration_s() const {
   return schedule_.lead_s + double(points_.size()) * schedule_.trial_s() + schedule_.lift_s;
 }
 
+std::size_t ZWidthProbe::completed_trials() const {
+  // a trial's contact ends a tick before the next trial's lift begins
+  const double done = (last_t_s_ - schedule_.lead_s + 2e-3) / schedule_.trial_s();
+  return done <= 0.0 ? 0 : std::min(points_.size(), static_cast<std::size_t>(done));
+}
+
 devices::HandPose ZWidthProbe::hand_aim() const {
   const double z = pressing_.load(std::memory_order_relaxed) ? schedule_.floor_m - schedule_.press_m
                                                              : schedule_.floor_m + schedule_.lift_m;
@@ -36,6 +42,7 @@ devices::HandPose ZWidthProbe::hand_aim() const {
 
 Wrench ZWidthProbe::tick(const devices::DeviceSample& s, double t_s, double) {
   const ZWidthSchedule& c = schedule_;
+  last_t_s_ = t_s;
   const double since = t_s - c.lead_s;
   const int n = static_cast<int>(points_.size());
   trial_ = since < 0.0 ? -1 : std::min(n, static_cast<int>(since / c.trial_s()));
@@ -92,7 +99,10 @@ void ZWidthProbe::annotate(engine::HapticSnapshot& s) const {
   m.generated_J = std::max(m.generated_J, most_dissipated_J_ - dissipated);
   m.taken_J = std::max(m.taken_J, s.energy_J + s.energy_rotation_J - energy_at_start_J_);
   m.peak_force_N = std::max(m.peak_force_N, s.force_N.norm());
-  if (s.faults & engine::kFaultLimited) ++m.limited_ticks;
+  if (s.faults & engine::kFaultLimited) {
+    ++m.limited_ticks;
+    if (contact_t_s_ >= judged_from_s_) ++m.judged_limited_ticks;
+  }
   const double z = s.tool_position_m.z();
   if (contact_t_s_ >= judged_from_s_ - schedule_.judged_s && contact_t_s_ < judged_from_s_) {
     if (earlier_ticks_ == 0) earlier_low_m_ = earlier_high_m_ = z;

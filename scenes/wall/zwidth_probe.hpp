@@ -62,6 +62,7 @@ struct ZWidthTrial {
   double taken_J = 0.0;          // the most the port had taken in since the contact began (the observer's count)
   double peak_force_N = 0.0;
   std::uint32_t limited_ticks = 0;  // the wrench was cut to the force limit
+  std::uint32_t judged_limited_ticks = 0;  // of which in the judged part
 };
 
 // where the probe is: which trial, and whether it lifts or touches
@@ -95,6 +96,8 @@ class ZWidthProbe final : public Scene {
   devices::HandPose hand_aim() const;
   // after the loop has stopped
   const std::vector<ZWidthTrial>& trials() const { return trials_; }
+  // how many trials ran their whole contact (all of them, unless a signal ended the run)
+  std::size_t completed_trials() const;
   const std::vector<ZWidthPoint>& points() const { return points_; }
   const ZWidthSchedule& schedule() const { return schedule_; }
 
@@ -118,6 +121,7 @@ class ZWidthProbe final : public Scene {
   mutable bool in_contact_ = false;
   double judged_from_s_ = 0.0;  // within the trial's contact
   double contact_t_s_ = 0.0;    // time into this trial's contact
+  double last_t_s_ = -1.0;      // the last tick's
 };
 
 // the probe as a kind the session can open (it is not in the registry: the

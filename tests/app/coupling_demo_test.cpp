@@ -79,7 +79,7 @@ TEST(CouplingDemo, TheMapMarksTableOnesPointOnBothPanels) {
   for (const auto& panel : panels) {
     int table1 = 0, unstable = 0;
     for (const auto& s : panel.series) {
-      if (s.label == "Table 1") {
+      if (s.label == "seed 000's Table 1") {
         ++table1;
         ASSERT_EQ(s.x.size(), 1u);
         EXPECT_EQ(s.x[0], 170.0);
@@ -105,6 +105,7 @@ TEST(CouplingDemo, ARealMasterIsToldToTryTheGainsInTheWindow) {
   DemoOptions d;
   d.name = "coupling";
   d.hand = "soft";
+  d.hand_given = true;
   std::ostringstream err;
   EXPECT_EQ(run_demo(d, out, err), 2);
   EXPECT_NE(err.str().find("--hand is the zwidth demo's"), std::string::npos) << err.str();

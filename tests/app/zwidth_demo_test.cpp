@@ -166,11 +166,29 @@ TEST(ZWidthDemo, BadInputIsRefusedBeforeAnythingRuns) {
   o.device = "falcon";
   EXPECT_FALSE(run_zwidth(o, r, out, error));
   EXPECT_NE(error.find("let go of the grip"), std::string::npos) << error;
+  // a force limit under what lifts the tool would hold nothing and call every contact stable
+  o.device = "emulated";
+  o.hand = "none";
+  o.config.limits.max_force_N = 1.0;
+  EXPECT_FALSE(run_zwidth(o, r, out, error));
+  EXPECT_NE(error.find("at least 2 N"), std::string::npos) << error;
   DemoOptions d;
   d.name = "zwidht";
   std::ostringstream err;
   EXPECT_EQ(run_demo(d, out, err), 2);
-  EXPECT_NE(err.str().find("the demos are: zwidth"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("the demos are: zwidth torque-display coupling"), std::string::npos) << err.str();
+  // an output name taken by a folder is said before the sweep, not after it
+  const fs::path dir = falconry::testing::temp("zwidth_taken");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "zwidth.png");
+  d.name = "zwidth";
+  d.config.out = dir;
+  std::ostringstream said, err2;
+  EXPECT_EQ(run_demo(d, said, err2), 2);
+  EXPECT_NE(err2.str().find("is there and is not a file"), std::string::npos) << err2.str();
+  EXPECT_FALSE(fs::exists(dir / "zwidth.csv"));
+  EXPECT_EQ(said.str().find("demo zwidth:"), std::string::npos) << "nothing ran";
+  fs::remove_all(dir);
 }
 
 }  // namespace
