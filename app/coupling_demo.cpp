@@ -22,9 +22,9 @@
 namespace falconry::app {
 
 namespace {
-constexpr const char* kCsv = "coupling.csv";
-constexpr const char* kPlot = "coupling.png";
-constexpr const char* kSummary = "coupling_summary.json";
+constexpr const char* kCouplingCsv = "coupling.csv";
+constexpr const char* kCouplingPlot = "coupling.png";
+constexpr const char* kCouplingSummary = "coupling_summary.json";
 
 // one insertion (the scripted plan's first site, vertical), as experiment needle makes it
 scenes::NeedlePlan one_insertion() {
@@ -34,7 +34,7 @@ scenes::NeedlePlan one_insertion() {
 }
 
 // the measures of one run's rows
-void measure(const std::vector<engine::HapticSnapshot>& rows, double rate_hz, CouplingPoint& p) {
+void measure_insertion(const std::vector<engine::HapticSnapshot>& rows, double rate_hz, CouplingPoint& p) {
   std::vector<Vec3> forces;
   double err2 = 0.0, sensor2 = 0.0, pos2 = 0.0, highest = -INFINITY;
   std::size_t inside = 0, after = 0, limited = 0;
@@ -74,7 +74,7 @@ void measure(const std::vector<engine::HapticSnapshot>& rows, double rate_hz, Co
 
 }  // namespace
 
-std::vector<const char*> coupling_outputs() { return {kCsv, kPlot, kSummary}; }
+std::vector<const char*> coupling_outputs() { return {kCouplingCsv, kCouplingPlot, kCouplingSummary}; }
 
 bool coupling_stable(const CouplingPoint& p) {
   const bool buzz = p.force_buzz_share > kBuzzShare && p.force_buzz_N > kBuzzFloor_N;
@@ -149,7 +149,7 @@ bool run_coupling(const CouplingOptions& o, CouplingResult& r, std::ostream& out
     what << "the insertion at K_c x" << kf << ", B_c x" << bf;
     const auto* rows = run_sweep_point(session, scenes::NeedleScene::kName, o.device, what.str(), errors[i]);
     if (!rows) return;
-    measure(*rows, o.config.rate_hz, p);
+    measure_insertion(*rows, o.config.rate_hz, p);
     p.stable = coupling_stable(p);
     p.left_at_zero = session.rig()->device().output().force_N == Vec3::Zero() &&
                      session.rig()->device().output().torque_Nm == Vec3::Zero();
@@ -205,7 +205,7 @@ Status write_coupling(const std::filesystem::path& folder, const CouplingResult&
       "stiffness_factor,damping_factor,Kc_N_m,Bc_N_s_m,stable,force_error_rms_N,sensor_rms_N,position_error_rms_m,"
       "position_error_max_m,force_buzz_N,force_buzz_share,limited_fraction,generated_J,slave_fault,reached_wax\n";
   Status status = engine::write_figure_and_csv(
-      folder / kPlot, engine::render_plot(coupling_panels(r), 1200, 1400), folder / kCsv, header, r.points.size(),
+      folder / kCouplingPlot, engine::render_plot(coupling_panels(r), 1200, 1400), folder / kCouplingCsv, header, r.points.size(),
       [&](std::ostream& f, std::size_t i) {
         const CouplingPoint& p = r.points[i];
         f << p.stiffness_factor << ',' << p.damping_factor << ',' << p.stiffness_N_m << ',' << p.damping_N_s_m << ','
@@ -234,7 +234,7 @@ Status write_coupling(const std::filesystem::path& folder, const CouplingResult&
   }
   j["criterion"] = "stable: no buzz the hand feels (over 10 % of the displayed force's varying power above 30 Hz and "
                    "over 20 mN rms), never cut at the force limit, and the slave never out of reach";
-  status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
+  status = engine::write_summary(folder / kCouplingSummary, j.dump(2) + '\n', status, out);
   if (r.stopped_early)
     out << "stopped early by a signal: " << r.points.size() << " of " << r.planned_points
         << " insertions measured; the files hold only those\n";

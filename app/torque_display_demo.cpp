@@ -16,12 +16,12 @@
 namespace falconry::app {
 
 namespace {
-constexpr const char* kCsv = "torque_display.csv";
-constexpr const char* kPlot = "torque_display.png";
-constexpr const char* kSummary = "torque_display_summary.json";
+constexpr const char* kTorqueDisplayCsv = "torque_display.csv";
+constexpr const char* kTorqueDisplayPlot = "torque_display.png";
+constexpr const char* kTorqueDisplaySummary = "torque_display_summary.json";
 const char* const kHands[2] = {"scripted", "still"};
 
-void measure(const std::vector<engine::HapticSnapshot>& rows, TorqueDisplayRun& r) {
+void measure_run(const std::vector<engine::HapticSnapshot>& rows, TorqueDisplayRun& r) {
   double tau2 = 0.0, hand2 = 0.0, off2 = 0.0;
   std::size_t n = 0, limited = 0;
   for (const engine::HapticSnapshot& s : rows) {
@@ -52,7 +52,7 @@ double first_fall(const TorqueDisplayResult& r, const std::string& hand) {
 }
 }  // namespace
 
-std::vector<const char*> torque_display_outputs() { return {kCsv, kPlot, kSummary}; }
+std::vector<const char*> torque_display_outputs() { return {kTorqueDisplayCsv, kTorqueDisplayPlot, kTorqueDisplaySummary}; }
 
 bool run_torque_display(const TorqueDisplayOptions& o, TorqueDisplayResult& r, std::ostream& out, std::string& error) {
   DeviceChoice choice;
@@ -101,7 +101,7 @@ bool run_torque_display(const TorqueDisplayOptions& o, TorqueDisplayResult& r, s
     what << "the " << run.hand << " run at gain " << gain;
     const auto* rows = run_sweep_point(session, scenes::BallBeamScene::kName, o.device, what.str(), errors[i]);
     if (!rows) return;
-    measure(*rows, run);
+    measure_run(*rows, run);
     run.done = true;
   });
   return finish_sweep(r.runs, errors, r.planned_runs, r.stopped_early, "run", error);
@@ -112,12 +112,16 @@ std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& 
   using engine::PlotPanel;
   using engine::PlotSeries;
   char title[200];
-  std::snprintf(title, sizeof title, "ball and beam on %s at %g Hz: the torque the hand gets against the display gain%s",
-                r.device.c_str(), r.rate_Hz, r.stopped_early ? " (stopped early)" : "");
+  if (r.stopped_early)
+    std::snprintf(title, sizeof title, "STOPPED EARLY, %zu of %zu runs: the torque the hand gets (%s, %g Hz)",
+                  r.runs.size(), r.planned_runs, r.device.c_str(), r.rate_Hz);
+  else
+    std::snprintf(title, sizeof title, "ball and beam on %s at %g Hz: the torque the hand gets against the display gain",
+                  r.device.c_str(), r.rate_Hz);
   PlotPanel torque{title, "torque display gain", "[mN m]", {}};
   PlotPanel limited{"how often the device's torque limit cuts it (% of ticks)", "torque display gain", "[%]", {}};
-  PlotPanel falls{"balls fallen in each run, and how far the ball wanders from the centre [cm]", "torque display gain",
-                  "", {}};
+  PlotPanel falls{"balls fallen in each run, and how far the ball wanders from the centre (cm)", "torque display gain",
+                  "[falls; cm]", {}};
   torque.min_y_span = kFigureMinSpan_mN;
   limited.min_y_span = 10.0;
   falls.min_y_span = 2.0;
@@ -127,7 +131,6 @@ std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& 
     PlotSeries cut{hand, {}, {}, kPalette[h == 0 ? 0 : 2]}, fell{hand + ": falls", {}, {}, kPalette[h == 0 ? 0 : 2]},
         wander{hand + ": ball off centre, rms", {}, {}, kPalette[h == 0 ? 1 : 4]};
     shown.width = 6.0;  // under the hand's, which at rest pushes back the same
-    fell.mark = PlotSeries::Mark::kDot;
     for (const TorqueDisplayRun& run : r.runs) {
       if (run.hand != hand) continue;
       shown.x.push_back(run.gain), shown.y.push_back(1e3 * run.torque_rms_Nm);
@@ -143,7 +146,9 @@ std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& 
     falls.series.push_back(wander);
   }
   if (!r.runs.empty()) {
-    PlotSeries cap{"the torque limit", {r.runs.front().gain, r.runs.back().gain},
+    char label[64];
+    std::snprintf(label, sizeof label, "the device's limit, %.0f mN m", 1e3 * r.torque_limit_Nm);
+    PlotSeries cap{label, {r.runs.front().gain, r.runs.back().gain},
                    {1e3 * r.torque_limit_Nm, 1e3 * r.torque_limit_Nm}, {120, 120, 120}};
     torque.series.push_back(cap);
   }
@@ -155,7 +160,7 @@ std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& 
 Status write_torque_display(const std::filesystem::path& folder, const TorqueDisplayResult& r, std::ostream& out) {
   const char* header = "gain,hand,torque_rms_Nm,hand_torque_rms_Nm,limited_fraction,ball_off_centre_rms_m,falls,best_s\n";
   Status status = engine::write_figure_and_csv(
-      folder / kPlot, engine::render_plot(torque_display_panels(r), 1200, 1400), folder / kCsv, header, r.runs.size(),
+      folder / kTorqueDisplayPlot, engine::render_plot(torque_display_panels(r), 1200, 1400), folder / kTorqueDisplayCsv, header, r.runs.size(),
       [&](std::ostream& f, std::size_t i) {
         const TorqueDisplayRun& x = r.runs[i];
         f << x.gain << ',' << x.hand << ',' << x.torque_rms_Nm << ',' << x.hand_torque_rms_Nm << ','
@@ -180,22 +185,28 @@ Status write_torque_display(const std::filesystem::path& folder, const TorqueDis
     j[std::string("first_fall_gain_") + hand] = std::isfinite(g) ? nlohmann::json(g) : nlohmann::json(nullptr);
   }
   j["limit_cuts_a_tenth_from_gain"] = std::isfinite(cut_from) ? nlohmann::json(cut_from) : nlohmann::json(nullptr);
-  status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
+  status = engine::write_summary(folder / kTorqueDisplaySummary, j.dump(2) + '\n', status, out);
   if (r.stopped_early)
     out << "stopped early by a signal: " << r.runs.size() << " of " << r.planned_runs
         << " runs measured; the files hold only those\n";
   out << std::setprecision(3);
   for (const char* hand : kHands) {
-    const double g = first_fall(r, hand);
+    double top = NAN;
+    for (const TorqueDisplayRun& x : r.runs)
+      if (x.hand == hand) top = std::isfinite(top) ? std::max(top, x.gain) : x.gain;
     out << "result, " << hand << " hand: ";
-    if (std::isfinite(g)) out << "the first ball fell at gain " << g;
-    else out << "no ball fell at any gain up to " << r.runs.back().gain;
+    const double g = first_fall(r, hand);
+    if (!std::isfinite(top)) out << "no run of it was measured";
+    else if (std::isfinite(g)) out << "the first ball fell at gain " << g;
+    else out << "no ball fell at any gain up to " << top;
     out << '\n';
   }
-  if (std::isfinite(cut_from))
-    out << "from gain " << cut_from << " the device's " << r.torque_limit_Nm
-        << " N m limit cuts the scripted game's torque in over a tenth of its ticks: past there a higher gain is "
-           "not felt, only clipped\n";
+  for (const TorqueDisplayRun& x : r.runs) {
+    if (x.hand != "scripted" || x.gain != cut_from) continue;
+    out << "from gain " << cut_from << " the device's " << r.torque_limit_Nm << " N m limit cuts the scripted game's "
+        << "torque in " << std::lround(100.0 * x.limited_fraction) << " % of its ticks: past there a higher gain is "
+        << "not felt, only clipped\n";
+  }
   return status;
 }
 

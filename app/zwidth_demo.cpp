@@ -19,9 +19,9 @@
 namespace falconry::app {
 
 namespace {
-constexpr const char* kCsv = "zwidth.csv";
-constexpr const char* kPlot = "zwidth.png";
-constexpr const char* kSummary = "zwidth_summary.json";
+constexpr const char* kZWidthCsv = "zwidth.csv";
+constexpr const char* kZWidthPlot = "zwidth.png";
+constexpr const char* kZWidthSummary = "zwidth_summary.json";
 
 devices::HandFeel feel_for(const std::string& hand) {
   if (hand == "soft") return devices::soft_hand();
@@ -30,7 +30,7 @@ devices::HandFeel feel_for(const std::string& hand) {
 }
 }  // namespace
 
-std::vector<const char*> zwidth_outputs() { return {kCsv, kPlot, kSummary}; }
+std::vector<const char*> zwidth_outputs() { return {kZWidthCsv, kZWidthPlot, kZWidthSummary}; }
 
 ZWidthGrid default_zwidth_grid() {
   ZWidthGrid g;
@@ -165,18 +165,12 @@ Image zwidth_plot(const ZWidthResult& r) {
   p.log_y = true;
   p.note = "stable: in the last 0.5 s of each 2.5 s contact it rests or rings down, on the floor, under the limit\n"
            "ring: the passivity observer saw the wall generate over 2 % of the contact's energy";
-  // the boundary at B = 0, and the first K past it, said in numbers
-  for (std::size_t i = 0; i < r.points.size(); ++i) {
-    const ZWidthPointResult& q = r.points[i];
-    if (q.point.damping_N_s_m != 0.0 || q.stable) continue;
-    char text[64];
-    if (i > 0 && r.points[i - 1].stable && r.points[i - 1].point.damping_N_s_m == 0.0) {
-      std::snprintf(text, sizeof text, "%.0f N/m: the last stable at B = 0", r.points[i - 1].point.stiffness_N_m);
-      p.labels.push_back({0.0, r.points[i - 1].point.stiffness_N_m, text});
-    }
-    std::snprintf(text, sizeof text, "%.0f N/m: unstable", q.point.stiffness_N_m);
-    p.labels.push_back({0.0, q.point.stiffness_N_m, text});
-    break;
+  // the boundary at B = 0 said in numbers (labels on the grid would hide its points)
+  if (std::isfinite(r.max_stable_K_at_B0_N_m) && r.max_stable_K_at_B0_N_m > 0.0) {
+    char line[160];
+    std::snprintf(line, sizeof line, "\nat B = 0: stable up to %.0f N/m; 2b/T = %.0f N/m", r.max_stable_K_at_B0_N_m,
+                  r.colgate_schenkel_K_N_m(r.hand_damping_N_s_m > 0.0));
+    p.note += line;
   }
   PlotSeries stable{"stable", {}, {}, kPalette[2]};
   stable.mark = Mark::kDot;
@@ -237,7 +231,7 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
       "K_N_m,B_N_s_m,stable,passive,touched,amplitude_m,earlier_amplitude_m,mean_penetration_m,contact_losses,judged_losses,"
       "generated_J,taken_J,peak_force_N,limited_ticks,judged_limited_ticks\n";
   Status status = engine::write_figure_and_csv(
-      folder / kPlot, zwidth_plot(r), folder / kCsv, header, r.points.size(),
+      folder / kZWidthPlot, zwidth_plot(r), folder / kZWidthCsv, header, r.points.size(),
       [&](std::ostream& f, std::size_t i) {
         const ZWidthPointResult& p = r.points[i];
         f << p.point.stiffness_N_m << ',' << p.point.damping_N_s_m << ',' << int(p.stable) << ',' << int(p.passive)
@@ -264,9 +258,11 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
   if (hand) j["colgate_schenkel_K_at_B0_with_hand_N_m"] = r.colgate_schenkel_K_N_m(true);
   j["delayed_bound_K_at_B0_N_m"] = r.delayed_bound_K_N_m(hand);
   j["delayed_bound_note"] =
-      "b > K (T/2 + d) + |B|: the bound with the loop's delay d (the position a force is computed from is d old), a "
-      "sufficient condition for the device's viscous damping alone; the emulated Falcon's dry friction holds it "
-      "stable past it, and the measured boundary follows 2b/T";
+      hand ? "b > K (T/2 + d) + |B|: the bound with the loop's delay d (the position a force is computed from is d "
+             "old); with a hand's damping in b, the measured boundary lies between this and 2b/T"
+           : "b > K (T/2 + d) + |B|: the bound with the loop's delay d (the position a force is computed from is d "
+             "old), a sufficient condition for the device's viscous damping alone; the emulated Falcon's dry friction "
+             "holds it stable past it, and the measured boundary follows 2b/T";
   int stable = 0, passive = 0;
   for (const ZWidthPointResult& p : r.points) stable += p.stable, passive += p.passive;
   j["points"] = r.points.size();
@@ -279,7 +275,7 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
                    "under 0.3 mm peak to peak or by under 0.8 of what it varied by over the 0.5 s before; passive: "
                    "what the passivity observer counted the wall dissipating never fell by more than 2 % of what the "
                    "contact took in";
-  status = engine::write_summary(folder / kSummary, j.dump(2) + '\n', status, out);
+  status = engine::write_summary(folder / kZWidthSummary, j.dump(2) + '\n', status, out);
   if (r.stopped_early)
     out << "stopped early by a signal: " << r.points.size() << " of " << r.planned_points
         << " contacts measured; the files hold only those\n";

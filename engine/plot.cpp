@@ -172,7 +172,7 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
 
   // the legend goes beside the title, right-aligned; when both do not fit,
   // it flows from the left in rows of its own under the title
-  const int ax0 = left + 80, ax1 = right - 10;
+  const int ax0 = left + 80, ax1 = right - 24;  // room for the last tick's label
   int legend_w = 0;
   for (const PlotSeries& s : panel.series)
     if (!s.label.empty()) legend_w += Canvas::text_width(s.label) + 34;
