@@ -1,7 +1,6 @@
 #include "app/experiment_command.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cerrno>
 #include <cmath>

@@ -132,8 +132,8 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
     p.passive = zwidth_passive(p.trial);
     r.points.push_back(p);
   }
-  r.max_stable_K_at_B0_N_m = 0.0;
   // the boundary is known once an unstable K is found, or the whole column ran
+  // (the B = 0 column's points come first)
   r.max_stable_K_at_B0_N_m = 0.0;
   bool found = !r.stopped_early || r.points.size() >= o.grid.stiffness_N_m.size();
   if (o.grid.damping_N_s_m.front() == 0.0) {
