@@ -32,6 +32,7 @@ add_library(falconry_app STATIC
   torque_display_demo.cpp
   demo_command.cpp
   demo_runs.cpp
+  guided_wall.cpp
   panel.cpp
   mouse_drag.cpp
   feel_matrix.cpp

@@ -181,4 +181,19 @@ void remove_unused_output_folders() {
   made_folders().clear();
 }
 
+std::string next_free_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::string stem = p.stem().string();
+  if (const auto u = stem.rfind('_'); u != std::string::npos && u + 1 < stem.size() &&
+                                      stem.find_first_not_of("0123456789", u + 1) == std::string::npos)
+    stem.resize(u);
+  for (int i = 2; i < 100000; ++i) {
+    const fs::path next = p.parent_path() / (stem + "_" + std::to_string(i) + p.extension().string());
+    std::error_code ec;
+    if (!fs::exists(next, ec)) return next.string();
+  }
+  return path;
+}
+
 }  // namespace falconry::app

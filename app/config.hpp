@@ -72,4 +72,9 @@ Status check_output_names(const std::filesystem::path& folder, const std::vector
 // empty (a refused run leaves nothing behind).
 void remove_unused_output_folders();
 
+// a file's next free name: recording.csv, then recording_2.csv,
+// recording_3.csv, ...: the first not there yet (a recording or a demo's
+// file never overwrites an earlier one)
+std::string next_free_path(const std::string& path);
+
 }  // namespace falconry::app

@@ -74,6 +74,7 @@ int run_headless(const HeadlessOptions& o, std::ostream& out, std::ostream& err)
   panel.preset_path = (o.config.out / "falconry-preset.toml").string();
   panel.scene = o.scene;
   panel.device = session.device_name();
+  panel.map_folder = o.config.out;  // as the window's
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t row = 0;
   int written = 0;

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <ostream>
 
 #include <imgui.h>
 
 #include "app/presets.hpp"
 #include "devices/haptic_device.hpp"
+#include "engine/passivity_observer.hpp"
+#include "scenes/wall/wall_scene.hpp"
 #include "scenes/registry.hpp"
 
 namespace falconry::app {
@@ -152,23 +155,229 @@ void scatter(const PlotHistory& h) {
 
 double us(Nanos d) { return 1e-3 * static_cast<double>(d.count()); }
 
-// recording.csv, then recording_2.csv, recording_3.csv, ...: the first not there yet
-std::string next_free_path(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  std::string stem = p.stem().string();
-  if (const auto u = stem.rfind('_'); u != std::string::npos && u + 1 < stem.size() &&
-                                      stem.find_first_not_of("0123456789", u + 1) == std::string::npos)
-    stem.resize(u);
-  for (int i = 2; i < 100000; ++i) {
-    const fs::path next = p.parent_path() / (stem + "_" + std::to_string(i) + p.extension().string());
-    std::error_code ec;
-    if (!fs::exists(next, ec)) return next.string();
+// a tick label: 100, 1k, 10k
+std::string short_number(double v) {
+  char t[16];
+  if (v >= 1000.0) std::snprintf(t, sizeof t, "%gk", v / 1000.0);
+  else std::snprintf(t, sizeof t, "%g", v);
+  return t;
+}
+
+// The wall's (K, B) in effect on the device's Z-width map: the measured
+// points (stable filled, unstable crossed), Colgate and Schenkel's line for the
+// map's b, and the point in effect as a diamond; without a map, the line for
+// the panel's assumed b alone. Hovering says what was measured nearest.
+void draw_zwidth_map(PanelState& st, const Session& session, const engine::PassivityCheck& pc) {
+  if (!st.map_read) {
+    st.map_read = true;
+    st.have_map = !st.map_folder.empty() && read_zwidth_map(st.map_folder, st.zwidth_map, st.map_error);
+    if (st.map_folder.empty()) st.map_error.clear();
   }
-  return path;
+  const ZWidthMap* map = st.have_map ? &st.zwidth_map : nullptr;
+  const double K = pc.stiffness_N_m, B = pc.damping_N_s_m;
+  // the axes: the map's grid (or the demo's), reaching the point in effect
+  double k_lo = INFINITY, k_hi = 0.0, b_hi = 0.0;
+  if (map) {
+    for (const ZWidthMap::Point& p : map->points)
+      k_lo = std::min(k_lo, p.K_N_m), k_hi = std::max(k_hi, p.K_N_m), b_hi = std::max(b_hi, p.B_N_s_m);
+  } else {
+    const ZWidthGrid g = default_zwidth_grid();
+    k_lo = g.stiffness_N_m.front(), k_hi = g.stiffness_N_m.back(), b_hi = g.damping_N_s_m.back();
+  }
+  if (K > 0.0) k_lo = std::min(k_lo, K), k_hi = std::max(k_hi, K);
+  k_lo /= 1.25, k_hi *= 1.25;
+  b_hi = std::max({b_hi, B, 1.0}) * 1.06;
+  const double b = map ? map->bound_damping_N_s_m() : pc.physical_damping_N_s_m;
+  const double T = map ? 1.0 / map->rate_Hz : pc.period_s;
+
+  const float w = ImGui::GetContentRegionAvail().x, h = 170.0f;
+  const ImVec2 o = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("zwidth_map", ImVec2(w, h));
+  remember(st, "tune.map");
+  const bool hovered = ImGui::IsItemHovered();
+  const float x0 = o.x + 40.0f, x1 = o.x + w - 6.0f, y0 = o.y + 4.0f, y1 = o.y + h - 18.0f;
+  auto X = [&](double v) { return x0 + (x1 - x0) * static_cast<float>(v / b_hi); };
+  auto Y = [&](double v) { return y1 - (y1 - y0) * static_cast<float>(std::log(v / k_lo) / std::log(k_hi / k_lo)); };
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImU32 grid = IM_COL32(90, 90, 100, 120), text = ImGui::GetColorU32(ImGuiCol_TextDisabled);
+  dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x1, y1), ImGui::GetColorU32(ImGuiCol_FrameBg));
+  for (double k = std::pow(10.0, std::ceil(std::log10(k_lo))); k < k_hi; k *= 10.0) {
+    dl->AddLine(ImVec2(x0, Y(k)), ImVec2(x1, Y(k)), grid);
+    const std::string label = short_number(k);
+    dl->AddText(ImVec2(o.x + 2.0f, Y(k) - 7.0f), text, label.c_str());
+  }
+  const double b_tick = b_hi > 12.0 ? 5.0 : b_hi > 5.0 ? 2.0 : 1.0;
+  for (double v = 0.0; v < b_hi; v += b_tick) {
+    dl->AddLine(ImVec2(X(v), y0), ImVec2(X(v), y1), grid);
+    const std::string label = short_number(v);
+    dl->AddText(ImVec2(X(v) - 3.0f, y1 + 2.0f), text, label.c_str());
+  }
+  dl->AddText(ImVec2(o.x + 2.0f, y0), text, "K");
+  dl->AddText(ImVec2(x1 - 34.0f, y1 + 2.0f), text, "B");
+  if (map)
+    for (const ZWidthMap::Point& p : map->points) {
+      const ImVec2 c(X(p.B_N_s_m), Y(p.K_N_m));
+      if (p.stable) dl->AddCircleFilled(c, 2.5f, IM_COL32(80, 200, 90, 255));
+      else {
+        const ImU32 red = IM_COL32(230, 70, 60, 255);
+        dl->AddLine(ImVec2(c.x - 2.5f, c.y - 2.5f), ImVec2(c.x + 2.5f, c.y + 2.5f), red);
+        dl->AddLine(ImVec2(c.x - 2.5f, c.y + 2.5f), ImVec2(c.x + 2.5f, c.y - 2.5f), red);
+      }
+    }
+  // Colgate and Schenkel: K = 2 (b - B) / T, from B = 0 to where it leaves the axes
+  std::vector<ImVec2> line;
+  for (int i = 0; i <= 100; ++i) {
+    const double bb = std::min(b, b_hi) * i / 100.0, k = 2.0 * (b - bb) / T;
+    if (k < k_lo) break;
+    if (k <= k_hi) line.emplace_back(X(bb), Y(k));
+  }
+  dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(90, 150, 240, 255), ImDrawFlags_None, 2.0f);
+  // the gains in effect (K = 0 on the axis' foot)
+  const ImVec2 c(X(B), K > 0.0 ? Y(K) : y1);
+  const float r = 6.0f;
+  const ImVec2 diamond[4] = {{c.x, c.y - r}, {c.x + r, c.y}, {c.x, c.y + r}, {c.x - r, c.y}};
+  dl->AddConvexPolyFilled(diamond, 4, IM_COL32(250, 210, 60, 255));
+  dl->AddPolyline(diamond, 4, IM_COL32(20, 20, 20, 255), ImDrawFlags_Closed, 1.5f);
+  if (hovered) {
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    const double mb = b_hi * (m.x - x0) / (x1 - x0), mk = k_lo * std::pow(k_hi / k_lo, (y1 - m.y) / (y1 - y0));
+    const ZWidthMap::Point* p = map ? map->nearest(mk, mb) : nullptr;
+    if (p)
+      ImGui::SetTooltip("measured at K %.0f N/m, B %.2f N s/m: %s%s", p->K_N_m, p->B_N_s_m,
+                        p->stable ? "stable" : "unstable", p->passive ? "" : ", the wall generated energy");
+    else
+      ImGui::SetTooltip("K %.0f N/m, B %.2f N s/m: %s", mk, mb,
+                        2.0 * (b - mb) / T > mk ? "inside the passivity line" : "outside the passivity line");
+  }
+
+  // what it shows, in words
+  ImGui::PushTextWrapPos(0.0f);
+  if (map) {
+    ImGui::TextDisabled("dots stable, crosses unstable: measured on %s, %s, at %.0f Hz; the line: b > KT/2 + B with "
+                        "b = %.2f N s/m",
+                        map->device.c_str(), map->hand == "none" ? "no hand" : (map->hand + " hand").c_str(),
+                        map->rate_Hz, b);
+    if (map->device != session.device_name() || map->rate_Hz != session.rate_hz())
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "not this run's device and rate (%s at %.0f Hz)",
+                         session.device_name().c_str(), session.rate_hz());
+    if (const ZWidthMap::Point* p = map->nearest(K, B))
+      ImGui::TextColored(p->stable ? ImVec4(0.5f, 0.9f, 0.5f, 1) : ImVec4(1.0f, 0.4f, 0.3f, 1),
+                         "K %.0f, B %.2f: the nearest measured (K %.0f, B %.2f) was %s", K, B, p->K_N_m, p->B_N_s_m,
+                         p->stable ? "stable" : "unstable: expect a buzz");
+    else
+      ImGui::Text("K %.0f, B %.2f: beyond what the map measured", K, B);
+  } else {
+    ImGui::TextDisabled("the line: b > KT/2 + B for b = %.1f N s/m (the hand's, assumed) at %.0f Hz", b, 1.0 / T);
+    if (!st.map_error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1), "%s", st.map_error.c_str());
+    else if (!st.map_folder.empty()) {
+      const bool emulated = session.device_name().rfind("emulated", 0) == 0;
+      ImGui::TextDisabled("no Z-width map in %s: `falconry demo zwidth --device %s --hand %s --out %s` measures "
+                          "one%s",
+                          st.map_folder.string().c_str(), session.device_name().c_str(), emulated ? "firm" : "none",
+                          st.map_folder.string().c_str(),
+                          emulated ? " (the mouse's hand is the firm one), in a second" : ", with the grip let go");
+    }
+  }
+  ImGui::PopTextWrapPos();
+  if (!st.map_folder.empty() && ImGui::SmallButton("read the map again")) st.map_read = false;
+}
+
+// what a write of the guide's tries said: a failure once in the message line
+void guide_wrote(PanelState& st, const Status& r) {
+  if (!r && r.message() != st.guide_error) st.message = r.message();
+  st.guide_error = r ? "" : r.message();
+}
+
+// The guided wall demo: its step, its text, next (highlighted once the step
+// is done), back and end, the student's name, and the try in progress.
+void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& s) {
+  if (!st.guide) {
+    if (ImGui::Button("guided demo")) st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
+    remember(st, "tune.guide");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("steps through raising K until the wall buzzes, damping it, and the passivity controller;\n"
+                        "every try is kept in %s", (st.map_folder / kGuidedCsv).string().c_str());
+    return;
+  }
+  GuidedWall& g = *st.guide;
+  g.observe(guided_frame(s));
+  if (const std::optional<GuidedGains> r = g.take_request()) {
+    scenes::ParamValues v = session.published_params();
+    v[scenes::kWallStiffness] = r->K_N_m;
+    v[scenes::kWallDamping] = r->B_N_s_m;
+    session.publish_params(v);
+  }
+  // each try is written as it closes (a failed write is tried again at the next)
+  if (g.unwritten() > 0 && g.tries().size() != st.guide_flushed_at) {
+    st.guide_flushed_at = g.tries().size();
+    guide_wrote(st, g.flush());
+  }
+
+  ImGui::Separator();
+  ImGui::Text("Guided demo, step %d of %d: %s", g.step_number(), kGuidedSteps, g.heading());
+  remember(st, "tune.guide_step");
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextUnformatted(g.text().c_str());
+  ImGui::PopTextWrapPos();
+  remember(st, "tune.guide_text");
+  const bool last = g.step() == GuidedStep::kCompare;
+  const bool done = g.step_done() && !last;
+  if (done) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.2f, 0.55f, 0.25f, 1));
+  const bool next = ImGui::Button(last ? "again" : done ? "next" : "skip");
+  if (done) ImGui::PopStyleColor();
+  remember(st, "tune.guide_next");
+  ImGui::SameLine();
+  const bool back = ImGui::Button("back");
+  remember(st, "tune.guide_back");
+  ImGui::SameLine();
+  const bool end = ImGui::Button("end");
+  remember(st, "tune.guide_end");
+  ImGui::SameLine();
+  char who[64];
+  std::snprintf(who, sizeof who, "%s", st.guide_who.c_str());
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+  if (ImGui::InputText("name", who, sizeof who)) {
+    st.guide_who = who;
+    g.set_who(who);
+  }
+  if (const std::optional<GuidedTry>& t = g.current())
+    ImGui::TextDisabled("trying K %.0f, B %.2f%s: touched %.1f s, %.1f mJ made, %.1f of it in a buzz", t->K_N_m,
+                        t->B_N_s_m, t->controller ? ", controller" : "", t->touched_s, 1e3 * t->generated_J,
+                        1e3 * t->buzz_J);
+  else if (!g.tries().empty()) {
+    const GuidedTry& l = g.tries().back();
+    ImGui::TextDisabled("last try: K %.0f, B %.2f%s: %s (%.1f mJ made)", l.K_N_m, l.B_N_s_m,
+                        l.controller ? ", controller" : "", l.verdict(), 1e3 * l.generated_J);
+  } else
+    ImGui::TextDisabled("no try yet: a try is a push into the wall with one K and B");
+  ImGui::Separator();
+  if (back) g.back();
+  if (next && !last) g.next();
+  if ((next && last) || end) {
+    const std::size_t tries = g.tries().size() + (g.current() ? 1 : 0);
+    const Status r = g.finish();
+    guide_wrote(st, r);
+    if (r) st.message = "guided demo: " + std::to_string(g.written()) + " tries in " + g.csv().string();
+    if (r || tries == 0) st.guide.reset();  // unwritten tries keep it open, to try again
+    if (r && next) st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
+    st.guide_flushed_at = 0;
+  }
 }
 
 }  // namespace
+
+bool finish_guide(PanelState& st, std::ostream& out, std::ostream& err) {
+  if (!st.guide) return true;
+  const Status r = st.guide->finish();
+  if (!r) {
+    err << "falconry: " << r.message() << '\n';
+    return false;
+  }
+  if (st.guide->written() > 0)
+    out << "guided demo: " << st.guide->written() << " tries by " << st.guide->who() << " in " << st.guide->csv().string()
+        << '\n';
+  return true;
+}
 
 void PlotHistory::add(const engine::HapticSnapshot& s) {
   for (std::size_t k = 0; k < 3; ++k) {
@@ -355,13 +564,18 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
 
   // --- tuning: what the passivity observer sees ---
   if (s && ImGui::CollapsingHeader("Tune", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (session.scene_name() == scenes::WallScene::kName) draw_guide(st, session, *s);
+    else if (st.guide) {  // a switch away from the wall ends it, its tries kept
+      guide_wrote(st, st.guide->finish());
+      if (st.guide_error.empty()) st.guide.reset();
+    }
     const EnergyTrend e = energy_trend(st.history);
     ImGui::PushTextWrapPos(0.0f);
-    if (e.generated_J > kGeneratingMuch_J)
+    if (e.generated_J > engine::kGeneratingMuch_J)
       ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1), "GENERATING ENERGY: what the scene dissipated fell by %.1f mJ "
                          "within the plot's %.0f s. Lower the stiffness, add damping, or turn the passivity "
                          "controller on", 1e3 * e.generated_J, e.seconds);
-    else if (e.generated_J > kGeneratingSome_J)
+    else if (e.generated_J > engine::kGeneratingSome_J)
       ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "generating a little: a fall of %.1f mJ within the plot's %.0f s "
                          "(the hand's damping takes it up)", 1e3 * e.generated_J, e.seconds);
     else
@@ -379,6 +593,8 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     std::snprintf(overlay, sizeof overlay, "dissipated since the start: %.1f mJ", 1e3 * engine::dissipated_energy_J(*s));
     plot_line("energy", d, overlay, 1.0f, 40);
     remember(st, "tune.energy_plot");
+    if (const scenes::Scene* scene = session.scene())
+      if (const auto pc = scene->passivity(session.published_params(), 1.0 / session.rate_hz())) draw_zwidth_map(st, session, *pc);
     bool controller = session.passivity_controller();
     if (ImGui::Checkbox("passivity controller", &controller)) session.set_passivity_controller(controller);
     remember(st, "tune.controller");
@@ -412,7 +628,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       plot_line("joint" + std::to_string(j), v, overlay, kPlotMinTorqueSpan_Nm, 26);
     }
     // the wall's force law (its surface is normal to x); the other scenes have none along x
-    if (session.scene_name() == "wall") {
+    if (session.scene_name() == scenes::WallScene::kName) {
       ImGui::TextUnformatted("position x against force x");
       scatter(st.history);
     }

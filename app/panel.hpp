@@ -6,10 +6,13 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "app/guided_wall.hpp"
 #include "app/session.hpp"
+#include "app/zwidth_demo.hpp"
 
 namespace falconry::app {
 
@@ -37,10 +40,7 @@ struct EnergyTrend {
   double seconds = 0.0;
 };
 EnergyTrend energy_trend(const PlotHistory& history);
-// the panel's words for it: a stable contact's impact on a damped wall makes
-// a few millijoules (the hand absorbs them); a buzz makes tens in seconds
-inline constexpr double kGeneratingSome_J = 1e-3;
-inline constexpr double kGeneratingMuch_J = 10e-3;
+// the panel's words for it: engine::kGeneratingSome_J and kGeneratingMuch_J
 
 struct PanelState {
   std::string scene;
@@ -59,6 +59,21 @@ struct PanelState {
   float mouse_sensitivity = 1.0f;
   bool show_help = false;
   PlotHistory history;
+  // The Z-width map the Tune section draws the wall's gains on: read from this
+  // folder (the window's --out, where `falconry demo zwidth` writes one) when
+  // the panel is first drawn, after a switch, and on "read again"; none: the
+  // passivity bound alone.
+  std::filesystem::path map_folder;
+  bool map_read = false;
+  bool have_map = false;
+  ZWidthMap zwidth_map;
+  std::string map_error;  // why the folder's map could not be read
+  // the guided wall demo, while it runs (the wall only); its tries go to
+  // <map_folder>/guided_wall.csv
+  std::optional<GuidedWall> guide;
+  std::string guide_who = "student";
+  std::string guide_error;  // the last failed write, said once
+  std::size_t guide_flushed_at = 0;  // the closed tries when it last wrote
   // each named widget's rectangle (x, y, w, h) in window pixels, for UI tests
   bool map_widgets = false;
   std::map<std::string, std::array<float, 4>> widgets;
@@ -72,6 +87,12 @@ struct PanelState {
 // `width` x `height`: the window; the panel takes `panel_width` on its right
 void draw_panel(Session& session, PanelState& state, const engine::HapticSnapshot* latest, float width,
                 float height, float panel_width);
+
+// the guided demo's file, in the map's folder
+inline constexpr const char* kGuidedCsv = "guided_wall.csv";
+// at the window's end: the guided demo's last try written, and said on `out`
+// (false and said on `err` when it could not be)
+bool finish_guide(PanelState& state, std::ostream& out, std::ostream& err);
 
 // the scene's line (a score) in the top-left corner
 // `scene_width`: the window's width left of the panel (UI points)

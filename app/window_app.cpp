@@ -166,6 +166,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   panel.record_path = (o.config.out / "recording.csv").string();
   panel.preset_path = (o.config.out / "falconry-preset.toml").string();  // beside them, not wherever it was started
   panel.map_widgets = !o.ui_map.empty();
+  panel.map_folder = o.config.out;  // where `falconry demo zwidth` writes its map
   int code = 0;
   if (!session.open(o.scene, o.device, error)) {
     err << "falconry: " << error << '\n';
@@ -198,6 +199,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
           session.open(panel.scene, panel.device, why) ? "switched to " + panel.scene + " on " + panel.device : why;
       if (session.scene()) session.scene()->home_camera(controls.orbit);
       panel.history = PlotHistory{};
+      panel.map_read = false;  // the map is looked for again (it may have been made since)
     }
     if (in.help) panel.show_help = !panel.show_help;
     if (in.vsync) panel.vsync = !panel.vsync;
@@ -283,8 +285,9 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     out << " (" << s->params_applied << " sets taken)\n";
   }
   session.close();
+  const bool guide_ok = finish_guide(panel, out, err);
   out << session.ended_reports() << session.report() << "exit: " << frame << " frames; " << session.exit_line() << '\n' << std::flush;
-  return code ? code : ui_map_ok ? 0 : 2;
+  return code ? code : ui_map_ok && guide_ok ? 0 : 2;
 }
 
 }  // namespace falconry::app

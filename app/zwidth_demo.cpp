@@ -1,6 +1,7 @@
 #include "app/zwidth_demo.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -22,6 +23,20 @@ namespace {
 constexpr const char* kZWidthCsv = "zwidth.csv";
 constexpr const char* kZWidthPlot = "zwidth.png";
 constexpr const char* kZWidthSummary = "zwidth_summary.json";
+// zwidth.csv's columns; the map reads the first four back
+constexpr std::array<const char*, 15> kColumns = {
+    "K_N_m",         "B_N_s_m",       "stable",       "passive",           "touched",
+    "amplitude_m",   "earlier_amplitude_m", "mean_penetration_m", "contact_losses", "judged_losses",
+    "generated_J",   "taken_J",       "peak_force_N", "limited_ticks",     "judged_limited_ticks"};
+enum Column : std::size_t { kColK, kColB, kColStable, kColPassive };
+// the summary's keys the map reads back
+constexpr const char* kKeyDevice = "device";
+constexpr const char* kKeyRate = "rate_Hz";
+constexpr const char* kKeyHand = "hand";
+constexpr const char* kKeyDeviceDamping = "physical_damping_Ns_m";
+constexpr const char* kKeyHandDamping = "hand_damping_Ns_m";
+constexpr const char* kKeyBoundary = "max_stable_K_at_B0_N_m";
+constexpr const char* kKeyComplete = "complete";
 
 devices::HandFeel feel_for(const std::string& hand) {
   if (hand == "soft") return devices::soft_hand();
@@ -227,11 +242,11 @@ Image zwidth_plot(const ZWidthResult& r) {
 }  // namespace
 
 Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, std::ostream& out) {
-  const char* header =
-      "K_N_m,B_N_s_m,stable,passive,touched,amplitude_m,earlier_amplitude_m,mean_penetration_m,contact_losses,judged_losses,"
-      "generated_J,taken_J,peak_force_N,limited_ticks,judged_limited_ticks\n";
+  std::string header;
+  for (const char* c : kColumns) header += std::string(header.empty() ? "" : ",") + c;
+  header += '\n';
   Status status = engine::write_figure_and_csv(
-      folder / kZWidthPlot, zwidth_plot(r), folder / kZWidthCsv, header, r.points.size(),
+      folder / kZWidthPlot, zwidth_plot(r), folder / kZWidthCsv, header.c_str(), r.points.size(),
       [&](std::ostream& f, std::size_t i) {
         const ZWidthPointResult& p = r.points[i];
         f << p.point.stiffness_N_m << ',' << p.point.damping_N_s_m << ',' << int(p.stable) << ',' << int(p.passive)
@@ -242,17 +257,17 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
       out);
   const bool hand = r.hand_damping_N_s_m > 0.0;
   nlohmann::json j;
-  j["device"] = r.device;
-  j["rate_Hz"] = r.rate_Hz;
-  j["hand"] = r.hand;
-  j["physical_damping_Ns_m"] = r.physical_damping_N_s_m;
+  j[kKeyDevice] = r.device;
+  j[kKeyRate] = r.rate_Hz;
+  j[kKeyHand] = r.hand;
+  j[kKeyDeviceDamping] = r.physical_damping_N_s_m;
   j["physical_damping_source"] =
       "the emulator's joint friction (2e-3 N m s/rad a motor joint) reflected through each Falcon's Jacobian at the "
       "floor's centre, along its normal";
-  j["hand_damping_Ns_m"] = r.hand_damping_N_s_m;
+  j[kKeyHandDamping] = r.hand_damping_N_s_m;
   j["loop_delay_s"] = r.loop_delay_s;
-  if (std::isfinite(r.max_stable_K_at_B0_N_m)) j["max_stable_K_at_B0_N_m"] = r.max_stable_K_at_B0_N_m;
-  else j["max_stable_K_at_B0_N_m"] = nullptr;  // a signal ended the sweep before the boundary was found
+  if (std::isfinite(r.max_stable_K_at_B0_N_m)) j[kKeyBoundary] = r.max_stable_K_at_B0_N_m;
+  else j[kKeyBoundary] = nullptr;  // a signal ended the sweep before the boundary was found
   j["grid_step"] = r.grid_step;
   j["colgate_schenkel_K_at_B0_N_m"] = r.colgate_schenkel_K_N_m(false);
   if (hand) j["colgate_schenkel_K_at_B0_with_hand_N_m"] = r.colgate_schenkel_K_N_m(true);
@@ -266,7 +281,7 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
   int stable = 0, passive = 0;
   for (const ZWidthPointResult& p : r.points) stable += p.stable, passive += p.passive;
   j["points"] = r.points.size();
-  j["complete"] = !r.stopped_early;
+  j[kKeyComplete] = !r.stopped_early;
   if (r.stopped_early) j["planned_points"] = r.planned_points;
   j["stable_points"] = stable;
   j["passive_points"] = passive;
@@ -288,6 +303,99 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
       << std::setprecision(2) << r.physical_damping_N_s_m + (hand ? r.hand_damping_N_s_m : 0.0) << " N s/m"
       << (hand ? " (the device's and the hand's)" : " (the device's own)") << '\n' << std::defaultfloat;
   return status;
+}
+
+const ZWidthMap::Point* ZWidthMap::nearest(double K, double B) const {
+  if (points.empty() || !(K > 0.0) || !std::isfinite(B)) return nullptr;
+  std::vector<double> ks, bs;
+  for (const Point& p : points) ks.push_back(p.K_N_m), bs.push_back(p.B_N_s_m);
+  for (std::vector<double>* v : {&ks, &bs}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  const double k_step = ks.size() > 1 ? ks[ks.size() - 1] / ks[ks.size() - 2] : 2.0;
+  const double b_step = bs.size() > 1 ? bs[bs.size() - 1] - bs[bs.size() - 2] : 1.0;
+  if (K > ks.back() * k_step || K < ks.front() / k_step || B > bs.back() + b_step || B < bs.front() - b_step)
+    return nullptr;
+  auto closest = [](const std::vector<double>& v, auto distance) {
+    return *std::min_element(v.begin(), v.end(), [&](double a, double b) { return distance(a) < distance(b); });
+  };
+  const double k = closest(ks, [&](double v) { return std::abs(std::log(v / K)); });
+  const double b = closest(bs, [&](double v) { return std::abs(v - B); });
+  for (const Point& p : points)
+    if (p.K_N_m == k && p.B_N_s_m == b) return &p;
+  return nullptr;  // the grid has a hole there (a sweep stopped early)
+}
+
+bool read_zwidth_map(const std::filesystem::path& folder, ZWidthMap& map, std::string& error) {
+  error.clear();
+  map = ZWidthMap{};
+  map.csv = folder / kZWidthCsv;
+  const std::filesystem::path summary_path = folder / kZWidthSummary;
+  std::error_code ec;
+  if (!std::filesystem::exists(map.csv, ec) && !std::filesystem::exists(summary_path, ec)) return false;
+  auto fail = [&](const std::filesystem::path& file, const std::string& what) {
+    error = file.string() + ": " + what + " (falconry demo zwidth --out " + folder.string() + " writes it again)";
+    map.points.clear();
+    return false;
+  };
+  std::ifstream summary(summary_path);
+  if (!summary) return fail(summary_path, std::string("cannot be read: ") + std::strerror(errno));
+  try {
+    const nlohmann::json j = nlohmann::json::parse(summary);
+    map.device = j.at(kKeyDevice).get<std::string>();
+    map.hand = j.at(kKeyHand).get<std::string>();
+    map.rate_Hz = j.at(kKeyRate).get<double>();
+    map.physical_damping_N_s_m = j.at(kKeyDeviceDamping).get<double>();
+    map.hand_damping_N_s_m = j.value(kKeyHandDamping, 0.0);
+    const nlohmann::json& boundary = j.at(kKeyBoundary);
+    map.max_stable_K_at_B0_N_m = boundary.is_null() ? std::numeric_limits<double>::quiet_NaN() : boundary.get<double>();
+    map.complete = j.value(kKeyComplete, true);
+  } catch (const nlohmann::json::exception& e) {
+    return fail(summary_path, std::string("not a Z-width summary: ") + e.what());
+  }
+  if (!(map.rate_Hz > 0.0) || !std::isfinite(map.physical_damping_N_s_m) || map.physical_damping_N_s_m < 0.0 ||
+      !std::isfinite(map.hand_damping_N_s_m) || map.hand_damping_N_s_m < 0.0)
+    return fail(summary_path, "its rate or damping is not a positive number");
+  std::ifstream f(map.csv);
+  if (!f) return fail(map.csv, std::string("cannot be read: ") + std::strerror(errno));
+  std::string line;
+  if (!std::getline(f, line)) return fail(map.csv, "it is empty");
+  // the columns by name, wherever they are
+  std::vector<std::string> names;
+  {
+    std::stringstream h(line);
+    for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  }
+  std::array<std::size_t, 4> at{};
+  for (std::size_t c = 0; c < at.size(); ++c) {
+    const auto it = std::find(names.begin(), names.end(), kColumns[c]);
+    if (it == names.end()) return fail(map.csv, std::string("line 1 has no column ") + kColumns[c]);
+    at[c] = static_cast<std::size_t>(it - names.begin());
+  }
+  // a grid of the demo's is 170 points; a file far past any grid is not one of its maps
+  constexpr std::size_t kMaxPoints = 100000;
+  for (std::size_t n = 2; std::getline(f, line); ++n) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) {
+      char* end = nullptr;
+      const double x = std::strtod(cell.c_str(), &end);
+      v.push_back(end != cell.c_str() && *end == '\0' ? x : std::numeric_limits<double>::quiet_NaN());
+    }
+    auto cell = [&](Column c) { return at[c] < v.size() ? v[at[c]] : std::numeric_limits<double>::quiet_NaN(); };
+    ZWidthMap::Point p{cell(kColK), cell(kColB), cell(kColStable) == 1.0, cell(kColPassive) == 1.0};
+    const bool flags = (cell(kColStable) == 0.0 || cell(kColStable) == 1.0) &&
+                       (cell(kColPassive) == 0.0 || cell(kColPassive) == 1.0);
+    if (!(p.K_N_m > 0.0) || !std::isfinite(p.K_N_m) || !(p.B_N_s_m >= 0.0) || !std::isfinite(p.B_N_s_m) || !flags)
+      return fail(map.csv, "line " + std::to_string(n) + " is not K > 0, B >= 0, stable and passive as 0 or 1");
+    if (map.points.size() == kMaxPoints)
+      return fail(map.csv, "it has over " + std::to_string(kMaxPoints) + " points; no sweep of the demo's is that long");
+    map.points.push_back(p);
+  }
+  if (map.points.empty()) return fail(map.csv, "it has no points");
+  return true;
 }
 
 }  // namespace falconry::app

@@ -102,4 +102,30 @@ bool run_zwidth(const ZWidthOptions& options, ZWidthResult& result, std::ostream
 // zwidth.csv, zwidth.png and zwidth_summary.json into `folder`, and the summary on `out`
 Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& result, std::ostream& out);
 
+// A map the demo wrote, read back: the panel's Tune section draws the wall's
+// gains in effect on it.
+struct ZWidthMap {
+  struct Point {
+    double K_N_m = 0.0, B_N_s_m = 0.0;
+    bool stable = false, passive = false;
+  };
+  std::filesystem::path csv;  // where it was read
+  std::string device, hand;
+  double rate_Hz = 0.0;
+  double physical_damping_N_s_m = 0.0, hand_damping_N_s_m = 0.0;
+  double max_stable_K_at_B0_N_m = 0.0;  // NaN: the sweep stopped before it was found
+  bool complete = true;
+  std::vector<Point> points;
+  // the b of Colgate and Schenkel's line: the device's, and the hand's when one held it
+  double bound_damping_N_s_m() const { return physical_damping_N_s_m + hand_damping_N_s_m; }
+  // The measured point nearest (K, B): the grid's K nearest in ratio and its B
+  // nearest in difference. Null when the map has no points, or (K, B) lies
+  // beyond its last K or B by more than a grid step (the map says nothing there).
+  const Point* nearest(double K_N_m, double B_N_s_m) const;
+};
+// Reads <folder>/zwidth.csv and <folder>/zwidth_summary.json. False with
+// `error` empty when the folder holds no map; false with `error` saying which
+// file and line is wrong when they are broken.
+bool read_zwidth_map(const std::filesystem::path& folder, ZWidthMap& map, std::string& error);
+
 }  // namespace falconry::app

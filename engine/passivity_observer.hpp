@@ -79,4 +79,10 @@ inline constexpr double kMaxControllerDamping_Nm_s_rad = 2.4;
 // the pose it was given this tick and the tool's motion over the last period
 PassivityControl passivity_control(const PassivityObserver& observer, double period_s);
 
+// How much generated energy is worth a word (the panel's and the guided
+// demo's): a stable contact's impact on a damped wall makes a few millijoules
+// (the hand absorbs them); a buzz makes tens within seconds.
+inline constexpr double kGeneratingSome_J = 1e-3;
+inline constexpr double kGeneratingMuch_J = 10e-3;
+
 }  // namespace falconry::engine

@@ -70,6 +70,9 @@ Wrench ForceGuard::filter(const Wrench& w, Nanos now, Nanos period, Nanos nomina
 
 PassivityCheck passivity(double K, double B, double T, double b) {
   PassivityCheck c;
+  c.stiffness_N_m = K;
+  c.damping_N_s_m = B;
+  c.period_s = T;
   c.physical_damping_N_s_m = b;
   c.required_damping_N_s_m = 0.5 * K * T + std::abs(B);
   c.margin_N_s_m = b - c.required_damping_N_s_m;

@@ -64,6 +64,9 @@ class ForceGuard {
 // a virtual wall of stiffness K and damping B sampled at period T is passive
 // when the physical damping b (device plus hand) satisfies b > K T / 2 + |B|.
 struct PassivityCheck {
+  double stiffness_N_m = 0.0;  // the K, B and T it was judged for
+  double damping_N_s_m = 0.0;
+  double period_s = 0.0;
   double physical_damping_N_s_m = 0.0;  // b, as assumed
   double required_damping_N_s_m = 0.0;  // K T / 2 + |B|
   double margin_N_s_m = 0.0;            // b minus that; < 0: may go unstable

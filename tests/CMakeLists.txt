@@ -41,7 +41,7 @@ falconry_add_test(NAME app_test THREADS
           app/session_test.cpp app/presets_test.cpp app/headless_command_test.cpp app/experiment_command_test.cpp
           app/mouse_player_test.cpp app/mouse_drag_test.cpp app/needle_experiment_test.cpp app/scene_params_test.cpp
           app/zwidth_demo_test.cpp app/panel_test.cpp app/coupling_demo_test.cpp
-          app/torque_display_demo_test.cpp
+          app/torque_display_demo_test.cpp app/guided_wall_test.cpp
   LIBS falconry_app nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 

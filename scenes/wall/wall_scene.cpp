@@ -10,16 +10,16 @@ namespace {
 constexpr float kFloorZ = -0.09f;      // below the Falcon's workspace
 constexpr float kForceScale = 0.012f;  // metres of arrow per newton
 
-enum Index : std::size_t { kStiffness, kDamping, kOffset };
 }  // namespace
 
 const std::vector<Param<VirtualWallParams>>& wall_params() {
   using P = Param<VirtualWallParams>;
   static const std::vector<P> table = {
-      {{"stiffness_N_m", "stiffness", "N/m", 0.0, 6000.0, Origin::chosen,
-        "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz, the bound twice that; the panel's passivity line "
-        "(Colgate and Schenkel's bound, for the 4 N s/m a relaxed hand adds) says whether the gains are passive at the "
-        "loop's rate"},
+      {{"stiffness_N_m", "stiffness", "N/m", 0.0, 12000.0, Origin::chosen,
+        "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz; the bound four times that, past where the emulated "
+        "Falcon held by the mouse's firm hand buzzes at 1 kHz (between 6400 and 9050 N/m, measured by falconry demo "
+        "zwidth --hand firm), so the guided demo can find the buzz; the panel's passivity line (Colgate and "
+        "Schenkel's bound, for the 4 N s/m a relaxed hand adds) says whether the gains are passive at the loop's rate"},
        FALCONRY_FIELD(VirtualWallParams, stiffness_N_m)},
       {{"damping_N_s_m", "damping", "N s/m", 0.0, 40.0, Origin::chosen,
         "only while in contact and only against motion into the wall, so leaving it never feels sticky; it counts in "
@@ -47,7 +47,7 @@ void WallScene::annotate(engine::HapticSnapshot& s) const {
 }
 
 std::optional<engine::PassivityCheck> WallScene::passivity(const ParamValues& v, double period_s) const {
-  return engine::passivity(v[kStiffness], v[kDamping], period_s);
+  return engine::passivity(v[kWallStiffness], v[kWallDamping], period_s);
 }
 
 void WallScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const {

@@ -9,8 +9,9 @@
 
 namespace falconry::scenes {
 
-// the wall's parameters (the defaults are VirtualWallParams')
+// the wall's parameters (the defaults are VirtualWallParams'), in this order
 const std::vector<Param<VirtualWallParams>>& wall_params();
+enum WallParam : std::size_t { kWallStiffness, kWallDamping, kWallOffset };
 
 // what a frame and the record need of the wall
 struct WallView {

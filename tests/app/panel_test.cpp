@@ -31,7 +31,7 @@ TEST(PanelEnergy, AFallOfWhatWasDissipatedIsWhatTheRenderingGenerated) {
   for (int i = 0; i < 50; ++i) h.add(at(0.5 + 0.01 * i, 0.098 - 0.0005 * i, 0.0));  // then giving 24.5 mJ back
   const EnergyTrend e = energy_trend(h);
   EXPECT_NEAR(e.generated_J, 0.0245, 1e-5);
-  EXPECT_GT(e.generated_J, kGeneratingMuch_J) << "the panel calls it GENERATING";
+  EXPECT_GT(e.generated_J, engine::kGeneratingMuch_J) << "the panel calls it GENERATING";
 }
 
 TEST(PanelEnergy, OnlyTheHistoryShownCounts) {

@@ -151,6 +151,56 @@ TEST(ZWidthDemo, WritesTheMapItsCsvAndASummaryWithTheFieldsTheIssueNames) {
   EXPECT_GT(j.at("max_stable_K_at_B0_N_m").get<double>(), 300.0);
   EXPECT_TRUE(fs::file_size(dir / "zwidth.png") > 20000) << "a picture, not an empty frame";
   EXPECT_NE(out.str().find("result: "), std::string::npos);
+  // the panel reads the same map back
+  ZWidthMap map;
+  std::string error;
+  ASSERT_TRUE(read_zwidth_map(dir, map, error)) << error;
+  ASSERT_EQ(map.points.size(), 170u);
+  int read_stable = 0;
+  for (const ZWidthMap::Point& p : map.points) read_stable += p.stable;
+  EXPECT_EQ(read_stable, stable);
+  EXPECT_EQ(map.device, "emulated");
+  EXPECT_EQ(map.rate_Hz, 1000.0);
+  EXPECT_NEAR(map.bound_damping_N_s_m(), 0.354, 0.005);
+  EXPECT_EQ(map.max_stable_K_at_B0_N_m, j.at("max_stable_K_at_B0_N_m").get<double>());
+  // the wall's defaults, K 2000 and B 2: nearest in ratio is the grid's 2263 (1600 is further), at B = 2
+  const ZWidthMap::Point* p = map.nearest(2000.0, 2.0);
+  ASSERT_NE(p, nullptr);
+  EXPECT_NEAR(p->K_N_m, 2262.7, 0.1);
+  EXPECT_EQ(p->B_N_s_m, 2.0);
+  EXPECT_EQ(map.nearest(1e6, 0.0), nullptr) << "far past the grid the map says nothing";
+  EXPECT_EQ(map.nearest(2000.0, 30.0), nullptr);
+  EXPECT_EQ(map.nearest(0.0, 0.0), nullptr);
+  fs::remove_all(dir);
+}
+
+TEST(ZWidthMap, ABrokenMapIsSaidWithItsFileAndLineAndNoMapIsNone) {
+  const fs::path dir = falconry::testing::temp("zwidth_map");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ZWidthMap map;
+  std::string error;
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_EQ(error, "") << "no map is not an error";
+  const char* summary = R"({"device": "emulated", "rate_Hz": 1000, "hand": "firm", "physical_damping_Ns_m": 0.35,
+                            "hand_damping_Ns_m": 8, "max_stable_K_at_B0_N_m": 6400})";
+  std::ofstream(dir / "zwidth_summary.json") << summary;
+  std::ofstream(dir / "zwidth.csv") << "K_N_m,B_N_s_m,stable,passive\n100,0,1,1\n200,0,x,1\n";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("zwidth.csv: line 3"), std::string::npos) << error;
+  EXPECT_NE(error.find("falconry demo zwidth --out"), std::string::npos) << "says how to make it again: " << error;
+  EXPECT_TRUE(map.points.empty()) << "half a map is not drawn";
+  std::ofstream(dir / "zwidth.csv") << "B_N_s_m,stable,passive\n0,1,1\n";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("no column K_N_m"), std::string::npos) << error;
+  std::ofstream(dir / "zwidth.csv") << "passive,stable,B_N_s_m,K_N_m\n1,0,0.5,300\n";
+  ASSERT_TRUE(read_zwidth_map(dir, map, error)) << "the columns by name, in any order: " << error;
+  EXPECT_EQ(map.points[0].K_N_m, 300.0);
+  EXPECT_FALSE(map.points[0].stable);
+  EXPECT_EQ(map.bound_damping_N_s_m(), 8.35);
+  std::ofstream(dir / "zwidth_summary.json") << "{\"device\": ";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("zwidth_summary.json: not a Z-width summary"), std::string::npos) << error;
   fs::remove_all(dir);
 }
 

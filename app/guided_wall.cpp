@@ -1,0 +1,268 @@
+#include "app/guided_wall.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <utility>
+
+#include "app/config.hpp"
+#include "scenes/wall/wall_scene.hpp"
+
+namespace falconry::app {
+
+namespace {
+
+const char* step_name(GuidedStep s) {
+  switch (s) {
+    case GuidedStep::kTouch: return "touch";
+    case GuidedStep::kStiffen: return "stiffen";
+    case GuidedStep::kDamp: return "damp";
+    case GuidedStep::kControl: return "control";
+    case GuidedStep::kCompare: return "compare";
+  }
+  return "?";
+}
+
+// the same setting: a slider's last digit is no new try
+bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char s[32];
+  std::strftime(s, sizeof s, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return s;
+}
+
+// the CSV's cells are the student's name too: no comma or line break may split a row
+std::string cell(std::string s) {
+  for (char& c : s)
+    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = ' ';
+  return s;
+}
+
+constexpr const char* kGuidedHeader =
+    "who,started_utc,try,step,start_s,end_s,touched_s,K_N_m,B_N_s_m,controller,generated_mJ,buzz_mJ,verdict\n";
+
+}  // namespace
+
+GuidedFrame guided_frame(const engine::HapticSnapshot& s) {
+  const scenes::WallView view = engine::read_view<scenes::WallView>(s);
+  return {s.t_s,
+          view.penetration_m > 0.0,
+          engine::dissipated_energy_J(s),
+          s.params[scenes::kWallStiffness],
+          s.params[scenes::kWallDamping],
+          s.controller_on};
+}
+
+bool GuidedTry::buzzed() const { return buzz_J > kGuidedBuzz_J; }
+
+const char* GuidedTry::verdict() const { return buzzed() ? "buzzed" : judged() ? "quiet" : "too short to judge"; }
+
+GuidedWall::GuidedWall(std::string who, std::filesystem::path csv)
+    : who_(std::move(who)), csv_(std::move(csv)), started_(now_utc()) {}
+
+void GuidedWall::observe(const GuidedFrame& f) {
+  const bool changed = current_ && (!same(f.K_N_m, current_->K_N_m) || !same(f.B_N_s_m, current_->B_N_s_m) ||
+                                    f.controller != current_->controller);
+  if (changed) close_try();
+  K_ = f.K_N_m, B_ = f.B_N_s_m;
+  if (!current_) {
+    if (!f.touching) {  // a try begins at the first touch with its settings
+      last_t_s_ = f.t_s;
+      last_touching_ = false;
+      return;
+    }
+    GuidedTry t;
+    t.step = step_;
+    t.start_s = f.t_s;
+    t.K_N_m = f.K_N_m, t.B_N_s_m = f.B_N_s_m;
+    t.controller = f.controller;
+    current_ = t;
+    high_J_ = bin_start_J_ = f.dissipated_J;
+    bin_touched_s_ = 0.0;
+    falls_.clear();
+    last_touching_ = true;
+    last_t_s_ = f.t_s;
+  }
+  GuidedTry& t = *current_;
+  if (last_touching_ && f.t_s > last_t_s_) {
+    t.touched_s += f.t_s - last_t_s_;
+    bin_touched_s_ += f.t_s - last_t_s_;
+  }
+  t.end_s = f.t_s;
+  high_J_ = std::max(high_J_, f.dissipated_J);
+  t.generated_J = std::max(t.generated_J, high_J_ - f.dissipated_J);
+  if (bin_touched_s_ >= kGuidedBin_s) {  // a half second of touching: did it keep generating?
+    falls_.push_back(std::max(0.0, bin_start_J_ - f.dissipated_J));
+    if (falls_.size() > static_cast<std::size_t>(kGuidedBuzzBins)) falls_.erase(falls_.begin());
+    if (falls_.size() == static_cast<std::size_t>(kGuidedBuzzBins) &&
+        std::all_of(falls_.begin(), falls_.end(), [](double v) { return v > 0.0; })) {
+      double run = 0.0;
+      for (double v : falls_) run += v;
+      t.buzz_J = std::max(t.buzz_J, run);
+    }
+    bin_start_J_ = f.dissipated_J;
+    bin_touched_s_ = 0.0;
+  }
+  last_touching_ = f.touching;
+  last_t_s_ = f.t_s;
+  judge(t);
+}
+
+void GuidedWall::judge(const GuidedTry& t) {
+  switch (t.step) {
+    case GuidedStep::kTouch:
+      touched_ = touched_ || t.judged();
+      break;
+    case GuidedStep::kStiffen:
+      // the first buzz at B = 0 is the one the step asks for
+      if (buzz_K_ == 0.0 && t.buzzed() && t.B_N_s_m == 0.0 && !t.controller) buzz_K_ = t.K_N_m;
+      break;
+    case GuidedStep::kDamp:
+      if (buzz_K_ > 0.0 && t.K_N_m >= buzz_K_ * (1.0 - 1e-6) && !t.controller && t.quiet() &&
+          (quiet_B_ < 0.0 || t.B_N_s_m < quiet_B_))
+        quiet_B_ = t.B_N_s_m;
+      break;
+    case GuidedStep::kControl:
+      if (buzz_K_ > 0.0 && t.K_N_m >= buzz_K_ * (1.0 - 1e-6) && t.controller && t.quiet()) controller_held_ = true;
+      break;
+    case GuidedStep::kCompare:
+      break;
+  }
+}
+
+void GuidedWall::close_try() {
+  if (!current_) return;
+  if (current_->touched_s >= kGuidedKeptTouch_s) tries_.push_back(*current_);
+  current_.reset();
+}
+
+const char* GuidedWall::heading() const {
+  switch (step_) {
+    case GuidedStep::kTouch: return "Touch the wall";
+    case GuidedStep::kStiffen: return "Raise the stiffness until it buzzes";
+    case GuidedStep::kDamp: return "Add damping until the buzz stops";
+    case GuidedStep::kControl: return "Take the damping away; let the controller hold it";
+    case GuidedStep::kCompare: return "What you found";
+  }
+  return "";
+}
+
+std::string GuidedWall::text() const {
+  char t[600];
+  switch (step_) {
+    case GuidedStep::kTouch:
+      return touched_ ? "Felt it. That is K and B at work: the spring pushes back, the damper resists the push."
+                      : "Push the grip into the wall (left-drag toward it, or the wheel) and hold it there a second.";
+    case GuidedStep::kStiffen:
+      if (buzz_K_ > 0.0) {
+        std::snprintf(t, sizeof t, "It buzzed at K = %.0f N/m: the energy plot kept falling. Holding each sample "
+                                   "makes energy, and past this K the hand cannot take it all up.", buzz_K_);
+        return t;
+      }
+      return "B is now 0. Raise K a step (the slider, or type it) and push into the wall; again, until the wall "
+             "buzzes and the energy plot keeps falling.";
+    case GuidedStep::kDamp:
+      if (quiet_B_ >= 0.0) {
+        std::snprintf(t, sizeof t, "Quiet again at B = %.2f N s/m: the damper takes up what the hold makes.", quiet_B_);
+        return t;
+      }
+      std::snprintf(t, sizeof t, "K stays at %.0f N/m. Raise B a little at a time, touching after each, until a "
+                                 "touch stays quiet.", buzz_K_);
+      return buzz_K_ > 0.0 ? t : "Find a buzz first (the step before), or raise B at any K and watch the energy.";
+    case GuidedStep::kControl:
+      if (controller_held_) return "Quiet with B = 0: the controller adds damping only while the observer counts energy made.";
+      return "B is back to 0. Tick \"passivity controller\" below and push into the wall again.";
+    case GuidedStep::kCompare: {
+      std::string s = "Buzz at B = 0: ";
+      s += buzz_K_ > 0.0 ? (std::snprintf(t, sizeof t, "K = %.0f N/m", buzz_K_), t) : "not found";
+      s += ". Quiet with damping: ";
+      s += quiet_B_ >= 0.0 ? (std::snprintf(t, sizeof t, "B = %.2f N s/m", quiet_B_), t) : "not found";
+      s += ". The controller: ";
+      s += controller_held_ ? "held it" : "not tried";
+      std::snprintf(t, sizeof t, ". %zu tries kept in %s.", tries_.size() + (current_ ? 1 : 0), csv_.string().c_str());
+      return s + t;
+    }
+  }
+  return "";
+}
+
+bool GuidedWall::step_done() const {
+  switch (step_) {
+    case GuidedStep::kTouch: return touched_;
+    case GuidedStep::kStiffen: return buzz_K_ > 0.0;
+    case GuidedStep::kDamp: return quiet_B_ >= 0.0;
+    case GuidedStep::kControl: return controller_held_;
+    case GuidedStep::kCompare: return true;
+  }
+  return false;
+}
+
+void GuidedWall::enter(GuidedStep s) {
+  close_try();
+  step_ = s;
+  // each step starts from the gains it is about
+  switch (s) {
+    case GuidedStep::kStiffen: request_ = GuidedGains{K_, 0.0}; break;
+    case GuidedStep::kDamp:
+    case GuidedStep::kControl:
+      if (buzz_K_ > 0.0) request_ = GuidedGains{buzz_K_, 0.0};
+      break;
+    default: break;
+  }
+}
+
+void GuidedWall::next() {
+  if (step_ != GuidedStep::kCompare) enter(static_cast<GuidedStep>(static_cast<int>(step_) + 1));
+}
+
+void GuidedWall::back() {
+  if (step_ != GuidedStep::kTouch) enter(static_cast<GuidedStep>(static_cast<int>(step_) - 1));
+}
+
+std::optional<GuidedGains> GuidedWall::take_request() { return std::exchange(request_, std::nullopt); }
+
+Status GuidedWall::flush() {
+  if (written_ == tries_.size()) return Status::ok();
+  std::error_code ec;
+  bool fresh = !std::filesystem::exists(csv_, ec) || std::filesystem::file_size(csv_, ec) == 0;
+  if (!fresh && written_ == 0) {
+    // another program's file, or an older layout: a file of its own beside it, never rows under another header
+    std::ifstream old(csv_);
+    std::string header;
+    std::getline(old, header);
+    if (header + '\n' != kGuidedHeader) {
+      csv_ = next_free_path(csv_.string());
+      fresh = true;
+    }
+  }
+  std::ofstream f(csv_, std::ios::app);
+  if (!f) return Status::error(csv_.string() + ": cannot be written (" + std::strerror(errno) + "); " +
+                               std::to_string(unwritten()) + " tries of the guided demo wait to be written");
+  if (fresh) f << kGuidedHeader;
+  for (std::size_t i = written_; i < tries_.size(); ++i) {
+    const GuidedTry& t = tries_[i];
+    f << cell(who_) << ',' << started_ << ',' << i + 1 << ',' << step_name(t.step) << ',' << t.start_s << ',' << t.end_s
+      << ',' << t.touched_s << ',' << t.K_N_m << ',' << t.B_N_s_m << ',' << int(t.controller) << ','
+      << 1e3 * t.generated_J << ',' << 1e3 * t.buzz_J << ',' << t.verdict() << '\n';
+  }
+  f.flush();
+  if (!f) return Status::error(csv_.string() + ": writing failed (" + std::strerror(errno) + "; a full disk?); " +
+                               std::to_string(unwritten()) + " tries of the guided demo wait to be written");
+  written_ = tries_.size();
+  return Status::ok();
+}
+
+Status GuidedWall::finish() {
+  close_try();
+  return flush();
+}
+
+}  // namespace falconry::app

@@ -1,0 +1,196 @@
+// The guided wall demo: what it calls a buzz and a quiet try, its steps and
+// the gains each asks for, the file a class compares, and the closed loop it
+// judges (the emulated Falcon held by the mouse's firm hand).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/guided_wall.hpp"
+#include "engine/passivity_observer.hpp"
+#include "engine/snapshot.hpp"
+#include "scenes/wall/wall_scene.hpp"
+#include "tests/support/session.hpp"
+
+namespace falconry::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `seconds` of touching at K, B, 100 frames a second, the count falling by `fall_J_s` a second
+double touch(GuidedWall& g, double t0, double seconds, double K, double B, double start_J, double fall_J_s,
+             bool controller = false) {
+  double t = t0;
+  for (int i = 0; i <= static_cast<int>(seconds * 100); ++i, t = t0 + 0.01 * i)
+    g.observe({t, true, start_J - fall_J_s * (t - t0), K, B, controller});
+  return t;
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(f, l);) v.push_back(l);
+  return v;
+}
+
+TEST(GuidedWall, AKeptUpFallIsABuzzAndOneJoltIsNot) {
+  GuidedWall g("a", falconry::testing::temp("guided_unused.csv"));
+  // 2 mJ a second for 2 s: each half second falls, 3 of them together by 3 mJ
+  double t = touch(g, 0.0, 2.0, 9000, 0, 0.5, 2e-3);
+  ASSERT_TRUE(g.current());
+  EXPECT_TRUE(g.current()->buzzed()) << g.current()->buzz_J;
+  // a fast push: 20 mJ within a tenth of a second, then at rest
+  GuidedWall j("a", falconry::testing::temp("guided_unused.csv"));
+  t = touch(j, 0.0, 0.1, 2000, 2, 0.5, 0.2);
+  t = touch(j, t + 0.01, 2.0, 2000, 2, 0.48, 0.0);
+  ASSERT_TRUE(j.current());
+  EXPECT_GT(j.current()->generated_J, engine::kGeneratingMuch_J) << "the panel's word says it generated";
+  EXPECT_FALSE(j.current()->buzzed()) << "but it did not keep generating";
+  EXPECT_TRUE(j.current()->quiet());
+  // a slow fall of a ringing a hand does not feel: 0.1 mJ a second
+  GuidedWall s("a", falconry::testing::temp("guided_unused.csv"));
+  touch(s, 0.0, 3.0, 7000, 0, 0.5, 1e-4);
+  EXPECT_FALSE(s.current()->buzzed());
+}
+
+TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) {
+  const fs::path csv = falconry::testing::temp("guided_steps.csv");
+  fs::remove(csv);
+  GuidedWall g("Ada", csv);
+  EXPECT_EQ(g.step(), GuidedStep::kTouch);
+  EXPECT_FALSE(g.step_done());
+  double t = touch(g, 0.0, 1.6, 2000, 2, 0.1, 0.0);
+  EXPECT_TRUE(g.step_done());
+  g.next();
+  ASSERT_EQ(g.step(), GuidedStep::kStiffen);
+  const auto zero_b = g.take_request();
+  ASSERT_TRUE(zero_b);
+  EXPECT_EQ(zero_b->K_N_m, 2000.0);
+  EXPECT_EQ(zero_b->B_N_s_m, 0.0) << "the stiffen step starts without damping";
+  EXPECT_FALSE(g.take_request()) << "asked once";
+  t = touch(g, t + 0.01, 2.0, 4000, 0, 0.1, 0.0);  // quiet
+  EXPECT_FALSE(g.step_done());
+  t = touch(g, t + 0.01, 2.0, 11000, 0, 0.1, 3e-3);  // buzzes
+  EXPECT_TRUE(g.step_done());
+  EXPECT_EQ(g.buzz_K_N_m(), 11000.0);
+  g.next();
+  ASSERT_EQ(g.step(), GuidedStep::kDamp);
+  const auto at_buzz = g.take_request();
+  ASSERT_TRUE(at_buzz);
+  EXPECT_EQ(at_buzz->K_N_m, 11000.0);
+  EXPECT_EQ(at_buzz->B_N_s_m, 0.0);
+  t = touch(g, t + 0.01, 2.0, 11000, 2, 0.1, 3e-3);  // still buzzing
+  EXPECT_FALSE(g.step_done());
+  t = touch(g, t + 0.01, 1.6, 5000, 6, 0.1, 0.0);  // quiet, but at a lower K: not what the step asks
+  EXPECT_FALSE(g.step_done());
+  t = touch(g, t + 0.01, 1.6, 11000, 8, 0.1, 0.0);
+  EXPECT_TRUE(g.step_done());
+  EXPECT_EQ(g.quiet_B_N_s_m(), 8.0);
+  g.next();
+  ASSERT_EQ(g.step(), GuidedStep::kControl);
+  ASSERT_TRUE(g.take_request());
+  t = touch(g, t + 0.01, 1.6, 11000, 0, 0.1, 0.0, false);  // quiet without the controller does not count
+  EXPECT_FALSE(g.step_done());
+  t = touch(g, t + 0.01, 1.6, 11000, 0, 0.1, 0.0, true);
+  EXPECT_TRUE(g.step_done());
+  g.next();
+  EXPECT_EQ(g.step(), GuidedStep::kCompare);
+  EXPECT_NE(g.text().find("K = 11000"), std::string::npos) << g.text();
+  EXPECT_NE(g.text().find("B = 8.00"), std::string::npos) << g.text();
+  EXPECT_NE(g.text().find("held it"), std::string::npos) << g.text();
+  ASSERT_TRUE(g.finish());
+  // a row per try, each with the student's name and its verdict
+  const std::vector<std::string> rows = lines(csv);
+  ASSERT_EQ(rows.size(), 1u + 8u);
+  EXPECT_EQ(rows[0].rfind("who,started_utc,try,step,", 0), 0u);
+  EXPECT_EQ(rows[1].rfind("Ada,", 0), 0u);
+  EXPECT_NE(rows[3].find(",stiffen,"), std::string::npos) << rows[3];
+  EXPECT_NE(rows[3].find(",buzzed"), std::string::npos) << rows[3];
+  EXPECT_NE(rows[8].find(",control,"), std::string::npos) << rows[8];
+  EXPECT_NE(rows[8].find(",quiet"), std::string::npos) << rows[8];
+  fs::remove(csv);
+}
+
+TEST(GuidedWall, TriesAreAppendedForAClassAndNothingIsLostWhenTheFileCannotBeWritten) {
+  const fs::path dir = falconry::testing::temp("guided_class");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path csv = dir / "guided_wall.csv";
+  for (const char* who : {"Ada", "Bo, the second"}) {
+    GuidedWall g(who, csv);
+    touch(g, 0.0, 1.6, 2000, 2, 0.1, 0.0);
+    ASSERT_TRUE(g.finish());
+    EXPECT_EQ(g.written(), 1u);
+  }
+  std::vector<std::string> rows = lines(csv);
+  ASSERT_EQ(rows.size(), 3u) << "one header, a row each";
+  EXPECT_EQ(rows[2].rfind("Bo  the second,", 0), 0u) << "a comma in a name does not split the row: " << rows[2];
+  // a file of another layout is left alone: the tries go beside it
+  std::ofstream(dir / "other.csv") << "x,y\n1,2\n";
+  GuidedWall other("Cy", dir / "other.csv");
+  touch(other, 0.0, 1.6, 2000, 2, 0.1, 0.0);
+  ASSERT_TRUE(other.finish());
+  EXPECT_EQ(other.csv(), dir / "other_2.csv");
+  EXPECT_EQ(lines(dir / "other.csv").size(), 2u);
+  // a folder that cannot be written: said, and the tries wait
+  GuidedWall lost("Di", dir / "no" / "such" / "folder.csv");
+  touch(lost, 0.0, 1.6, 2000, 2, 0.1, 0.0);
+  const Status r = lost.finish();
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.message().find("1 tries of the guided demo wait"), std::string::npos) << r.message();
+  EXPECT_EQ(lost.unwritten(), 1u);
+  fs::create_directories(dir / "no" / "such");
+  EXPECT_TRUE(lost.flush());
+  EXPECT_EQ(lost.unwritten(), 0u);
+  // a brush of the wall is no try
+  GuidedWall brush("Ed", dir / "brush.csv");
+  touch(brush, 0.0, 0.05, 2000, 2, 0.1, 0.0);
+  brush.observe({0.1, false, 0.1, 3000, 2, false});
+  EXPECT_TRUE(brush.tries().empty());
+  fs::remove_all(dir);
+}
+
+// The closed loop, as the window runs it: the emulated Falcon held into the
+// wall by the mouse's firm hand, at 1 kHz. At the top of the wall's range it
+// rings and the guide calls it a buzz; inside the firm hand's Z-width (up to
+// 6400 N/m at B = 0, falconry demo zwidth --hand firm) and at the wall's
+// defaults it is quiet.
+TEST(GuidedWall, TheEmulatedFalconHeldFirmlyBuzzesAtTheTopOfTheRangeAndNotInsideItsZWidth) {
+  struct Case {
+    double K, B;
+    bool buzz;
+  };
+  for (const Case c : {Case{12000, 0, true}, Case{6000, 0, false}, Case{2000, 2, false}}) {
+    SessionOptions o = falconry::testing::simulated();
+    o.hand = devices::firm_hand();
+    // 9 mm into the wall, where the mouse's aim holds it
+    o.script = [](double) { return devices::HandPose(Vec3(-0.029, 0, 0), Eigen::Quaterniond::Identity()); };
+    o.adjust_settings = [&](scenes::SceneSettings& s) {
+      s.set(*s.find("stiffness_N_m"), c.K);
+      s.set(*s.find("damping_N_s_m"), c.B);
+    };
+    o.duration = from_seconds(5.0);
+    o.keep_every = 2;
+    o.write_csv = false;
+    Session session(o);
+    std::string error;
+    ASSERT_TRUE(session.open("wall", "emulated", error)) << error;
+    ASSERT_TRUE(session.run_to_end(error)) << error;
+    GuidedWall g("test", falconry::testing::temp("guided_loop.csv"));
+    double last = 0.0;
+    for (const engine::HapticSnapshot& s : session.kept())
+      if (s.t_s > 1.0) {  // after the ramp-in and the first contact
+        g.observe(guided_frame(s));
+        last = s.t_s;
+      }
+    ASSERT_GE(last, 4.9);
+    ASSERT_TRUE(g.current()) << "the tool touched the wall";
+    EXPECT_GT(g.current()->touched_s, 3.5);
+    EXPECT_EQ(g.current()->buzzed(), c.buzz) << "K " << c.K << " B " << c.B << ": " << 1e3 * g.current()->buzz_J
+                                             << " mJ in a buzz of " << 1e3 * g.current()->generated_J << " made";
+  }
+}
+
+}  // namespace
+}  // namespace falconry::app
