@@ -113,35 +113,39 @@ void GuidedWall::observe(const GuidedFrame& f) {
   }
   last_touching_ = f.touching;
   last_t_s_ = f.t_s;
-  judge(t);
+  recount();
 }
 
-void GuidedWall::judge(const GuidedTry& t) {
-  switch (t.step) {
-    case GuidedStep::kTouch:
-      touched_ = touched_ || t.judged();
-      break;
-    case GuidedStep::kStiffen:
+void GuidedWall::recount() {
+  buzz_K_ = 0.0, quiet_B_ = -1.0;
+  controller_held_ = touched_ = false;
+  // a closed try is quiet when it was judged and never buzzed; the one under
+  // way only once it has been quiet twice that long (it may still start to buzz)
+  auto count = [&](const GuidedTry& t, bool open) {
+    const bool quiet = t.quiet() && (!open || t.touched_s >= 2.0 * kGuidedJudgedTouch_s);
+    const bool at_buzz = buzz_K_ > 0.0 && t.K_N_m >= buzz_K_ * (1.0 - 1e-6);
+    switch (t.step) {
+      case GuidedStep::kTouch: touched_ = touched_ || t.judged(); break;
       // the first buzz at B = 0 is the one the step asks for
-      if (buzz_K_ == 0.0 && t.buzzed() && t.B_N_s_m == 0.0 && !t.controller) buzz_K_ = t.K_N_m;
-      break;
-    case GuidedStep::kDamp:
-      if (buzz_K_ > 0.0 && t.K_N_m >= buzz_K_ * (1.0 - 1e-6) && !t.controller && t.quiet() &&
-          (quiet_B_ < 0.0 || t.B_N_s_m < quiet_B_))
-        quiet_B_ = t.B_N_s_m;
-      break;
-    case GuidedStep::kControl:
-      if (buzz_K_ > 0.0 && t.K_N_m >= buzz_K_ * (1.0 - 1e-6) && t.controller && t.quiet()) controller_held_ = true;
-      break;
-    case GuidedStep::kCompare:
-      break;
-  }
+      case GuidedStep::kStiffen:
+        if (buzz_K_ == 0.0 && t.buzzed() && t.B_N_s_m == 0.0 && !t.controller) buzz_K_ = t.K_N_m;
+        break;
+      case GuidedStep::kDamp:
+        if (at_buzz && !t.controller && quiet && (quiet_B_ < 0.0 || t.B_N_s_m < quiet_B_)) quiet_B_ = t.B_N_s_m;
+        break;
+      case GuidedStep::kControl: controller_held_ = controller_held_ || (at_buzz && t.controller && quiet); break;
+      case GuidedStep::kCompare: break;
+    }
+  };
+  for (const GuidedTry& t : tries_) count(t, false);
+  if (current_) count(*current_, true);
 }
 
 void GuidedWall::close_try() {
   if (!current_) return;
   if (current_->touched_s >= kGuidedKeptTouch_s) tries_.push_back(*current_);
   current_.reset();
+  recount();
 }
 
 const char* GuidedWall::heading() const {

@@ -87,8 +87,10 @@ class GuidedWall {
   std::optional<GuidedGains> take_request();
 
   // what was found: the K of the first try of the stiffen step that buzzed
-  // (0: none yet), the least B of a quiet try of the damp step at that K
-  // (-1: none yet), whether a quiet try of the control step had the controller on
+  // at B = 0 (0: none yet), the least B of a quiet try of the damp step at
+  // that K or above (-1: none yet), whether a quiet try of the control step
+  // there had the controller on. A try under way counts as quiet only after
+  // twice kGuidedJudgedTouch_s without a buzz.
   double buzz_K_N_m() const { return buzz_K_; }
   double quiet_B_N_s_m() const { return quiet_B_; }
   bool controller_held() const { return controller_held_; }
@@ -109,7 +111,7 @@ class GuidedWall {
 
  private:
   void close_try();
-  void judge(const GuidedTry& t);
+  void recount();  // what was found, from the tries
   void enter(GuidedStep step);
 
   std::string who_;

@@ -153,6 +153,27 @@ int falconry_main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // a subcommand's own option given before it: say where it goes (CLI11 says only that it was not expected)
+    for (const CLI::App* sub : {demo_cmd, experiment_cmd}) {
+      int at = -1;
+      for (int i = 1; i < argc && at < 0; ++i)
+        if (sub->get_name() == argv[i]) at = i;
+      for (int i = 1; i < at; ++i) {
+        const std::string arg = argv[i], name = arg.substr(0, arg.find('='));
+        if (name.rfind("--", 0) != 0) continue;
+        bool its_own = false;
+        for (const CLI::Option* o : sub->get_options())
+          its_own = its_own || (o->check_lname(name.substr(2)) && !cli.get_option_no_throw(name));
+        if (its_own) {
+          std::cerr << "falconry: " << name << " is an option of '" << sub->get_name() << "': put it after '"
+                    << sub->get_name() << (sub == demo_cmd ? " NAME" : " SCENE") << "', as in 'falconry "
+                    << sub->get_name() << (sub == demo_cmd ? " zwidth" : " SCENE") << ' ' << arg
+                    << (arg.find('=') == std::string::npos && i + 1 < at ? std::string(" ") + argv[i + 1] : "")
+                    << "'\n";
+          return 2;
+        }
+      }
+    }
     if (e.get_exit_code() == 0) {  // --help: the text must reach its reader
       const int code = cli.exit(e);
       std::cout.flush();

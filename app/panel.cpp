@@ -314,9 +314,9 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
   }
 
   ImGui::Separator();
+  ImGui::PushTextWrapPos(0.0f);
   ImGui::Text("Guided demo, step %d of %d: %s", g.step_number(), kGuidedSteps, g.heading());
   remember(st, "tune.guide_step");
-  ImGui::PushTextWrapPos(0.0f);
   ImGui::TextUnformatted(g.text().c_str());
   ImGui::PopTextWrapPos();
   remember(st, "tune.guide_text");
@@ -340,6 +340,7 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
     st.guide_who = who;
     g.set_who(who);
   }
+  ImGui::PushTextWrapPos(0.0f);
   if (const std::optional<GuidedTry>& t = g.current())
     ImGui::TextDisabled("trying K %.0f, B %.2f%s: touched %.1f s, %.1f mJ made, %.1f of it in a buzz", t->K_N_m,
                         t->B_N_s_m, t->controller ? ", controller" : "", t->touched_s, 1e3 * t->generated_J,
@@ -350,6 +351,7 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
                         l.controller ? ", controller" : "", l.verdict(), 1e3 * l.generated_J);
   } else
     ImGui::TextDisabled("no try yet: a try is a push into the wall with one K and B");
+  ImGui::PopTextWrapPos();
   ImGui::Separator();
   if (back) g.back();
   if (next && !last) g.next();

@@ -82,17 +82,22 @@ TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) 
   EXPECT_EQ(at_buzz->B_N_s_m, 0.0);
   t = touch(g, t + 0.01, 2.0, 11000, 2, 0.1, 3e-3);  // still buzzing
   EXPECT_FALSE(g.step_done());
-  t = touch(g, t + 0.01, 1.6, 5000, 6, 0.1, 0.0);  // quiet, but at a lower K: not what the step asks
+  // quiet for its first 1.6 s, then buzzing: never taken for quiet
+  t = touch(g, t + 0.01, 1.6, 11000, 4, 0.1, 0.0);
+  EXPECT_FALSE(g.step_done()) << "under way, it has not been quiet long enough";
+  t = touch(g, t + 0.01, 2.0, 11000, 4, 0.1, 3e-3);
   EXPECT_FALSE(g.step_done());
-  t = touch(g, t + 0.01, 1.6, 11000, 8, 0.1, 0.0);
+  t = touch(g, t + 0.01, 3.1, 5000, 6, 0.1, 0.0);  // quiet, but at a lower K: not what the step asks
+  EXPECT_FALSE(g.step_done());
+  t = touch(g, t + 0.01, 3.1, 11000, 8, 0.1, 0.0);
   EXPECT_TRUE(g.step_done());
   EXPECT_EQ(g.quiet_B_N_s_m(), 8.0);
   g.next();
   ASSERT_EQ(g.step(), GuidedStep::kControl);
   ASSERT_TRUE(g.take_request());
-  t = touch(g, t + 0.01, 1.6, 11000, 0, 0.1, 0.0, false);  // quiet without the controller does not count
+  t = touch(g, t + 0.01, 3.1, 11000, 0, 0.1, 0.0, false);  // quiet without the controller does not count
   EXPECT_FALSE(g.step_done());
-  t = touch(g, t + 0.01, 1.6, 11000, 0, 0.1, 0.0, true);
+  t = touch(g, t + 0.01, 3.1, 11000, 0, 0.1, 0.0, true);
   EXPECT_TRUE(g.step_done());
   g.next();
   EXPECT_EQ(g.step(), GuidedStep::kCompare);
@@ -102,13 +107,13 @@ TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) 
   ASSERT_TRUE(g.finish());
   // a row per try, each with the student's name and its verdict
   const std::vector<std::string> rows = lines(csv);
-  ASSERT_EQ(rows.size(), 1u + 8u);
+  ASSERT_EQ(rows.size(), 1u + 9u);
   EXPECT_EQ(rows[0].rfind("who,started_utc,try,step,", 0), 0u);
   EXPECT_EQ(rows[1].rfind("Ada,", 0), 0u);
   EXPECT_NE(rows[3].find(",stiffen,"), std::string::npos) << rows[3];
   EXPECT_NE(rows[3].find(",buzzed"), std::string::npos) << rows[3];
-  EXPECT_NE(rows[8].find(",control,"), std::string::npos) << rows[8];
-  EXPECT_NE(rows[8].find(",quiet"), std::string::npos) << rows[8];
+  EXPECT_NE(rows[9].find(",control,"), std::string::npos) << rows[9];
+  EXPECT_NE(rows[9].find(",quiet"), std::string::npos) << rows[9];
   fs::remove(csv);
 }
 
