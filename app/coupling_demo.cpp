@@ -126,6 +126,7 @@ bool run_coupling(const CouplingOptions& o, CouplingResult& r, std::ostream& out
       r.points.push_back(p);
     }
   }
+  SweepTally tally;
   std::vector<std::string> errors(r.points.size());
   run_two_at_a_time(r.points.size(), [&](std::size_t i) {
     CouplingPoint& p = r.points[i];
@@ -147,7 +148,7 @@ bool run_coupling(const CouplingOptions& o, CouplingResult& r, std::ostream& out
     Session session(so);
     std::ostringstream what;
     what << "the insertion at K_c x" << kf << ", B_c x" << bf;
-    const auto* rows = run_sweep_point(session, scenes::NeedleScene::kName, o.device, what.str(), errors[i]);
+    const auto* rows = run_sweep_point(session, scenes::NeedleScene::kName, o.device, what.str(), tally, errors[i]);
     if (!rows) return;
     measure_insertion(*rows, o.config.rate_hz, p);
     p.stable = coupling_stable(p);
@@ -155,7 +156,9 @@ bool run_coupling(const CouplingOptions& o, CouplingResult& r, std::ostream& out
                      session.rig()->device().output().torque_Nm == Vec3::Zero();
     p.done = true;
   });
-  return finish_sweep(r.points, errors, r.planned_points, r.stopped_early, "insertion", error);
+  const bool ok = finish_sweep(r.points, errors, r.planned_points, r.stopped_early, "insertion", tally, error);
+  r.devices_left = tally.said();
+  return ok;
 }
 
 std::vector<engine::PlotPanel> coupling_panels(const CouplingResult& r) {
@@ -243,6 +246,7 @@ Status write_coupling(const std::filesystem::path& folder, const CouplingResult&
   out << std::setprecision(3) << "result: " << stable << " of " << r.points.size() << " insertions stable; "
       << (at_zero == static_cast<long>(r.points.size()) ? "every run ended with the master at zero force"
                                                           : "a run ended with the master NOT at zero force")
+      << " (" << r.devices_left << ")"
       << "\nat Table 1's B_c (" << r.table1_damping_N_s_m << " N s/m):\n";
   for (const CouplingPoint& p : r.points) {
     if (p.damping_factor != 1.0) continue;

@@ -67,6 +67,7 @@ struct CouplingResult {
   // a signal ended the sweep: only the points it finished are in `points`
   bool stopped_early = false;
   std::size_t planned_points = 0;
+  std::string devices_left;  // how the sessions left their devices (SweepTally::said)
 };
 
 // the picture's two maps (force error, position error), Table 1's point marked on each

@@ -31,18 +31,26 @@ void run_two_at_a_time(std::size_t n, Job&& job) {
 // a point's session: simulated time for `seconds`, every row kept in memory, no CSV
 SessionOptions sweep_session(const Config& config, double seconds);
 
+// How the sweep's sessions left their devices, each checked at its end
+// (one cut short by a signal too)
+struct SweepTally {
+  std::atomic<std::size_t> sessions{0}, at_zero{0};
+  // "each of the 36 sessions left its device at zero force", or how many did not
+  std::string said() const;
+};
+
 // One point: `session` runs `scene` on `device` to its end. Its rows, or
 // nullptr: when a signal cut it short (the point is left out) or when it
-// failed (then `error` says why, after `what`).
+// failed (then `error` says why, after `what`). `tally` counts how it left its device.
 const std::vector<engine::HapticSnapshot>* run_sweep_point(Session& session, const std::string& scene,
                                                             const std::string& device, const std::string& what,
-                                                            std::string& error);
+                                                            SweepTally& tally, std::string& error);
 
 // After the sweep: the first point's error, if any; else the points not done
 // (a signal) are dropped, and a sweep with none done is an error.
 template <class Point>
 bool finish_sweep(std::vector<Point>& points, const std::vector<std::string>& errors, std::size_t& planned,
-                  bool& stopped_early, const char* each, std::string& error) {
+                  bool& stopped_early, const char* each, const SweepTally& tally, std::string& error) {
   for (const std::string& e : errors) {
     if (e.empty()) continue;
     error = e;
@@ -52,7 +60,7 @@ bool finish_sweep(std::vector<Point>& points, const std::vector<std::string>& er
   points.erase(std::remove_if(points.begin(), points.end(), [](const Point& p) { return !p.done; }), points.end());
   stopped_early = points.size() < planned;
   if (points.empty()) {
-    error = std::string("stopped by a signal before the first ") + each + " finished; nothing written";
+    error = std::string("stopped by a signal before the first ") + each + " finished; nothing written; " + tally.said();
     return false;
   }
   return true;

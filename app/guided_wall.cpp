@@ -7,6 +7,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <sstream>
 #include <utility>
 
 #include "app/config.hpp"
@@ -53,17 +54,29 @@ constexpr const char* kGuidedHeader =
 
 GuidedFrame guided_frame(const engine::HapticSnapshot& s) {
   const scenes::WallView view = engine::read_view<scenes::WallView>(s);
-  return {s.t_s,
-          view.penetration_m > 0.0,
-          engine::dissipated_energy_J(s),
-          s.params[scenes::kWallStiffness],
-          s.params[scenes::kWallDamping],
-          s.controller_on};
+  GuidedFrame f;
+  f.t_s = s.t_s;
+  f.touching = view.penetration_m > 0.0;
+  f.dissipated_J = engine::dissipated_energy_J(s);
+  f.K_N_m = s.params[scenes::kWallStiffness];
+  f.B_N_s_m = s.params[scenes::kWallDamping];
+  f.controller = s.controller_on;
+  f.disturbed = engine::energy_disturbed(s);
+  f.fault_count = s.fault_count + s.device_fault_count;
+  return f;
 }
 
 bool GuidedTry::buzzed() const { return buzz_J > kGuidedBuzz_J; }
 
-const char* GuidedTry::verdict() const { return buzzed() ? "buzzed" : judged() ? "quiet" : "too short to judge"; }
+bool GuidedTry::quiet() const {
+  return judged() && (!buzzed() || touched_s - buzz_touched_s >= 2.0 * kGuidedJudgedTouch_s);
+}
+
+const char* GuidedTry::verdict() const {
+  if (disturbed) return "disturbed";
+  if (buzzed()) return quiet() ? "buzzed then quiet" : "buzzed";
+  return judged() ? "quiet" : "too short to judge";
+}
 
 GuidedWall::GuidedWall(std::string who, std::filesystem::path csv)
     : who_(std::move(who)), csv_(std::move(csv)), started_(now_utc()) {}
@@ -73,6 +86,20 @@ void GuidedWall::observe(const GuidedFrame& f) {
                                     f.controller != current_->controller);
   if (changed) close_try();
   K_ = f.K_N_m, B_ = f.B_N_s_m;
+  // a fault or a stall (one that came and went between two frames too) ends
+  // the try as disturbed; the next begins once the force is back in full
+  const bool disturbed = f.disturbed || f.fault_count != fault_count_;
+  fault_count_ = f.fault_count;
+  if (disturbed) {
+    if (current_) {
+      current_->disturbed = true;
+      current_->end_s = f.t_s;
+      close_try();
+    }
+    last_t_s_ = f.t_s;
+    last_touching_ = false;
+    return;
+  }
   if (!current_) {
     if (!f.touching) {  // a try begins at the first touch with its settings
       last_t_s_ = f.t_s;
@@ -107,6 +134,7 @@ void GuidedWall::observe(const GuidedFrame& f) {
       double run = 0.0;
       for (double v : falls_) run += v;
       t.buzz_J = std::max(t.buzz_J, run);
+      if (run > kGuidedBuzz_J) t.buzz_touched_s = t.touched_s;
     }
     bin_start_J_ = f.dissipated_J;
     bin_touched_s_ = 0.0;
@@ -118,11 +146,11 @@ void GuidedWall::observe(const GuidedFrame& f) {
 
 void GuidedWall::recount() {
   buzz_K_ = 0.0, quiet_B_ = -1.0;
-  controller_held_ = touched_ = false;
+  controller_held_ = controller_tried_ = touched_ = false;
   // a closed try is quiet when it was judged and never buzzed; the one under
   // way only once it has been quiet twice that long (it may still start to buzz)
   auto count = [&](const GuidedTry& t, bool open) {
-    const bool quiet = t.quiet() && (!open || t.touched_s >= 2.0 * kGuidedJudgedTouch_s);
+    const bool quiet = t.quiet() && (!open || t.touched_s >= 2.0 * kGuidedJudgedTouch_s);  // (quiet() has it once buzzed)
     const bool at_buzz = buzz_K_ > 0.0 && t.K_N_m >= buzz_K_ * (1.0 - 1e-6);
     switch (t.step) {
       case GuidedStep::kTouch: touched_ = touched_ || t.judged(); break;
@@ -131,9 +159,14 @@ void GuidedWall::recount() {
         if (buzz_K_ == 0.0 && t.buzzed() && t.B_N_s_m == 0.0 && !t.controller) buzz_K_ = t.K_N_m;
         break;
       case GuidedStep::kDamp:
-        if (at_buzz && !t.controller && quiet && (quiet_B_ < 0.0 || t.B_N_s_m < quiet_B_)) quiet_B_ = t.B_N_s_m;
+        // damping added: B = 0 is the buzz the step starts from
+        if (at_buzz && !t.controller && t.B_N_s_m > 0.0 && quiet && (quiet_B_ < 0.0 || t.B_N_s_m < quiet_B_))
+          quiet_B_ = t.B_N_s_m;
         break;
-      case GuidedStep::kControl: controller_held_ = controller_held_ || (at_buzz && t.controller && quiet); break;
+      case GuidedStep::kControl:
+        controller_held_ = controller_held_ || (at_buzz && t.controller && quiet);
+        controller_tried_ = controller_tried_ || (at_buzz && t.controller && t.judged());
+        break;
       case GuidedStep::kCompare: break;
     }
   };
@@ -153,7 +186,7 @@ const char* GuidedWall::heading() const {
     case GuidedStep::kTouch: return "Touch the wall";
     case GuidedStep::kStiffen: return "Raise the stiffness until it buzzes";
     case GuidedStep::kDamp: return "Add damping until the buzz stops";
-    case GuidedStep::kControl: return "Take the damping away; let the controller hold it";
+    case GuidedStep::kControl: return "Take the damping away; try the passivity controller";
     case GuidedStep::kCompare: return "What you found";
   }
   return "";
@@ -182,17 +215,22 @@ std::string GuidedWall::text() const {
                                  "touch stays quiet.", buzz_K_);
       return buzz_K_ > 0.0 ? t : "Find a buzz first (the step before), or raise B at any K and watch the energy.";
     case GuidedStep::kControl:
-      if (controller_held_) return "Quiet with B = 0: the controller adds damping only while the observer counts energy made.";
-      return "B is back to 0. Tick \"passivity controller\" below and push into the wall again.";
+      if (controller_held_) return "Quiet with B = 0: the controller damped only while the observer counted energy made.";
+      if (controller_tried_)
+        return "Still buzzing with the controller: a buzz that swings in a few samples outruns a damper that acts a "
+               "sample late. Try it at a K just past the buzz.";
+      return "B is back to 0 and the count starts from here. Tick \"passivity controller\" below and push into the "
+             "wall again: does it hold?";
     case GuidedStep::kCompare: {
       std::string s = "Buzz at B = 0: ";
       s += buzz_K_ > 0.0 ? (std::snprintf(t, sizeof t, "K = %.0f N/m", buzz_K_), t) : "not found";
       s += ". Quiet with damping: ";
       s += quiet_B_ >= 0.0 ? (std::snprintf(t, sizeof t, "B = %.2f N s/m", quiet_B_), t) : "not found";
       s += ". The controller: ";
-      s += controller_held_ ? "held it" : "not tried";
-      std::snprintf(t, sizeof t, ". %zu tries kept in %s.", tries_.size() + (current_ ? 1 : 0), csv_.string().c_str());
-      return s + t;
+      s += controller_held_ ? "held it" : controller_tried_ ? "tried, still buzzed" : "not tried";
+      if (const std::size_t d = disturbed_tries())
+        s += ". " + std::to_string(d) + " tries were disturbed by a fault or a stall of the loop and not judged";
+      return s + ". " + tries_text(tries_.size() + (current_ ? 1 : 0)) + " kept in " + csv_.string() + ".";
     }
   }
   return "";
@@ -214,10 +252,12 @@ void GuidedWall::enter(GuidedStep s) {
   step_ = s;
   // each step starts from the gains it is about
   switch (s) {
-    case GuidedStep::kStiffen: request_ = GuidedGains{K_, 0.0}; break;
+    case GuidedStep::kStiffen: request_ = GuidedGains{K_, 0.0, false}; break;
     case GuidedStep::kDamp:
+      if (buzz_K_ > 0.0) request_ = GuidedGains{buzz_K_, 0.0, false};
+      break;
     case GuidedStep::kControl:
-      if (buzz_K_ > 0.0) request_ = GuidedGains{buzz_K_, 0.0};
+      if (buzz_K_ > 0.0) request_ = GuidedGains{buzz_K_, 0.0, true};
       break;
     default: break;
   }
@@ -229,6 +269,10 @@ void GuidedWall::next() {
 
 void GuidedWall::back() {
   if (step_ != GuidedStep::kTouch) enter(static_cast<GuidedStep>(static_cast<int>(step_) - 1));
+}
+
+std::size_t GuidedWall::disturbed_tries() const {
+  return static_cast<std::size_t>(std::count_if(tries_.begin(), tries_.end(), [](const GuidedTry& t) { return t.disturbed; }));
 }
 
 std::optional<GuidedGains> GuidedWall::take_request() { return std::exchange(request_, std::nullopt); }
@@ -247,22 +291,35 @@ Status GuidedWall::flush() {
       fresh = true;
     }
   }
+  auto waiting = [&] {
+    std::string w(" ");  // appended (GCC 12 warns falsely about " " + a string at -O3)
+    w.append(tries_text(unwritten())).append(" of the guided demo ").append(unwritten() == 1 ? "waits" : "wait");
+    return w.append(" to be written");
+  };
   std::ofstream f(csv_, std::ios::app);
-  if (!f) return Status::error(csv_.string() + ": cannot be written (" + std::strerror(errno) + "); " +
-                               std::to_string(unwritten()) + " tries of the guided demo wait to be written");
+  if (!f) return Status::error(csv_.string() + ": cannot be written (" + std::strerror(errno) + ");" + waiting());
   if (fresh) f << kGuidedHeader;
+  f << unwritten_rows();
+  f.flush();
+  if (!f) return Status::error(csv_.string() + ": writing failed (" + std::strerror(errno) + "; a full disk?);" + waiting());
+  written_ = tries_.size();
+  return Status::ok();
+}
+
+std::string GuidedWall::unwritten_rows() const {
+  std::ostringstream f;
   for (std::size_t i = written_; i < tries_.size(); ++i) {
     const GuidedTry& t = tries_[i];
     f << cell(who_) << ',' << started_ << ',' << i + 1 << ',' << step_name(t.step) << ',' << t.start_s << ',' << t.end_s
       << ',' << t.touched_s << ',' << t.K_N_m << ',' << t.B_N_s_m << ',' << int(t.controller) << ','
       << 1e3 * t.generated_J << ',' << 1e3 * t.buzz_J << ',' << t.verdict() << '\n';
   }
-  f.flush();
-  if (!f) return Status::error(csv_.string() + ": writing failed (" + std::strerror(errno) + "; a full disk?); " +
-                               std::to_string(unwritten()) + " tries of the guided demo wait to be written");
-  written_ = tries_.size();
-  return Status::ok();
+  return f.str();
 }
+
+std::string GuidedWall::header() { return kGuidedHeader; }
+
+std::string tries_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " try" : " tries"); }
 
 Status GuidedWall::finish() {
   close_try();

@@ -28,6 +28,8 @@ struct GuidedFrame {
   double dissipated_J = 0.0;  // engine::dissipated_energy_J: it falls only when the wall generates
   double K_N_m = 0.0, B_N_s_m = 0.0;
   bool controller = false;
+  bool disturbed = false;  // engine::energy_disturbed: what the try saw is not the gains' doing
+  std::uint32_t fault_count = 0;  // the loop's and the device's together, so far
 };
 // a frame from the wall scene's snapshot (the gains and the controller in effect on the haptic thread)
 GuidedFrame guided_frame(const engine::HapticSnapshot& snapshot);
@@ -57,16 +59,26 @@ struct GuidedTry {
   bool controller = false;
   double generated_J = 0.0;  // the largest fall of the count below its high during the try
   double buzz_J = 0.0;       // the largest fall over kGuidedBuzzBins half seconds that each fell
-  bool buzzed() const;
-  bool judged() const { return touched_s >= kGuidedJudgedTouch_s; }
-  bool quiet() const { return judged() && !buzzed(); }
-  const char* verdict() const;  // "buzzed", "quiet", or "too short to judge"
+  double buzz_touched_s = 0.0;  // its touched_s when it last buzzed
+  bool disturbed = false;    // a fault or a stall came during it: it does not count
+  bool buzzed() const;       // at some time during it
+  bool judged() const { return touched_s >= kGuidedJudgedTouch_s && !disturbed; }
+  // judged, and no buzz for its last kGuidedJudgedTouch_s * 2 (or none at all):
+  // the passivity controller's damping, or a hand's, may quiet a buzz it began with
+  bool quiet() const;
+  // "buzzed", "buzzed then quiet", "quiet", "too short to judge" or "disturbed"
+  const char* verdict() const;
 };
 
 // gains the guide sets as a step begins (the user changes them after)
 struct GuidedGains {
   double K_N_m = 0.0, B_N_s_m = 0.0;
+  // and the observer to count from now (the controller then pays back only what is generated from here)
+  bool restart_count = false;
 };
+
+// "1 try", "3 tries"
+std::string tries_text(std::size_t n);
 
 class GuidedWall {
  public:
@@ -87,13 +99,16 @@ class GuidedWall {
   std::optional<GuidedGains> take_request();
 
   // what was found: the K of the first try of the stiffen step that buzzed
-  // at B = 0 (0: none yet), the least B of a quiet try of the damp step at
-  // that K or above (-1: none yet), whether a quiet try of the control step
-  // there had the controller on. A try under way counts as quiet only after
+  // at B = 0 (0: none yet), the least B > 0 of a quiet try of the damp step
+  // at that K or above (-1: none yet), whether a quiet try of the control
+  // step there had the controller on (and whether one was tried at all). A try under way counts as quiet only after
   // twice kGuidedJudgedTouch_s without a buzz.
   double buzz_K_N_m() const { return buzz_K_; }
   double quiet_B_N_s_m() const { return quiet_B_; }
   bool controller_held() const { return controller_held_; }
+  bool controller_tried() const { return controller_tried_; }
+  // tries a fault or a stall of the loop disturbed (kept, not judged)
+  std::size_t disturbed_tries() const;
 
   const std::vector<GuidedTry>& tries() const { return tries_; }  // the closed ones
   const std::optional<GuidedTry>& current() const { return current_; }
@@ -107,6 +122,10 @@ class GuidedWall {
   // closes the try in progress, then flushes (the end of the demo or the window)
   Status finish();
   std::size_t written() const { return written_; }
+  // the rows flush() would append, and the file's header: what a caller
+  // shows when the file cannot be written, so nothing is lost
+  std::string unwritten_rows() const;
+  static std::string header();
   std::size_t unwritten() const { return tries_.size() - written_; }
 
  private:
@@ -132,8 +151,9 @@ class GuidedWall {
   // the last frame's settings, for a step's request
   double K_ = 0.0, B_ = 0.0;
   double buzz_K_ = 0.0, quiet_B_ = -1.0;
-  bool controller_held_ = false;
-  bool touched_ = false;  // the touch step's: a judged touch
+  bool controller_held_ = false, controller_tried_ = false;
+  bool touched_ = false;
+  std::uint32_t fault_count_ = 0;  // the last frame's  // the touch step's: a judged touch
 };
 
 }  // namespace falconry::app

@@ -206,14 +206,14 @@ void draw_zwidth_map(PanelState& st, const Session& session, const engine::Passi
     const std::string label = short_number(k);
     dl->AddText(ImVec2(o.x + 2.0f, Y(k) - 7.0f), text, label.c_str());
   }
-  const double b_tick = b_hi > 12.0 ? 5.0 : b_hi > 5.0 ? 2.0 : 1.0;
+  // about five ticks, at 1, 2 or 5 times a power of ten
+  const double raw = b_hi / 5.0, decade = std::pow(10.0, std::floor(std::log10(raw)));
+  const double b_tick = decade * (raw / decade >= 5.0 ? 5.0 : raw / decade >= 2.0 ? 2.0 : 1.0);
   for (double v = 0.0; v < b_hi; v += b_tick) {
     dl->AddLine(ImVec2(X(v), y0), ImVec2(X(v), y1), grid);
     const std::string label = short_number(v);
     dl->AddText(ImVec2(X(v) - 3.0f, y1 + 2.0f), text, label.c_str());
   }
-  dl->AddText(ImVec2(o.x + 2.0f, y0), text, "K");
-  dl->AddText(ImVec2(x1 - 34.0f, y1 + 2.0f), text, "B");
   if (map)
     for (const ZWidthMap::Point& p : map->points) {
       const ImVec2 c(X(p.B_N_s_m), Y(p.K_N_m));
@@ -253,10 +253,12 @@ void draw_zwidth_map(PanelState& st, const Session& session, const engine::Passi
   // what it shows, in words
   ImGui::PushTextWrapPos(0.0f);
   if (map) {
-    ImGui::TextDisabled("dots stable, crosses unstable: measured on %s, %s, at %.0f Hz; the line: b > KT/2 + B with "
-                        "b = %.2f N s/m",
+    ImGui::TextDisabled("K [N/m] up, B [N s/m] across; dots stable, crosses unstable, measured on %s, %s, at %.0f "
+                        "Hz; the line: b > KT/2 + |B| with b = %.2f N s/m (the map's device and hand)",
                         map->device.c_str(), map->hand == "none" ? "no hand" : (map->hand + " hand").c_str(),
                         map->rate_Hz, b);
+    if (!map->complete)
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "part of the grid only: the sweep that made it was stopped early");
     if (map->device != session.device_name() || map->rate_Hz != session.rate_hz())
       ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "not this run's device and rate (%s at %.0f Hz)",
                          session.device_name().c_str(), session.rate_hz());
@@ -267,7 +269,8 @@ void draw_zwidth_map(PanelState& st, const Session& session, const engine::Passi
     else
       ImGui::Text("K %.0f, B %.2f: beyond what the map measured", K, B);
   } else {
-    ImGui::TextDisabled("the line: b > KT/2 + B for b = %.1f N s/m (the hand's, assumed) at %.0f Hz", b, 1.0 / T);
+    ImGui::TextDisabled("K [N/m] up, B [N s/m] across; the line: b > KT/2 + |B| for b = %.1f N s/m (%s) at %.0f Hz",
+                        b, session.hand_damping().whose, 1.0 / T);
     if (!st.map_error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1), "%s", st.map_error.c_str());
     else if (!st.map_folder.empty()) {
       const bool emulated = session.device_name().rfind("emulated", 0) == 0;
@@ -292,7 +295,11 @@ void guide_wrote(PanelState& st, const Status& r) {
 // is done), back and end, the student's name, and the try in progress.
 void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& s) {
   if (!st.guide) {
-    if (ImGui::Button("guided demo")) st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
+    if (ImGui::Button("guided demo")) {
+      st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
+      st.guide_started_params = session.published_params();  // "end" puts them back
+      st.guide_started_controller = session.passivity_controller();
+    }
     remember(st, "tune.guide");
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("steps through raising K until the wall buzzes, damping it, and the passivity controller;\n"
@@ -306,6 +313,7 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
     v[scenes::kWallStiffness] = r->K_N_m;
     v[scenes::kWallDamping] = r->B_N_s_m;
     session.publish_params(v);
+    if (r->restart_count) session.restart_energy_count();
   }
   // each try is written as it closes (a failed write is tried again at the next)
   if (g.unwritten() > 0 && g.tries().size() != st.guide_flushed_at) {
@@ -327,9 +335,12 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
   if (done) ImGui::PopStyleColor();
   remember(st, "tune.guide_next");
   ImGui::SameLine();
-  const bool back = ImGui::Button("back");
-  remember(st, "tune.guide_back");
-  ImGui::SameLine();
+  bool back = false;
+  if (g.step() != GuidedStep::kTouch) {
+    back = ImGui::Button("back");
+    remember(st, "tune.guide_back");
+    ImGui::SameLine();
+  }
   const bool end = ImGui::Button("end");
   remember(st, "tune.guide_end");
   ImGui::SameLine();
@@ -342,13 +353,14 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
   }
   ImGui::PushTextWrapPos(0.0f);
   if (const std::optional<GuidedTry>& t = g.current())
-    ImGui::TextDisabled("trying K %.0f, B %.2f%s: touched %.1f s, %.1f mJ made, %.1f of it in a buzz", t->K_N_m,
-                        t->B_N_s_m, t->controller ? ", controller" : "", t->touched_s, 1e3 * t->generated_J,
-                        1e3 * t->buzz_J);
+    ImGui::TextDisabled("trying K %.0f, B %.2f%s: touched %.1f s; the wall generated %.1f mJ, %.1f mJ of it in a "
+                        "buzz", t->K_N_m, t->B_N_s_m, t->controller ? ", controller" : "", t->touched_s,
+                        1e3 * t->generated_J, 1e3 * t->buzz_J);
   else if (!g.tries().empty()) {
     const GuidedTry& l = g.tries().back();
-    ImGui::TextDisabled("last try: K %.0f, B %.2f%s: %s (%.1f mJ made)", l.K_N_m, l.B_N_s_m,
-                        l.controller ? ", controller" : "", l.verdict(), 1e3 * l.generated_J);
+    ImGui::TextDisabled("last try: K %.0f, B %.2f%s: %s%s (the wall generated %.1f mJ)", l.K_N_m, l.B_N_s_m,
+                        l.controller ? ", controller" : "", l.verdict(),
+                        l.disturbed ? " by a fault or a stall of the loop, not judged" : "", 1e3 * l.generated_J);
   } else
     ImGui::TextDisabled("no try yet: a try is a push into the wall with one K and B");
   ImGui::PopTextWrapPos();
@@ -359,7 +371,18 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
     const std::size_t tries = g.tries().size() + (g.current() ? 1 : 0);
     const Status r = g.finish();
     guide_wrote(st, r);
-    if (r) st.message = "guided demo: " + std::to_string(g.written()) + " tries in " + g.csv().string();
+    if (r) {
+      st.guide_written += g.written();
+      st.guide_csv = g.csv();
+      // the gains as they were before the demo
+      session.publish_params(st.guide_started_params);
+      session.set_passivity_controller(st.guide_started_controller);
+      char back_to[160];
+      std::snprintf(back_to, sizeof back_to, "; the wall is back at K %.0f N/m, B %.2f N s/m, the controller %s",
+                    st.guide_started_params[scenes::kWallStiffness], st.guide_started_params[scenes::kWallDamping],
+                    st.guide_started_controller ? "on" : "off");
+      st.message = "guided demo: " + tries_text(g.written()) + " in " + g.csv().string() + back_to;
+    }
     if (r || tries == 0) st.guide.reset();  // unwritten tries keep it open, to try again
     if (r && next) st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
     st.guide_flushed_at = 0;
@@ -369,15 +392,19 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
 }  // namespace
 
 bool finish_guide(PanelState& st, std::ostream& out, std::ostream& err) {
-  if (!st.guide) return true;
-  const Status r = st.guide->finish();
-  if (!r) {
-    err << "falconry: " << r.message() << '\n';
-    return false;
+  if (st.guide) {
+    const Status r = st.guide->finish();
+    if (!r) {
+      // the window closes: the tries are shown here, to be kept, since the file could not take them
+      err << "falconry: " << r.message() << "; the window is closing, so here they are (save them as a CSV):\n"
+          << GuidedWall::header() << st.guide->unwritten_rows();
+      return false;
+    }
+    st.guide_written += st.guide->written();
+    st.guide_csv = st.guide->csv();
+    st.guide.reset();
   }
-  if (st.guide->written() > 0)
-    out << "guided demo: " << st.guide->written() << " tries by " << st.guide->who() << " in " << st.guide->csv().string()
-        << '\n';
+  if (st.guide_written > 0) out << "guided demo: " << tries_text(st.guide_written) << " written to " << st.guide_csv.string() << '\n';
   return true;
 }
 
@@ -390,6 +417,7 @@ void PlotHistory::add(const engine::HapticSnapshot& s) {
   for (std::size_t k = 0; k < 9; ++k) joint[k].v[static_cast<std::size_t>(next)] = static_cast<float>(s.joint_torque_Nm[k]);
   t_s.v[static_cast<std::size_t>(next)] = static_cast<float>(s.t_s);
   dissipated_J.v[static_cast<std::size_t>(next)] = static_cast<float>(engine::dissipated_energy_J(s));
+  disturbed.v[static_cast<std::size_t>(next)] = engine::energy_disturbed(s) ? 1.0f : 0.0f;
   next = (next + 1) % kHistory;
   count = std::min(count + 1, kHistory);
 }
@@ -402,14 +430,23 @@ void PlotHistory::ordered(const Series& series, std::vector<float>& out) const {
 
 EnergyTrend energy_trend(const PlotHistory& h) {
   EnergyTrend e;
-  std::vector<float> t, d;
+  std::vector<float> t, d, off;
   h.ordered(h.t_s, t);
   h.ordered(h.dissipated_J, d);
+  h.ordered(h.disturbed, off);
   if (d.empty()) return e;
   double highest = d.front();
-  for (float v : d) {
-    highest = std::max(highest, double(v));
-    e.generated_J = std::max(e.generated_J, highest - v);
+  bool was_off = true;  // a ramp the history begins in (the start's) is not counted
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const bool is_off = off[i] != 0.0f;
+    // a fault's or a stall's fall is not the gains': the count starts again after it
+    if (is_off) {
+      e.disturbances += !was_off;
+      highest = d[i];
+    }
+    was_off = is_off;
+    highest = std::max(highest, double(d[i]));
+    e.generated_J = std::max(e.generated_J, highest - d[i]);
   }
   e.seconds = t.back() - t.front();
   return e;
@@ -510,24 +547,25 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     const scenes::ParamValues start = session.started_params();
     for (std::size_t i = 0; i < params.size(); ++i) changed |= gain(st, params[i], v[i], start[i]);
     if (changed) session.publish_params(v);
-    if (const auto pc = scene->passivity(v, 1.0 / session.rate_hz()); s && pc) {
+    const Session::HandDamping hand = session.hand_damping();
+    if (const auto pc = scene->passivity(v, 1.0 / session.rate_hz(), hand.b_N_s_m); s && pc) {
       // Colgate and Schenkel's bound, with what it assumes and what to do
       const double hz = session.rate_hz(), b = pc->physical_damping_N_s_m;
       ImGui::PushTextWrapPos(0.0f);
       if (pc->passive())
         ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1),
-                           "passive at %.0f Hz: KT/2 + |B| = %.2f N s/m, under b = %.1f N s/m (the hand's, assumed)",
-                           hz, pc->required_damping_N_s_m, b);
+                           "passive at %.0f Hz: KT/2 + |B| = %.2f N s/m, under b = %.1f N s/m (%s)",
+                           hz, pc->required_damping_N_s_m, b, hand.whose);
       else if (pc->max_stiffness_N_m > 0.0)
         ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1),
-                           "NOT passive at %.0f Hz: KT/2 + |B| = %.2f N s/m is over b = %.1f N s/m (the hand's, "
-                           "assumed): lower K under %.0f N/m, or B, or raise --rate",
-                           hz, pc->required_damping_N_s_m, b, pc->max_stiffness_N_m);
+                           "NOT passive at %.0f Hz: KT/2 + |B| = %.2f N s/m is over b = %.1f N s/m (%s): lower K "
+                           "under %.0f N/m, or B, or raise --rate",
+                           hz, pc->required_damping_N_s_m, b, hand.whose, pc->max_stiffness_N_m);
       else
         ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.3f, 1),
-                           "NOT passive at %.0f Hz: the damping B alone is over b = %.1f N s/m (the hand's, assumed): "
-                           "lower B under %.1f N s/m",
-                           hz, b, b);
+                           "NOT passive at %.0f Hz: the damping B alone is over b = %.1f N s/m (%s): lower B under "
+                           "%.1f N s/m",
+                           hz, b, hand.whose, b);
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Colgate and Schenkel (1997): a wall K, B sampled every T is passive if b > KT/2 + |B|,\n"
                           "b the damping of the hand on the device (the Falcon's own friction, a few tenths, left out)");
@@ -569,7 +607,11 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     if (session.scene_name() == scenes::WallScene::kName) draw_guide(st, session, *s);
     else if (st.guide) {  // a switch away from the wall ends it, its tries kept
       guide_wrote(st, st.guide->finish());
-      if (st.guide_error.empty()) st.guide.reset();
+      if (st.guide_error.empty()) {
+        st.guide_written += st.guide->written();
+        st.guide_csv = st.guide->csv();
+        st.guide.reset();
+      }
     }
     const EnergyTrend e = energy_trend(st.history);
     ImGui::PushTextWrapPos(0.0f);
@@ -587,6 +629,9 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       ImGui::SetTooltip("Hannaford and Ryu's passivity observer on the tool: the work the hand did on the device, less "
                         "what the scene's springs hold.\nIt only rises while the rendering is passive; each fall is "
                         "energy the rendering made.");
+    if (e.disturbances)
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%d faults or stalls of the loop within the plot: the force "
+                         "ramping in after each makes energy no gain made, left out", e.disturbances);
     ImGui::PopTextWrapPos();
     std::vector<float> d;
     st.history.ordered(st.history.dissipated_J, d);
@@ -595,8 +640,15 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     std::snprintf(overlay, sizeof overlay, "dissipated since the start: %.1f mJ", 1e3 * engine::dissipated_energy_J(*s));
     plot_line("energy", d, overlay, 1.0f, 40);
     remember(st, "tune.energy_plot");
+    if (ImGui::SmallButton("count from now")) session.restart_energy_count();
+    remember(st, "tune.restart_count");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("the observer forgets what was generated so far and counts from here (the controller then "
+                        "pays back only what is generated from now)");
     if (const scenes::Scene* scene = session.scene())
-      if (const auto pc = scene->passivity(session.published_params(), 1.0 / session.rate_hz())) draw_zwidth_map(st, session, *pc);
+      if (const auto pc = scene->passivity(session.published_params(), 1.0 / session.rate_hz(),
+                                           session.hand_damping().b_N_s_m))
+        draw_zwidth_map(st, session, *pc);
     bool controller = session.passivity_controller();
     if (ImGui::Checkbox("passivity controller", &controller)) session.set_passivity_controller(controller);
     remember(st, "tune.controller");

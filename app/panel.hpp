@@ -27,6 +27,7 @@ struct PlotHistory {
   std::array<Series, 3> force, torque, position;
   std::array<Series, 9> joint;
   Series t_s, dissipated_J;  // the passivity observer's (engine::dissipated_energy_J)
+  Series disturbed;          // 1 where engine::energy_disturbed
   void add(const engine::HapticSnapshot& s);
   // oldest first, into `out` (count values)
   void ordered(const Series& series, std::vector<float>& out) const;
@@ -38,6 +39,8 @@ struct PlotHistory {
 struct EnergyTrend {
   double generated_J = 0.0;
   double seconds = 0.0;
+  // faults, stalls and ramps within the history: a fall across one is left out
+  int disturbances = 0;
 };
 EnergyTrend energy_trend(const PlotHistory& history);
 // the panel's words for it: engine::kGeneratingSome_J and kGeneratingMuch_J
@@ -74,6 +77,10 @@ struct PanelState {
   std::string guide_who = "student";
   std::string guide_error;  // the last failed write, said once
   std::size_t guide_flushed_at = 0;  // the closed tries when it last wrote
+  scenes::ParamValues guide_started_params{};  // the gains the demo began with ("end" puts them back)
+  bool guide_started_controller = false;
+  std::size_t guide_written = 0;  // tries of the demos ended so far, for the exit's line
+  std::filesystem::path guide_csv;
   // each named widget's rectangle (x, y, w, h) in window pixels, for UI tests
   bool map_widgets = false;
   std::map<std::string, std::array<float, 4>> widgets;

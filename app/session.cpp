@@ -313,6 +313,14 @@ void Session::set_limits(const engine::ForceLimits& limits) {
   if (runtime_) runtime_->set_limits(limits);
 }
 
+Session::HandDamping Session::hand_damping() const {
+  if (rig_ && rig_->hand() && options_.hand.holds) {
+    const int grips = rig_->choice().kind == DeviceKind::kDualFalcon ? 2 : 1;
+    return {options_.hand.grip.damping_N_s_m * grips, "the emulated hand's"};
+  }
+  return {engine::kAssumedHandDamping_N_s_m, "a relaxed hand's, assumed"};
+}
+
 void Session::clear_fault() {
   if (runtime_) runtime_->clear_fault();
 }

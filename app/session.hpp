@@ -117,7 +117,20 @@ class Session {
   // the passivity controller on the tool's port (engine/passivity_observer.hpp), kept across switches
   void set_passivity_controller(bool on);
   bool passivity_controller() const { return controller_on_; }
+  // the passivity observer counts from the next tick on (what was generated before is forgotten)
+  void restart_energy_count() {
+    if (runtime_) runtime_->restart_energy_count();
+  }
   double rate_hz() const { return options_.config.rate_hz; }
+  // b of Colgate and Schenkel's bound for what holds the tool: an emulated
+  // hand's own damping (each grip's, the stylus held at both), or on a real
+  // device the relaxed hand assumed (engine::kAssumedHandDamping_N_s_m); the
+  // device's own friction, a few tenths, is left out, on the safe side
+  struct HandDamping {
+    double b_N_s_m = 0.0;
+    const char* whose = "";
+  };
+  HandDamping hand_damping() const;
   bool simulated_clock() const { return options_.clock == "simulated"; }
 
   bool start_recording(const std::filesystem::path& csv, std::string& error);

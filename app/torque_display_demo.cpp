@@ -87,6 +87,7 @@ bool run_torque_display(const TorqueDisplayOptions& o, TorqueDisplayResult& r, s
       << "gain from " << o.gains.front() << " to " << o.gains.back() << " (" << o.gains.size() << " gains), with the "
       << "scripted player and a still hand: " << r.runs.size() << " runs of " << o.seconds << " s of simulated time\n"
       << std::flush;
+  SweepTally tally;
   std::vector<std::string> errors(r.runs.size());
   run_two_at_a_time(r.runs.size(), [&](std::size_t i) {
     TorqueDisplayRun& run = r.runs[i];
@@ -99,12 +100,14 @@ bool run_torque_display(const TorqueDisplayOptions& o, TorqueDisplayResult& r, s
     Session session(so);
     std::ostringstream what;
     what << "the " << run.hand << " run at gain " << gain;
-    const auto* rows = run_sweep_point(session, scenes::BallBeamScene::kName, o.device, what.str(), errors[i]);
+    const auto* rows = run_sweep_point(session, scenes::BallBeamScene::kName, o.device, what.str(), tally, errors[i]);
     if (!rows) return;
     measure_run(*rows, run);
     run.done = true;
   });
-  return finish_sweep(r.runs, errors, r.planned_runs, r.stopped_early, "run", error);
+  const bool ok = finish_sweep(r.runs, errors, r.planned_runs, r.stopped_early, "run", tally, error);
+  r.devices_left = tally.said();
+  return ok;
 }
 
 std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& r) {
@@ -131,6 +134,11 @@ std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& 
     PlotSeries cut{hand, {}, {}, kPalette[h == 0 ? 0 : 2]}, fell{hand + ": falls", {}, {}, kPalette[h == 0 ? 0 : 2]},
         wander{hand + ": ball off centre, rms", {}, {}, kPalette[h == 0 ? 1 : 4]};
     shown.width = 6.0;  // under the hand's, which at rest pushes back the same
+    if (h == 1)  // the still hand's lie at 0, under the scripted's: rings, so they show
+      for (PlotSeries* q : {&shown, &pushed, &cut, &fell, &wander}) {
+        q->mark = PlotSeries::Mark::kRing;
+        q->size = q == &pushed || q == &wander ? 7.0 : 12.0;
+      }
     for (const TorqueDisplayRun& run : r.runs) {
       if (run.hand != hand) continue;
       shown.x.push_back(run.gain), shown.y.push_back(1e3 * run.torque_rms_Nm);
@@ -153,7 +161,7 @@ std::vector<engine::PlotPanel> torque_display_panels(const TorqueDisplayResult& 
     torque.series.push_back(cap);
   }
   torque.note = "rms after the first second; the scripted player steers the ball round a 7 cm circle,\n"
-                "the still hand holds the plate level over the ball dropped at its centre";
+                "the still hand (rings) holds the plate level over the ball dropped at its centre";
   return {torque, limited, falls};
 }
 
@@ -207,6 +215,7 @@ Status write_torque_display(const std::filesystem::path& folder, const TorqueDis
         << "torque in " << std::lround(100.0 * x.limited_fraction) << " % of its ticks: past there a higher gain is "
         << "not felt, only clipped\n";
   }
+  out << r.devices_left << '\n';
   return status;
 }
 

@@ -46,6 +46,7 @@ struct TorqueDisplayResult {
   std::vector<TorqueDisplayRun> runs;
   bool stopped_early = false;
   std::size_t planned_runs = 0;
+  std::string devices_left;  // how the sessions left their devices (SweepTally::said)
 };
 
 // the files write_torque_display writes

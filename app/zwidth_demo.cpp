@@ -37,6 +37,9 @@ constexpr const char* kKeyDeviceDamping = "physical_damping_Ns_m";
 constexpr const char* kKeyHandDamping = "hand_damping_Ns_m";
 constexpr const char* kKeyBoundary = "max_stable_K_at_B0_N_m";
 constexpr const char* kKeyComplete = "complete";
+constexpr const char* kKeyPoints = "points";
+// past any device's Z-width and any wall's gain: a value beyond is not a map's
+constexpr double kMapMaxK_N_m = 1e6, kMapMaxB_N_s_m = 1e3;
 
 devices::HandFeel feel_for(const std::string& hand) {
   if (hand == "soft") return devices::soft_hand();
@@ -173,13 +176,13 @@ Image zwidth_plot(const ZWidthResult& r) {
   using engine::PlotSeries;
   using Mark = PlotSeries::Mark;
   char title[240];
-  std::snprintf(title, sizeof title, "Z-width of %s at %g Hz, %s: the wall's stiffness K against its damping B%s",
+  std::snprintf(title, sizeof title, "Z-width of the device '%s' at %g Hz, %s: the wall's stiffness K against its damping B%s",
                 r.device.c_str(), r.rate_Hz, r.hand == "none" ? "no hand" : (r.hand + " hand").c_str(),
                 r.stopped_early ? " (stopped early: part of the grid)" : "");
   PlotPanel p{title, "virtual damping B [N s/m]", "K [N/m]", {}};
   p.log_y = true;
-  p.note = "stable: in the last 0.5 s of each 2.5 s contact it rests or rings down, on the floor, under the limit\n"
-           "ring: the passivity observer saw the wall generate over 2 % of the contact's energy";
+  p.note = "stable: over the last 0.5 s of each 2.5 s contact it rests or rings down, on the floor, under the limit\n"
+           "ring: the observer on the wall's port alone (the device's b not in it) saw it generate > 2 % of the contact";
   // the boundary at B = 0 said in numbers (labels on the grid would hide its points)
   if (std::isfinite(r.max_stable_K_at_B0_N_m) && r.max_stable_K_at_B0_N_m > 0.0) {
     char line[160];
@@ -222,7 +225,7 @@ Image zwidth_plot(const ZWidthResult& r) {
     return line;
   };
   char label[96];
-  std::snprintf(label, sizeof label, "passive: b > KT/2 + B, b = %.2f", r.physical_damping_N_s_m);
+  std::snprintf(label, sizeof label, "passive: b > KT/2 + |B|, b = %.2f", r.physical_damping_N_s_m);
   p.series.push_back(bound(r.physical_damping_N_s_m, label, kPalette[0]));
   if (r.hand_damping_N_s_m > 0.0) {
     std::snprintf(label, sizeof label, "with the hand's, b = %.2f", r.physical_damping_N_s_m + r.hand_damping_N_s_m);
@@ -280,7 +283,7 @@ Status write_zwidth(const std::filesystem::path& folder, const ZWidthResult& r, 
              "holds it stable past it, and the measured boundary follows 2b/T";
   int stable = 0, passive = 0;
   for (const ZWidthPointResult& p : r.points) stable += p.stable, passive += p.passive;
-  j["points"] = r.points.size();
+  j[kKeyPoints] = r.points.size();
   j[kKeyComplete] = !r.stopped_early;
   if (r.stopped_early) j["planned_points"] = r.planned_points;
   j["stable_points"] = stable;
@@ -341,18 +344,30 @@ bool read_zwidth_map(const std::filesystem::path& folder, ZWidthMap& map, std::s
   };
   std::ifstream summary(summary_path);
   if (!summary) return fail(summary_path, std::string("cannot be read: ") + std::strerror(errno));
+  std::size_t points = 0;  // as the summary says (0: it does not)
+  const char* key = "";    // the one being read, for the message
   try {
     const nlohmann::json j = nlohmann::json::parse(summary);
-    map.device = j.at(kKeyDevice).get<std::string>();
-    map.hand = j.at(kKeyHand).get<std::string>();
-    map.rate_Hz = j.at(kKeyRate).get<double>();
-    map.physical_damping_N_s_m = j.at(kKeyDeviceDamping).get<double>();
-    map.hand_damping_N_s_m = j.value(kKeyHandDamping, 0.0);
+    auto text = [&](const char* k) { return (key = k, j.at(k).get<std::string>()); };
+    auto number = [&](const char* k) { return (key = k, j.at(k).get<double>()); };
+    map.device = text(kKeyDevice);
+    map.hand = text(kKeyHand);
+    map.rate_Hz = number(kKeyRate);
+    map.physical_damping_N_s_m = number(kKeyDeviceDamping);
+    map.hand_damping_N_s_m = j.contains(kKeyHandDamping) ? number(kKeyHandDamping) : 0.0;
+    key = kKeyBoundary;
     const nlohmann::json& boundary = j.at(kKeyBoundary);
     map.max_stable_K_at_B0_N_m = boundary.is_null() ? std::numeric_limits<double>::quiet_NaN() : boundary.get<double>();
+    key = kKeyComplete;
     map.complete = j.value(kKeyComplete, true);
+    key = kKeyPoints;
+    points = j.value(kKeyPoints, std::size_t{0});
+  } catch (const nlohmann::json::parse_error& e) {
+    return fail(summary_path, std::string("not a Z-width summary (not JSON: ") + e.what() + ")");
   } catch (const nlohmann::json::exception& e) {
-    return fail(summary_path, std::string("not a Z-width summary: ") + e.what());
+    const bool missing = e.id == 403;  // out_of_range.403: a key not there
+    return fail(summary_path, std::string("not a Z-width summary: its key \"") + key + "\" is " +
+                                  (missing ? "missing" : "of the wrong type (device and hand are text, the rest numbers)"));
   }
   if (!(map.rate_Hz > 0.0) || !std::isfinite(map.physical_damping_N_s_m) || map.physical_damping_N_s_m < 0.0 ||
       !std::isfinite(map.hand_damping_N_s_m) || map.hand_damping_N_s_m < 0.0)
@@ -384,17 +399,27 @@ bool read_zwidth_map(const std::filesystem::path& folder, ZWidthMap& map, std::s
       const double x = std::strtod(cell.c_str(), &end);
       v.push_back(end != cell.c_str() && *end == '\0' ? x : std::numeric_limits<double>::quiet_NaN());
     }
+    if (v.size() != names.size() && !(line.back() == ',' && v.size() + 1 == names.size()))
+      return fail(map.csv, "line " + std::to_string(n) + " has " + std::to_string(v.size()) + " cells of the header's " +
+                               std::to_string(names.size()) + " (cut short?)");
     auto cell = [&](Column c) { return at[c] < v.size() ? v[at[c]] : std::numeric_limits<double>::quiet_NaN(); };
     ZWidthMap::Point p{cell(kColK), cell(kColB), cell(kColStable) == 1.0, cell(kColPassive) == 1.0};
     const bool flags = (cell(kColStable) == 0.0 || cell(kColStable) == 1.0) &&
                        (cell(kColPassive) == 0.0 || cell(kColPassive) == 1.0);
-    if (!(p.K_N_m > 0.0) || !std::isfinite(p.K_N_m) || !(p.B_N_s_m >= 0.0) || !std::isfinite(p.B_N_s_m) || !flags)
-      return fail(map.csv, "line " + std::to_string(n) + " is not K > 0, B >= 0, stable and passive as 0 or 1");
+    if (!(p.K_N_m > 0.0 && p.K_N_m <= kMapMaxK_N_m) || !(p.B_N_s_m >= 0.0 && p.B_N_s_m <= kMapMaxB_N_s_m) || !flags) {
+      std::ostringstream why;
+      why << "line " << n << " is not 0 < K <= " << kMapMaxK_N_m << " N/m, 0 <= B <= " << kMapMaxB_N_s_m
+          << " N s/m, stable and passive as 0 or 1";
+      return fail(map.csv, why.str());
+    }
     if (map.points.size() == kMaxPoints)
       return fail(map.csv, "it has over " + std::to_string(kMaxPoints) + " points; no sweep of the demo's is that long");
     map.points.push_back(p);
   }
   if (map.points.empty()) return fail(map.csv, "it has no points");
+  if (points && points != map.points.size())
+    return fail(map.csv, "it holds " + std::to_string(map.points.size()) + " of the " + std::to_string(points) +
+                             " points its summary names (a write cut short?)");
   return true;
 }
 

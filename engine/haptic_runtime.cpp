@@ -77,6 +77,7 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
     task_.apply(params_);
     ++params_applied_;
   }
+  if (restart_count_requested_.exchange(false, std::memory_order_acq_rel)) observer_.restart_count(task_.stored_energy_J());
   const DeviceStatus read = device_.read(t.now);
   const devices::DeviceSample& sample = device_.sample();
   const double t_s = to_seconds(t.now - t0_);
@@ -94,7 +95,7 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
     // the passivity controller sees the whole port (task and fixtures), and
     // is limited and ramped like them
     if (controller_on_.load(std::memory_order_acquire)) {
-      control = passivity_control(observer_, t.dt_s);
+      control = passivity_control(observer_, t.dt_s, task_.stored_energy_J());
       wanted.force_N += control.wrench.force_N;
       wanted.torque_Nm += control.wrench.torque_Nm;
     }

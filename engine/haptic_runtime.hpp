@@ -90,6 +90,8 @@ class HapticRuntime {
   void clear_fault() { clear_requested_.store(true, std::memory_order_release); }
   // UI side: the passivity controller on or off, from the next tick
   void set_passivity_controller(bool on) { controller_on_.store(on, std::memory_order_release); }
+  // UI side: the passivity observer counts from the next tick on (PassivityObserver::restart_count)
+  void restart_energy_count() { restart_count_requested_.store(true, std::memory_order_release); }
 
   // UI side: the loop's figures so far, refreshed once a second by the haptic thread
   const LoopSummary& live_summary() {
@@ -127,6 +129,7 @@ class HapticRuntime {
   TripleBuffer<LoopSummary> summaries_{LoopSummary{}};
   std::atomic<bool> clear_requested_{false};
   std::atomic<bool> controller_on_{false};
+  std::atomic<bool> restart_count_requested_{false};
   PassivityObserver observer_;
   std::atomic<Recorder*> recorder_{nullptr};
   std::atomic<std::uint64_t> ticks_done_{0};

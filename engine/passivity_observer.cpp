@@ -32,11 +32,11 @@ double damper(double deficit_J, const Vec3& step, double period_s, double cap) {
 }
 }  // namespace
 
-PassivityControl passivity_control(const PassivityObserver& o, double T) {
+PassivityControl passivity_control(const PassivityObserver& o, double T, double stored_J) {
   PassivityControl c;
   // each channel pays its own deficit: a rotation that generated energy is
   // damped in rotation, not by braking the hand's translation
-  c.damping_N_s_m = damper(-o.energy().translation_J, o.step_m(), T, kMaxControllerDamping_N_s_m);
+  c.damping_N_s_m = damper(stored_J - o.energy().translation_J, o.step_m(), T, kMaxControllerDamping_N_s_m);
   c.damping_Nm_s_rad = damper(-o.energy().rotation_J, o.turn_rad(), T, kMaxControllerDamping_Nm_s_rad);
   c.wrench.force_N = -c.damping_N_s_m * o.step_m() / T;
   c.wrench.torque_Nm = -c.damping_Nm_s_rad * o.turn_rad() / T;

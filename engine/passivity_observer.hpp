@@ -33,6 +33,11 @@ class PassivityObserver {
  public:
   // forgets the pose, the held wrench and the energy
   void reset() { *this = PassivityObserver(); }
+  // counts from now on, as if the port had been passive up to here: the
+  // count starts at what the task's springs hold (so the count less what they
+  // hold starts at 0), the pose and the held wrench go on (a tuning session's
+  // "from now"; the controller then pays back only what is generated after)
+  void restart_count(double stored_J) { energy_ = PortEnergy{stored_J, 0.0}; }
   // the tool's pose read this tick, before its wrench is sent
   void observe(const Vec3& position_m, const Eigen::Quaterniond& orientation);
   // no pose this tick (a fault): the next pose starts a new count of motion
@@ -75,9 +80,14 @@ struct PassivityControl {
 inline constexpr double kMaxControllerDamping_N_s_m = 40.0;
 inline constexpr double kMaxControllerDamping_Nm_s_rad = 2.4;
 
-// the controller's wrench for this tick, from what `observer` counted up to
-// the pose it was given this tick and the tool's motion over the last period
-PassivityControl passivity_control(const PassivityObserver& observer, double period_s);
+// The controller's wrench for this tick, from what `observer` counted up to
+// the pose it was given this tick and the tool's motion over the last period.
+// `stored_J`, what the task's springs hold now (HapticTask::stored_energy_J,
+// on the translation channel), is taken out of the count first: the deficit
+// paid is what the rendering generated, not hidden behind what a spring holds
+// (a wall held into at 12 kN/m holds millijoules, and a buzz would go on
+// until it had spent them all). Chosen over Hannaford and Ryu's count alone.
+PassivityControl passivity_control(const PassivityObserver& observer, double period_s, double stored_J = 0.0);
 
 // How much generated energy is worth a word (the panel's and the guided
 // demo's): a stable contact's impact on a damped wall makes a few millijoules

@@ -128,7 +128,10 @@ Status write_summary(const std::filesystem::path& path, const std::string& text,
     out << "wrote " << path.string() << '\n';
     return so_far;
   }
-  const std::string failed = "could not write '" + path.string() + "': " + std::strerror(errno);
+  const std::string failed = "could not write '" + path.string() + "': " + std::strerror(errno) +
+                             " (is the disk full? free some space or give another --out); the partial file was removed";
+  std::error_code ec;
+  std::filesystem::remove(path, ec);  // half a summary would read as a whole one
   return Status::error(so_far ? failed : so_far.message() + "; " + failed);
 }
 

@@ -21,6 +21,11 @@ double dissipated_energy_J(const HapticSnapshot& s) {
   return s.energy_J + s.energy_rotation_J - s.stored_energy_J;
 }
 
+bool energy_disturbed(const HapticSnapshot& s) {
+  constexpr std::uint32_t kPartOfIt = kFaultLimited | kFaultSaturated;  // a buzz's own
+  return (s.faults & ~kPartOfIt) != 0 || s.device_faults != 0 || s.ramp < 1.0;
+}
+
 namespace {
 
 void add_vec3(std::vector<SnapshotField>& f, const std::string& prefix, const std::string& unit,

@@ -44,6 +44,10 @@ std::string fault_text(std::uint32_t faults);
 // generation.)
 struct HapticSnapshot;
 double dissipated_energy_J(const HapticSnapshot& s);
+// A fault other than the force at its limit, or the force ramping in after
+// one (or at the start): the guard's ramp at depth makes energy no gain made
+// (a loaded machine stalls the loop), so a tuning judgement leaves it out.
+bool energy_disturbed(const HapticSnapshot& s);
 
 // the scene's live gains, as the haptic thread uses them
 inline constexpr std::size_t kSnapshotParams = 20;

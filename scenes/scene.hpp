@@ -56,7 +56,11 @@ class Scene : public engine::HapticTask {
   virtual std::string overlay(const engine::HapticSnapshot&) const { return {}; }
   // Colgate and Brown's condition for these gains at this sample period,
   // where the scene is a spring and damper the hand touches (the wall)
-  virtual std::optional<engine::PassivityCheck> passivity(const ParamValues&, double /*period_s*/) const { return {}; }
+  // `hand_damping_N_s_m`: b of Colgate and Schenkel's bound, the damping of what holds the tool
+  virtual std::optional<engine::PassivityCheck> passivity(const ParamValues&, double /*period_s*/,
+                                                          double /*hand_damping_N_s_m*/) const {
+    return {};
+  }
   // the mouse's resolution here at these (the snapshot's) live values (render thread)
   virtual MouseMapping mouse(const ParamValues& /*live*/) const { return {}; }
   // before the loop starts: what the device can sense (3: position only)

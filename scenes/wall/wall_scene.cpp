@@ -46,8 +46,9 @@ void WallScene::annotate(engine::HapticSnapshot& s) const {
   engine::write_view(s, WallView{penetration_m_, config_.offset_m});
 }
 
-std::optional<engine::PassivityCheck> WallScene::passivity(const ParamValues& v, double period_s) const {
-  return engine::passivity(v[kWallStiffness], v[kWallDamping], period_s);
+std::optional<engine::PassivityCheck> WallScene::passivity(const ParamValues& v, double period_s,
+                                                          double hand_damping_N_s_m) const {
+  return engine::passivity(v[kWallStiffness], v[kWallDamping], period_s, hand_damping_N_s_m);
 }
 
 void WallScene::draw(const engine::HapticSnapshot& s, engine::DrawList& d) const {

@@ -31,7 +31,8 @@ class WallScene final : public TableScene<VirtualWallParams> {
   double stored_energy_J() const override { return stored_J_; }
   void draw(const engine::HapticSnapshot& snapshot, engine::DrawList& frame) const override;
   void home_camera(engine::OrbitCamera& camera) const override;
-  std::optional<engine::PassivityCheck> passivity(const ParamValues& values, double period_s) const override;
+  std::optional<engine::PassivityCheck> passivity(const ParamValues& values, double period_s,
+                                                  double hand_damping_N_s_m) const override;
 
   const VirtualWallParams& wall() const { return config_; }
 

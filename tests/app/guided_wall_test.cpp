@@ -54,6 +54,35 @@ TEST(GuidedWall, AKeptUpFallIsABuzzAndOneJoltIsNot) {
   EXPECT_FALSE(s.current()->buzzed());
 }
 
+// a stall of the loop: the force ramps in again at depth, and the count falls with no gain to blame
+TEST(GuidedWall, AFaultOrAStallEndsATryAsDisturbedAndItIsNotJudged) {
+  GuidedWall g("a", falconry::testing::temp("guided_unused.csv"));
+  g.next();  // the stiffen step
+  double t = touch(g, 0.0, 1.0, 2000, 0, 0.5, 0.0);
+  for (int i = 0; i < 50; ++i, t += 0.01) {  // half a second of ramp-in, the count falling 4 mJ a second
+    GuidedFrame f{t, true, 0.5 - 4e-3 * 0.01 * i, 2000, 0, false};
+    f.disturbed = true;
+    f.fault_count = 1;
+    g.observe(f);
+  }
+  ASSERT_EQ(g.tries().size(), 1u);
+  EXPECT_TRUE(g.tries()[0].disturbed);
+  EXPECT_FALSE(g.tries()[0].judged());
+  EXPECT_STREQ(g.tries()[0].verdict(), "disturbed");
+  EXPECT_FALSE(g.current()) << "no try while the force ramps in";
+  // back in full: a new try, which a fault between two frames (its count grew) ends again
+  GuidedFrame f{t, true, 0.4, 2000, 0, false};
+  f.fault_count = 1;
+  g.observe(f);
+  ASSERT_TRUE(g.current());
+  f.t_s += 0.01;
+  f.fault_count = 2;
+  g.observe(f);
+  EXPECT_FALSE(g.current());
+  EXPECT_EQ(g.disturbed_tries(), 1u) << "the second touched under a tenth of a second: a brush, not kept";
+  EXPECT_EQ(g.buzz_K_N_m(), 0.0) << "no buzz was found in what the stall made";
+}
+
 TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) {
   const fs::path csv = falconry::testing::temp("guided_steps.csv");
   fs::remove(csv);
@@ -80,6 +109,8 @@ TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) 
   ASSERT_TRUE(at_buzz);
   EXPECT_EQ(at_buzz->K_N_m, 11000.0);
   EXPECT_EQ(at_buzz->B_N_s_m, 0.0);
+  t = touch(g, t + 0.01, 3.1, 11000, 0, 0.1, 0.0);  // quiet at B = 0 (a hand that held it this time): no damping added
+  EXPECT_FALSE(g.step_done());
   t = touch(g, t + 0.01, 2.0, 11000, 2, 0.1, 3e-3);  // still buzzing
   EXPECT_FALSE(g.step_done());
   // quiet for its first 1.6 s, then buzzing: never taken for quiet
@@ -94,10 +125,20 @@ TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) 
   EXPECT_EQ(g.quiet_B_N_s_m(), 8.0);
   g.next();
   ASSERT_EQ(g.step(), GuidedStep::kControl);
-  ASSERT_TRUE(g.take_request());
+  const auto fresh = g.take_request();
+  ASSERT_TRUE(fresh);
+  EXPECT_TRUE(fresh->restart_count) << "the controller pays back only what is generated from here";
+  EXPECT_FALSE(at_buzz->restart_count);
   t = touch(g, t + 0.01, 3.1, 11000, 0, 0.1, 0.0, false);  // quiet without the controller does not count
   EXPECT_FALSE(g.step_done());
-  t = touch(g, t + 0.01, 3.1, 11000, 0, 0.1, 0.0, true);
+  t = touch(g, t + 0.01, 2.0, 11000, 0, 0.1, 3e-3, true);  // the controller on, still buzzing
+  EXPECT_FALSE(g.step_done());
+  EXPECT_TRUE(g.controller_tried());
+  EXPECT_FALSE(g.controller_held());
+  // the same try goes on: the controller's damping quiets it, and 3 s without a buzz make it quiet
+  t = touch(g, t + 0.01, 2.0, 11000, 0, 0.094, 0.0, true);
+  EXPECT_FALSE(g.step_done()) << "not yet 3 s without a buzz";
+  t = touch(g, t + 0.01, 1.2, 11000, 0, 0.094, 0.0, true);
   EXPECT_TRUE(g.step_done());
   g.next();
   EXPECT_EQ(g.step(), GuidedStep::kCompare);
@@ -107,13 +148,13 @@ TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) 
   ASSERT_TRUE(g.finish());
   // a row per try, each with the student's name and its verdict
   const std::vector<std::string> rows = lines(csv);
-  ASSERT_EQ(rows.size(), 1u + 9u);
+  ASSERT_EQ(rows.size(), 1u + 10u);
   EXPECT_EQ(rows[0].rfind("who,started_utc,try,step,", 0), 0u);
   EXPECT_EQ(rows[1].rfind("Ada,", 0), 0u);
   EXPECT_NE(rows[3].find(",stiffen,"), std::string::npos) << rows[3];
   EXPECT_NE(rows[3].find(",buzzed"), std::string::npos) << rows[3];
-  EXPECT_NE(rows[9].find(",control,"), std::string::npos) << rows[9];
-  EXPECT_NE(rows[9].find(",quiet"), std::string::npos) << rows[9];
+  EXPECT_NE(rows[10].find(",control,"), std::string::npos) << rows[10];
+  EXPECT_NE(rows[10].find(",buzzed then quiet"), std::string::npos) << rows[10];
   fs::remove(csv);
 }
 
@@ -143,8 +184,9 @@ TEST(GuidedWall, TriesAreAppendedForAClassAndNothingIsLostWhenTheFileCannotBeWri
   touch(lost, 0.0, 1.6, 2000, 2, 0.1, 0.0);
   const Status r = lost.finish();
   EXPECT_FALSE(r);
-  EXPECT_NE(r.message().find("1 tries of the guided demo wait"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("1 try of the guided demo waits"), std::string::npos) << r.message();
   EXPECT_EQ(lost.unwritten(), 1u);
+  EXPECT_EQ(lost.unwritten_rows().rfind("Di,", 0), 0u) << "what a caller shows when it cannot write them";
   fs::create_directories(dir / "no" / "such");
   EXPECT_TRUE(lost.flush());
   EXPECT_EQ(lost.unwritten(), 0u);
@@ -160,11 +202,16 @@ TEST(GuidedWall, TriesAreAppendedForAClassAndNothingIsLostWhenTheFileCannotBeWri
 // wall by the mouse's firm hand, at 1 kHz. At the top of the wall's range it
 // rings and the guide calls it a buzz; inside the firm hand's Z-width (up to
 // 6400 N/m at B = 0, falconry demo zwidth --hand firm) and at the wall's
-// defaults it is quiet.
+// defaults it is quiet. (The passivity controller does not quiet the top of
+// the range: measured, 0.79 mJ in a buzz with it against 0.58 without. The
+// buzz swings in a few samples, and a damper computed from the last step's
+// motion, acting a period late on the emulated Falcon's, pushes with it as
+// often as against it. The guide says so rather than promise it.)
 TEST(GuidedWall, TheEmulatedFalconHeldFirmlyBuzzesAtTheTopOfTheRangeAndNotInsideItsZWidth) {
   struct Case {
     double K, B;
     bool buzz;
+    bool controller = false;
   };
   for (const Case c : {Case{12000, 0, true}, Case{6000, 0, false}, Case{2000, 2, false}}) {
     SessionOptions o = falconry::testing::simulated();
@@ -179,6 +226,7 @@ TEST(GuidedWall, TheEmulatedFalconHeldFirmlyBuzzesAtTheTopOfTheRangeAndNotInside
     o.keep_every = 2;
     o.write_csv = false;
     Session session(o);
+    session.set_passivity_controller(c.controller);
     std::string error;
     ASSERT_TRUE(session.open("wall", "emulated", error)) << error;
     ASSERT_TRUE(session.run_to_end(error)) << error;
@@ -192,8 +240,10 @@ TEST(GuidedWall, TheEmulatedFalconHeldFirmlyBuzzesAtTheTopOfTheRangeAndNotInside
     ASSERT_GE(last, 4.9);
     ASSERT_TRUE(g.current()) << "the tool touched the wall";
     EXPECT_GT(g.current()->touched_s, 3.5);
-    EXPECT_EQ(g.current()->buzzed(), c.buzz) << "K " << c.K << " B " << c.B << ": " << 1e3 * g.current()->buzz_J
-                                             << " mJ in a buzz of " << 1e3 * g.current()->generated_J << " made";
+    EXPECT_EQ(g.current()->buzzed(), c.buzz) << "K " << c.K << " B " << c.B << " controller " << c.controller << ": "
+                                             << 1e3 * g.current()->buzz_J << " mJ in a buzz of "
+                                             << 1e3 * g.current()->generated_J << " made";
+    EXPECT_EQ(g.current()->quiet(), !c.buzz) << "K " << c.K << " B " << c.B << " controller " << c.controller;
   }
 }
 

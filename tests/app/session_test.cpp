@@ -15,6 +15,7 @@
 
 #include "app/session.hpp"
 #include "scenes/registry.hpp"
+#include "scenes/wall/wall_scene.hpp"
 #include "engine/virtual_fixture.hpp"
 #include "scenes/needle/needle.hpp"
 #include "tests/support/session.hpp"
@@ -60,6 +61,32 @@ TEST(Session, TheMouseTargetMovesTheEmulatedFalcon) {
   EXPECT_NEAR(s.tool_position_m.y(), 0.03, 0.004);
   EXPECT_NEAR(s.tool_position_m.z(), -0.02, 0.006) << "a little sag under the grip's weight";
   EXPECT_NEAR(s.tool_position_m.x(), 0.01, 0.004);
+}
+
+// a tuning session's "count from now": after a buzz the observer's count
+// (less what the wall holds) is well below zero; from the next tick it
+// starts again at zero, and the snapshot says so
+TEST(Session, TheEnergyCountStartsAgainWhenAsked) {
+  SessionOptions o = simulated();
+  o.hand = devices::firm_hand();
+  Session session(o);
+  std::string error;
+  ASSERT_TRUE(session.open("wall", "emulated", error)) << error;
+  ASSERT_EQ(session.wait_started(), SessionPhase::kRunning) << session.message();
+  scenes::ParamValues v = session.published_params();
+  v[scenes::kWallStiffness] = 12000.0;  // at the top of its range, without damping: it buzzes
+  v[scenes::kWallDamping] = 0.0;
+  session.publish_params(v);
+  session.rig()->hand()->set_target(devices::HandPose(Vec3(-0.029, 0, 0), Eigen::Quaterniond::Identity()));
+  const engine::HapticSnapshot buzzing = run_for(session, 3.0);
+  ASSERT_LT(engine::dissipated_energy_J(buzzing), -0.5e-3) << "the buzz generated energy";
+  session.restart_energy_count();
+  const engine::HapticSnapshot after = run_for(session, 0.05);
+  EXPECT_GT(after.stored_energy_J, 0.0) << "still in the wall";
+  // (the buzz goes on, and keeps generating a little from the restart on)
+  EXPECT_GT(engine::dissipated_energy_J(after), 0.25 * engine::dissipated_energy_J(buzzing)) << "the deficit forgotten";
+  EXPECT_LT(std::abs(engine::dissipated_energy_J(after)), 0.5e-3) << "counted from the restart";
+  EXPECT_GT(after.energy_J, 0.0) << "the count starts at what the wall holds, not at 0";
 }
 
 TEST(Session, TheMouseRotatesTheStylusAndTheWrist) {

@@ -198,9 +198,28 @@ TEST(ZWidthMap, ABrokenMapIsSaidWithItsFileAndLineAndNoMapIsNone) {
   EXPECT_EQ(map.points[0].K_N_m, 300.0);
   EXPECT_FALSE(map.points[0].stable);
   EXPECT_EQ(map.bound_damping_N_s_m(), 8.35);
+  // a value no device renders (a huge B once froze the panel drawing its axis)
+  std::ofstream(dir / "zwidth.csv") << "K_N_m,B_N_s_m,stable,passive\n100,1e12,1,1\n";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("line 2 is not 0 < K <= 1e+06 N/m, 0 <= B <= 1000 N s/m"), std::string::npos) << error;
+  // a row cut short, as a full disk leaves it
+  std::ofstream(dir / "zwidth.csv") << "K_N_m,B_N_s_m,stable,passive,touched\n100,0,1,1,1\n200,0,1,1\n";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("line 3 has 4 cells of the header's 5"), std::string::npos) << error;
+  // fewer points than the summary names
+  std::ofstream(dir / "zwidth_summary.json") << R"({"device": "emulated", "rate_Hz": 1000, "hand": "none",
+      "physical_damping_Ns_m": 0.35, "max_stable_K_at_B0_N_m": 600, "points": 170})";
+  std::ofstream(dir / "zwidth.csv") << "K_N_m,B_N_s_m,stable,passive\n100,0,1,1\n";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("it holds 1 of the 170 points its summary names"), std::string::npos) << error;
+  // a key of the wrong type is named
+  std::ofstream(dir / "zwidth_summary.json") << R"({"device": "emulated", "rate_Hz": "fast", "hand": "none",
+      "physical_damping_Ns_m": 0.35, "max_stable_K_at_B0_N_m": 600})";
+  EXPECT_FALSE(read_zwidth_map(dir, map, error));
+  EXPECT_NE(error.find("its key \"rate_Hz\" is of the wrong type"), std::string::npos) << error;
   std::ofstream(dir / "zwidth_summary.json") << "{\"device\": ";
   EXPECT_FALSE(read_zwidth_map(dir, map, error));
-  EXPECT_NE(error.find("zwidth_summary.json: not a Z-width summary"), std::string::npos) << error;
+  EXPECT_NE(error.find("zwidth_summary.json: not a Z-width summary (not JSON"), std::string::npos) << error;
   fs::remove_all(dir);
 }
 

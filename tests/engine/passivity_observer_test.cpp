@@ -133,12 +133,42 @@ Bounce bounce(bool controller) {
   return out;
 }
 
+TEST(PassivityObserver, CountingFromNowForgetsWhatWasGeneratedAndGoesOnCounting) {
+  // a spring held into the wall at 5 mm, after a count that went negative
+  PassivityObserver o;
+  o.observe(Vec3(0.0, 0, 0), kLevel);
+  o.sent(Vec3(5.0, 0, 0), Vec3::Zero());  // pushing the tool out...
+  o.observe(Vec3(0.002, 0, 0), kLevel);   // ...as it moves out: 10 mJ generated
+  ASSERT_NEAR(o.energy().total_J(), -0.010, 1e-12);
+  const double stored = 0.5 * 2000.0 * 0.005 * 0.005;
+  o.restart_count(stored);
+  EXPECT_EQ(o.energy().total_J(), stored) << "the count less what the spring holds starts at 0";
+  EXPECT_EQ(passivity_control(o, kT).damping_N_s_m, 0.0) << "the controller no longer pays back the old deficit";
+  // the motion and the held wrench go on: the next step is counted, not lost
+  o.sent(Vec3(-10.0, 0, 0), Vec3::Zero());
+  o.observe(Vec3(0.003, 0, 0), kLevel);
+  EXPECT_NEAR(o.energy().total_J(), stored + 0.010, 1e-12);
+}
+
 TEST(PassivityController, DampsWhatTheObserverSaysWasGenerated) {
   const Bounce alone = bounce(false), controlled = bounce(true);
   EXPECT_GT(alone.peak_late_m, 0.004) << "K = 3000 is past this device's 2 b / (3 T) = 200 N/m: it grows";
   EXPECT_LT(alone.lowest_energy_J, -0.01);
   EXPECT_LT(controlled.peak_late_m, 0.2 * 0.002) << "the controller brings it to rest";
   EXPECT_GT(controlled.lowest_energy_J, -2e-3) << "what it lets through is a tick's worth at a time";
+}
+
+TEST(PassivityController, PaysWhatWasGeneratedEvenWhileASpringHoldsMore) {
+  // 2 mJ generated while a spring holds 5 mJ: the count alone is +3 mJ
+  PassivityObserver o;
+  o.observe(Vec3(0.0, 0, 0), kLevel);
+  o.sent(Vec3(1.0, 0, 0), Vec3::Zero());
+  o.observe(Vec3(-0.003, 0, 0), kLevel);  // 3 mJ in: the hand pushed against the force
+  ASSERT_NEAR(o.energy().total_J(), 0.003, 1e-12);
+  EXPECT_EQ(passivity_control(o, kT).damping_N_s_m, 0.0) << "the count alone says passive";
+  const PassivityControl c = passivity_control(o, kT, 0.005);
+  EXPECT_GT(c.damping_N_s_m, 0.0) << "less what the spring holds, 2 mJ were generated";
+  EXPECT_GT(c.wrench.force_N.x(), 0.0) << "against the motion (the tool moved toward -x)";
 }
 
 TEST(PassivityController, DoesNothingWhilePassiveAndIsCapped) {
