@@ -637,7 +637,8 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
     st.history.ordered(st.history.dissipated_J, d);
     for (float& v : d) v *= 1e3f;
     char overlay[96];
-    std::snprintf(overlay, sizeof overlay, "dissipated since the start: %.1f mJ", 1e3 * engine::dissipated_energy_J(*s));
+    std::snprintf(overlay, sizeof overlay, "dissipated since the count began: %.1f mJ",
+                  1e3 * engine::dissipated_energy_J(*s));
     plot_line("energy", d, overlay, 1.0f, 40);
     remember(st, "tune.energy_plot");
     if (ImGui::SmallButton("count from now")) session.restart_energy_count();
@@ -656,10 +657,11 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       ImGui::SetTooltip("adds a damper on the tool while the observer counts generated energy, to dissipate it "
                         "(Hannaford and Ryu 2002); off by default");
     if (s->controller_damping_N_s_m > 0.0 || s->controller_damping_Nm_s_rad > 0.0) {
-      // it pays back what was generated since the start, not only within the plot
+      // it pays back what was generated since the count began, not only within the plot
+      // (engine::passivity_control: the count less what the springs hold, on each channel)
       ImGui::PushTextWrapPos(0.0f);
-      ImGui::Text("paying back %.1f mJ generated since the start: damping %.1f N s/m, %.2f N m s/rad",
-                  -1e3 * std::min(0.0, s->energy_J) - 1e3 * std::min(0.0, s->energy_rotation_J),
+      ImGui::Text("paying back %.1f mJ generated since the count began: damping %.1f N s/m, %.2f N m s/rad",
+                  -1e3 * std::min(0.0, s->energy_J - s->stored_energy_J) - 1e3 * std::min(0.0, s->energy_rotation_J),
                   s->controller_damping_N_s_m, s->controller_damping_Nm_s_rad);
       ImGui::PopTextWrapPos();
     }

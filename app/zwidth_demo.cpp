@@ -176,13 +176,13 @@ Image zwidth_plot(const ZWidthResult& r) {
   using engine::PlotSeries;
   using Mark = PlotSeries::Mark;
   char title[240];
-  std::snprintf(title, sizeof title, "Z-width of the device '%s' at %g Hz, %s: the wall's stiffness K against its damping B%s",
+  std::snprintf(title, sizeof title, "Z-width of '%s' at %g Hz, %s: the wall's stiffness K against its damping B%s",
                 r.device.c_str(), r.rate_Hz, r.hand == "none" ? "no hand" : (r.hand + " hand").c_str(),
                 r.stopped_early ? " (stopped early: part of the grid)" : "");
   PlotPanel p{title, "virtual damping B [N s/m]", "K [N/m]", {}};
   p.log_y = true;
-  p.note = "stable: over the last 0.5 s of each 2.5 s contact it rests or rings down, on the floor, under the limit\n"
-           "ring: the observer on the wall's port alone (the device's b not in it) saw it generate > 2 % of the contact";
+  p.note = "stable: over each contact's last 0.5 s it rests or rings down, on the floor, under the limit\n"
+           "ring: the wall's port alone (the device's b left out) generated > 2 % of the contact's energy";
   // the boundary at B = 0 said in numbers (labels on the grid would hide its points)
   if (std::isfinite(r.max_stable_K_at_B0_N_m) && r.max_stable_K_at_B0_N_m > 0.0) {
     char line[160];
