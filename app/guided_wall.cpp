@@ -63,10 +63,11 @@ GuidedFrame guided_frame(const engine::HapticSnapshot& s) {
   f.controller = s.controller_on;
   f.disturbed = engine::energy_disturbed(s);
   f.fault_count = s.fault_count + s.device_fault_count;
+  f.limited = (s.faults & engine::kFaultLimited) != 0;
   return f;
 }
 
-bool GuidedTry::buzzed() const { return buzz_J > kGuidedBuzz_J; }
+bool GuidedTry::buzzed() const { return buzz_J > kGuidedBuzz_J && !disturbed && !at_limit(); }
 
 bool GuidedTry::quiet() const {
   return judged() && (!buzzed() || touched_s - buzz_touched_s >= 2.0 * kGuidedJudgedTouch_s);
@@ -74,6 +75,7 @@ bool GuidedTry::quiet() const {
 
 const char* GuidedTry::verdict() const {
   if (disturbed) return "disturbed";
+  if (at_limit()) return "at the force limit";
   if (buzzed()) return quiet() ? "buzzed then quiet" : "buzzed";
   return judged() ? "quiet" : "too short to judge";
 }
@@ -90,7 +92,8 @@ void GuidedWall::observe(const GuidedFrame& f) {
   // the try as disturbed; the next begins once the force is back in full
   const bool disturbed = f.disturbed || f.fault_count != fault_count_;
   fault_count_ = f.fault_count;
-  if (disturbed) {
+  if (disturbed) settled_at_s_ = f.t_s;
+  if (disturbed || (settled_at_s_ >= 0.0 && f.t_s - settled_at_s_ < kGuidedSettle_s)) {
     if (current_) {
       current_->disturbed = true;
       current_->end_s = f.t_s;
@@ -122,6 +125,7 @@ void GuidedWall::observe(const GuidedFrame& f) {
   if (last_touching_ && f.t_s > last_t_s_) {
     t.touched_s += f.t_s - last_t_s_;
     bin_touched_s_ += f.t_s - last_t_s_;
+    if (f.limited) t.limited_s += f.t_s - last_t_s_;
   }
   t.end_s = f.t_s;
   high_J_ = std::max(high_J_, f.dissipated_J);
@@ -204,8 +208,8 @@ std::string GuidedWall::text() const {
                                    "makes energy, and past this K the hand cannot take it all up.", buzz_K_);
         return t;
       }
-      return "B is now 0. Raise K a step (the slider, or type it) and push into the wall; again, until the wall "
-             "buzzes and the energy plot keeps falling.";
+      return "B is now 0. Raise K a step (the slider, or type it) and push lightly into the wall (the force under "
+             "its limit); again, until the wall buzzes and the energy plot keeps falling.";
     case GuidedStep::kDamp:
       if (quiet_B_ >= 0.0) {
         std::snprintf(t, sizeof t, "Quiet again at B = %.2f N s/m: the damper takes up what the hold makes.", quiet_B_);
@@ -230,7 +234,7 @@ std::string GuidedWall::text() const {
       s += controller_held_ ? "held it" : controller_tried_ ? "tried, still buzzed" : "not tried";
       if (const std::size_t d = disturbed_tries())
         s += ". " + std::to_string(d) + " tries were disturbed by a fault or a stall of the loop and not judged";
-      return s + ". " + tries_text(tries_.size() + (current_ ? 1 : 0)) + " kept in " + csv_.string() + ".";
+      return s + ". " + tries_text(tries_.size()) + " kept in " + csv_.string() + (current_ ? ", and one under way." : ".");
     }
   }
   return "";

@@ -30,6 +30,7 @@ struct GuidedFrame {
   bool controller = false;
   bool disturbed = false;  // engine::energy_disturbed: what the try saw is not the gains' doing
   std::uint32_t fault_count = 0;  // the loop's and the device's together, so far
+  bool limited = false;  // the force cut at its limit (a buzz clipped there does not show)
 };
 // a frame from the wall scene's snapshot (the gains and the controller in effect on the haptic thread)
 GuidedFrame guided_frame(const engine::HapticSnapshot& snapshot);
@@ -50,6 +51,13 @@ inline constexpr double kGuidedBin_s = 0.5;
 inline constexpr int kGuidedBuzzBins = 3;
 // A try is judged (quiet or not) once it has touched long enough to show a buzz.
 inline constexpr double kGuidedJudgedTouch_s = kGuidedBin_s * kGuidedBuzzBins;
+// After a disturbance the tool is still thrown about by the ramp-in: the next
+// try begins this long after the force is back in full (chosen).
+inline constexpr double kGuidedSettle_s = 0.5;
+// A try whose force was cut at its limit for more than this part of its
+// touch is not judged: the limit flattens a buzz (the Z-width probe counts a
+// contact at the limit as unstable for the same reason).
+inline constexpr double kGuidedLimitedPart = 0.2;
 
 struct GuidedTry {
   GuidedStep step = GuidedStep::kTouch;
@@ -60,13 +68,15 @@ struct GuidedTry {
   double generated_J = 0.0;  // the largest fall of the count below its high during the try
   double buzz_J = 0.0;       // the largest fall over kGuidedBuzzBins half seconds that each fell
   double buzz_touched_s = 0.0;  // its touched_s when it last buzzed
+  double limited_s = 0.0;      // of its touch, at the force limit
   bool disturbed = false;    // a fault or a stall came during it: it does not count
-  bool buzzed() const;       // at some time during it
-  bool judged() const { return touched_s >= kGuidedJudgedTouch_s && !disturbed; }
+  bool at_limit() const { return limited_s > kGuidedLimitedPart * touched_s; }
+  bool buzzed() const;       // at some time during it (never one disturbed or at the limit)
+  bool judged() const { return touched_s >= kGuidedJudgedTouch_s && !disturbed && !at_limit(); }
   // judged, and no buzz for its last kGuidedJudgedTouch_s * 2 (or none at all):
   // the passivity controller's damping, or a hand's, may quiet a buzz it began with
   bool quiet() const;
-  // "buzzed", "buzzed then quiet", "quiet", "too short to judge" or "disturbed"
+  // "buzzed", "buzzed then quiet", "quiet", "too short to judge", "disturbed" or "at the force limit"
   const char* verdict() const;
 };
 
@@ -153,7 +163,8 @@ class GuidedWall {
   double buzz_K_ = 0.0, quiet_B_ = -1.0;
   bool controller_held_ = false, controller_tried_ = false;
   bool touched_ = false;
-  std::uint32_t fault_count_ = 0;  // the last frame's  // the touch step's: a judged touch
+  std::uint32_t fault_count_ = 0;  // the last frame's
+  double settled_at_s_ = -1.0;     // when the last disturbance ended and the settling began  // the touch step's: a judged touch
 };
 
 }  // namespace falconry::app

@@ -153,6 +153,13 @@ int falconry_main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) {  // --help: the text must reach its reader
+      const int code = cli.exit(e);
+      std::cout.flush();
+      if (std::cout) return code;
+      std::cerr << "falconry: cannot write the help (is the disk full, or the pipe closed?)\n";
+      return 2;
+    }
     // a subcommand's own option given before it: say where it goes (CLI11 says only that it was not expected)
     for (const CLI::App* sub : {demo_cmd, experiment_cmd}) {
       int at = -1;
@@ -160,26 +167,25 @@ int falconry_main(int argc, char** argv) {
         if (sub->get_name() == argv[i]) at = i;
       for (int i = 1; i < at; ++i) {
         const std::string arg = argv[i], name = arg.substr(0, arg.find('='));
-        if (name.rfind("--", 0) != 0) continue;
-        bool its_own = false;
+        if (name.rfind("--", 0) != 0 || cli.get_option_no_throw(name)) continue;
+        const CLI::Option* own = nullptr;
         for (const CLI::Option* o : sub->get_options())
-          its_own = its_own || (o->check_lname(name.substr(2)) && !cli.get_option_no_throw(name));
-        if (its_own) {
-          std::cerr << "falconry: " << name << " is an option of '" << sub->get_name() << "': put it after '"
-                    << sub->get_name() << (sub == demo_cmd ? " NAME" : " SCENE") << "', as in 'falconry "
-                    << sub->get_name() << (sub == demo_cmd ? " zwidth" : " SCENE") << ' ' << arg
-                    << (arg.find('=') == std::string::npos && i + 1 < at ? std::string(" ") + argv[i + 1] : "")
-                    << "'\n";
-          return 2;
-        }
+          if (o->check_lname(name.substr(2))) own = o;
+        if (!own) continue;
+        // the option as given, with its value when it took the next word
+        std::string given = arg;
+        if (own->get_type_size() > 0 && arg.find('=') == std::string::npos && i + 1 < at) given += std::string(" ") + argv[i + 1];
+        const std::string word = at + 1 < argc && argv[at + 1][0] != '-' ? argv[at + 1] : "";
+        std::string where = "falconry " + sub->get_name();
+        if (sub == demo_cmd && name == "--list") where += " --list";
+        else if (sub == demo_cmd && name == "--hand") where += " zwidth " + given;
+        else where += ' ' + (word.empty() ? std::string(sub == demo_cmd ? "NAME" : "SCENE") : word) + ' ' + given;
+        std::cerr << "falconry: " << name << " is an option of '" << sub->get_name() << "'"
+                  << (name == "--hand" ? " zwidth (the other demos bring their own operator)" : "")
+                  << ": put it after '" << sub->get_name() << (name == "--list" ? "" : sub == demo_cmd ? " NAME" : " SCENE")
+                  << "', as in '" << where << "'\n";
+        return 2;
       }
-    }
-    if (e.get_exit_code() == 0) {  // --help: the text must reach its reader
-      const int code = cli.exit(e);
-      std::cout.flush();
-      if (std::cout) return code;
-      std::cerr << "falconry: cannot write the help (is the disk full, or the pipe closed?)\n";
-      return 2;
     }
     std::cerr << "falconry: " << printable(e.what()) << "\nrun 'falconry --help' for the options\n";
     return 2;

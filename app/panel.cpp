@@ -353,9 +353,10 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
   }
   ImGui::PushTextWrapPos(0.0f);
   if (const std::optional<GuidedTry>& t = g.current())
-    ImGui::TextDisabled("trying K %.0f, B %.2f%s: touched %.1f s; the wall generated %.1f mJ, %.1f mJ of it in a "
-                        "buzz", t->K_N_m, t->B_N_s_m, t->controller ? ", controller" : "", t->touched_s,
-                        1e3 * t->generated_J, 1e3 * t->buzz_J);
+    ImGui::TextDisabled("trying K %.0f, B %.2f%s: touched %.1f s; the wall generated %.1f mJ, %.2f mJ of it in a "
+                        "buzz (one is over %.1f)%s", t->K_N_m, t->B_N_s_m, t->controller ? ", controller" : "",
+                        t->touched_s, 1e3 * t->generated_J, 1e3 * t->buzz_J, 1e3 * kGuidedBuzz_J,
+                        t->at_limit() ? "; the force is at its limit: push lighter" : "");
   else if (!g.tries().empty()) {
     const GuidedTry& l = g.tries().back();
     ImGui::TextDisabled("last try: K %.0f, B %.2f%s: %s%s (the wall generated %.1f mJ)", l.K_N_m, l.B_N_s_m,
@@ -630,8 +631,9 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
                         "what the scene's springs hold.\nIt only rises while the rendering is passive; each fall is "
                         "energy the rendering made.");
     if (e.disturbances)
-      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%d faults or stalls of the loop within the plot: the force "
-                         "ramping in after each makes energy no gain made, left out", e.disturbances);
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%d %s of the loop within the plot: the force ramping in "
+                         "after a fault makes energy no gain made, left out", e.disturbances,
+                         e.disturbances == 1 ? "fault or stall" : "faults or stalls");
     ImGui::PopTextWrapPos();
     std::vector<float> d;
     st.history.ordered(st.history.dissipated_J, d);
@@ -660,7 +662,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
       // it pays back what was generated since the count began, not only within the plot
       // (engine::passivity_control: the count less what the springs hold, on each channel)
       ImGui::PushTextWrapPos(0.0f);
-      ImGui::Text("paying back %.1f mJ generated since the count began: damping %.1f N s/m, %.2f N m s/rad",
+      ImGui::Text("paying back %.3f mJ generated since the count began: damping %.1f N s/m, %.2f N m s/rad",
                   -1e3 * std::min(0.0, s->energy_J - s->stored_energy_J) - 1e3 * std::min(0.0, s->energy_rotation_J),
                   s->controller_damping_N_s_m, s->controller_damping_Nm_s_rad);
       ImGui::PopTextWrapPos();

@@ -40,6 +40,8 @@ constexpr const char* kKeyComplete = "complete";
 constexpr const char* kKeyPoints = "points";
 // past any device's Z-width and any wall's gain: a value beyond is not a map's
 constexpr double kMapMaxK_N_m = 1e6, kMapMaxB_N_s_m = 1e3;
+// a grid of the demo's is 170 points; a file far past any grid is not one of its maps (and would slow the panel)
+constexpr std::size_t kMaxPoints = 10000;
 
 devices::HandFeel feel_for(const std::string& hand) {
   if (hand == "soft") return devices::soft_hand();
@@ -124,7 +126,8 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
   const auto& probe = static_cast<const scenes::ZWidthProbe&>(*session.scene());
   const std::size_t done = probe.completed_trials();
   if (code != 0 || (interrupted() && done == 0)) {
-    error = interrupted() ? "stopped by a signal before the first contact was measured; nothing written"
+    error = interrupted() ? "stopped by a signal before the first contact was measured; nothing written; " +
+                                session.exit_line()
             : problems.str().empty() ? "the sweep did not run to its end"
                                      : Session::reason(problems.str());
     return false;
@@ -186,8 +189,10 @@ Image zwidth_plot(const ZWidthResult& r) {
   // the boundary at B = 0 said in numbers (labels on the grid would hide its points)
   if (std::isfinite(r.max_stable_K_at_B0_N_m) && r.max_stable_K_at_B0_N_m > 0.0) {
     char line[160];
-    std::snprintf(line, sizeof line, "\nat B = 0: stable up to %.0f N/m; 2b/T = %.0f N/m", r.max_stable_K_at_B0_N_m,
-                  r.colgate_schenkel_K_N_m(r.hand_damping_N_s_m > 0.0));
+    const bool hand = r.hand_damping_N_s_m > 0.0;
+    std::snprintf(line, sizeof line, "\nat B = 0: stable up to %.0f N/m; 2b/T = %.0f N/m, b/(T/2 + d) = %.0f (b = %.2f%s)",
+                  r.max_stable_K_at_B0_N_m, r.colgate_schenkel_K_N_m(hand), r.delayed_bound_K_N_m(hand),
+                  r.physical_damping_N_s_m + r.hand_damping_N_s_m, hand ? ", with the hand's" : "");
     p.note += line;
   }
   PlotSeries stable{"stable", {}, {}, kPalette[2]};
@@ -210,13 +215,14 @@ Image zwidth_plot(const ZWidthResult& r) {
   // (drawn over the grid's stiffnesses: on a log axis it falls to K = 0 at B = b)
   double k_lo = INFINITY, k_hi = 0.0;
   for (const ZWidthPointResult& q : r.points) k_lo = std::min(k_lo, q.point.stiffness_N_m), k_hi = std::max(k_hi, q.point.stiffness_N_m);
-  auto bound = [&](double b, const std::string& label, Rgb colour) {
+  // (with the loop's delay d: K = (b - B) / (T/2 + d))
+  auto bound = [&](double b, const std::string& label, Rgb colour, double delay_s = 0.0) {
     PlotSeries line{label, {}, {}, colour};
-    line.width = 2.5;
+    line.width = delay_s > 0.0 ? 1.5 : 2.5;
     const double top = r.points.empty() ? 1.0 : r.points.back().point.damping_N_s_m;
     for (int i = 0; i <= 400; ++i) {
       const double B = std::min(b, top) * i / 400.0;
-      const double K = 2.0 * (b - B) / r.period_s();
+      const double K = (b - B) / (0.5 * r.period_s() + delay_s);
       if (K < 0.7 * k_lo) break;
       if (K > 1.4 * k_hi) continue;
       line.x.push_back(B);
@@ -231,6 +237,9 @@ Image zwidth_plot(const ZWidthResult& r) {
     std::snprintf(label, sizeof label, "with the hand's, b = %.2f", r.physical_damping_N_s_m + r.hand_damping_N_s_m);
     p.series.push_back(bound(r.physical_damping_N_s_m + r.hand_damping_N_s_m, label, kPalette[5]));
   }
+  // the same bound for the loop's delay, for the b the boundary is read against (the hand's when it holds)
+  std::snprintf(label, sizeof label, "with the loop's %g ms delay d: b > K(T/2 + d) + |B|", 1e3 * r.loop_delay_s);
+  p.series.push_back(bound(r.physical_damping_N_s_m + r.hand_damping_N_s_m, label, {110, 110, 110}, r.loop_delay_s));
   p.series.push_back(stable);
   p.series.push_back(unstable);
   p.series.push_back(active);
@@ -345,37 +354,55 @@ bool read_zwidth_map(const std::filesystem::path& folder, ZWidthMap& map, std::s
   std::ifstream summary(summary_path);
   if (!summary) return fail(summary_path, std::string("cannot be read: ") + std::strerror(errno));
   std::size_t points = 0;  // as the summary says (0: it does not)
-  const char* key = "";    // the one being read, for the message
+  nlohmann::json j;
   try {
-    const nlohmann::json j = nlohmann::json::parse(summary);
-    auto text = [&](const char* k) { return (key = k, j.at(k).get<std::string>()); };
-    auto number = [&](const char* k) { return (key = k, j.at(k).get<double>()); };
-    map.device = text(kKeyDevice);
-    map.hand = text(kKeyHand);
-    map.rate_Hz = number(kKeyRate);
-    map.physical_damping_N_s_m = number(kKeyDeviceDamping);
-    map.hand_damping_N_s_m = j.contains(kKeyHandDamping) ? number(kKeyHandDamping) : 0.0;
-    key = kKeyBoundary;
-    const nlohmann::json& boundary = j.at(kKeyBoundary);
-    map.max_stable_K_at_B0_N_m = boundary.is_null() ? std::numeric_limits<double>::quiet_NaN() : boundary.get<double>();
-    key = kKeyComplete;
-    map.complete = j.value(kKeyComplete, true);
-    key = kKeyPoints;
-    points = j.value(kKeyPoints, std::size_t{0});
-  } catch (const nlohmann::json::parse_error& e) {
-    return fail(summary_path, std::string("not a Z-width summary (not JSON: ") + e.what() + ")");
+    j = nlohmann::json::parse(summary);
   } catch (const nlohmann::json::exception& e) {
-    const bool missing = e.id == 403;  // out_of_range.403: a key not there
-    return fail(summary_path, std::string("not a Z-width summary: its key \"") + key + "\" is " +
-                                  (missing ? "missing" : "of the wrong type (device and hand are text, the rest numbers)"));
+    return fail(summary_path, std::string("not a Z-width summary (not JSON, or a number out of range: ") + e.what() + ")");
   }
-  if (!(map.rate_Hz > 0.0) || !std::isfinite(map.physical_damping_N_s_m) || map.physical_damping_N_s_m < 0.0 ||
-      !std::isfinite(map.hand_damping_N_s_m) || map.hand_damping_N_s_m < 0.0)
-    return fail(summary_path, "its rate or damping is not a positive number");
+  // each key: there, of its type, and within what a device and a rate can be
+  auto wrong = [&](const char* key, const char* what) {
+    return fail(summary_path, std::string("not a Z-width summary: its key \"") + key + "\" " + what);
+  };
+  auto text = [&](const char* key, std::string& to) {
+    if (!j.contains(key)) return false;
+    if (!j[key].is_string()) return false;
+    to = j[key].get<std::string>();
+    return true;
+  };
+  auto number = [&](const char* key, double lo, double hi, double& to) {
+    if (!j.contains(key) || !j[key].is_number()) return false;
+    to = j[key].get<double>();
+    return to >= lo && to <= hi;
+  };
+  if (!j.is_object()) return fail(summary_path, "not a Z-width summary: not a JSON object");
+  if (!text(kKeyDevice, map.device)) return wrong(kKeyDevice, "is missing or not text");
+  if (!text(kKeyHand, map.hand)) return wrong(kKeyHand, "is missing or not text");
+  if (!number(kKeyRate, 1.0, 1e5, map.rate_Hz)) return wrong(kKeyRate, "is missing or not a number from 1 to 100000");
+  if (!number(kKeyDeviceDamping, 0.0, kMapMaxB_N_s_m, map.physical_damping_N_s_m))
+    return wrong(kKeyDeviceDamping, "is missing or not a number from 0 to 1000");
+  if (j.contains(kKeyHandDamping) && !number(kKeyHandDamping, 0.0, kMapMaxB_N_s_m, map.hand_damping_N_s_m))
+    return wrong(kKeyHandDamping, "is not a number from 0 to 1000");
+  if (!j.contains(kKeyBoundary)) return wrong(kKeyBoundary, "is missing");
+  if (j[kKeyBoundary].is_null()) map.max_stable_K_at_B0_N_m = std::numeric_limits<double>::quiet_NaN();
+  else if (!number(kKeyBoundary, 0.0, kMapMaxK_N_m, map.max_stable_K_at_B0_N_m))
+    return wrong(kKeyBoundary, "is not null or a number from 0 to 1e6");
+  if (j.contains(kKeyComplete)) {
+    if (!j[kKeyComplete].is_boolean()) return wrong(kKeyComplete, "is not true or false");
+    map.complete = j[kKeyComplete].get<bool>();
+  }
+  if (j.contains(kKeyPoints)) {
+    double n = 0.0;
+    if (!number(kKeyPoints, 1.0, double(kMaxPoints), n) || n != std::floor(n))
+      return wrong(kKeyPoints, ("is not a whole number from 1 to " + std::to_string(kMaxPoints)).c_str());
+    points = static_cast<std::size_t>(n);
+  }
   std::ifstream f(map.csv);
   if (!f) return fail(map.csv, std::string("cannot be read: ") + std::strerror(errno));
   std::string line;
   if (!std::getline(f, line)) return fail(map.csv, "it is empty");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a byte-order mark an editor put there
+  if (!line.empty() && line.back() == '\r') line.pop_back();  // a file saved with CRLF line ends
   // the columns by name, wherever they are
   std::vector<std::string> names;
   {
@@ -388,9 +415,8 @@ bool read_zwidth_map(const std::filesystem::path& folder, ZWidthMap& map, std::s
     if (it == names.end()) return fail(map.csv, std::string("line 1 has no column ") + kColumns[c]);
     at[c] = static_cast<std::size_t>(it - names.begin());
   }
-  // a grid of the demo's is 170 points; a file far past any grid is not one of its maps
-  constexpr std::size_t kMaxPoints = 100000;
   for (std::size_t n = 2; std::getline(f, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     std::vector<double> v;
     std::stringstream row(line);

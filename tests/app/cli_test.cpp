@@ -131,8 +131,10 @@ TEST_F(Cli, OptionsAnOperatorOrAClockDoesNotUseAreRefused) {
                         Case{"run --device emulated --clock simulated --serial ABC", "an emulated device has none"},
                         Case{"--rate 4000 experiment ball-beam --duration 100", "at most 75 s for an experiment at 4000 Hz"},
                         Case{"--serial \"$(printf 'A\\033B')\" run --device falcon", "control character"},
-                        Case{"--hand firm demo zwidth", "--hand is an option of 'demo': put it after 'demo NAME'"},
-                        Case{"--operator=still experiment ball-beam", "as in 'falconry experiment SCENE --operator=still'"}}) {
+                        Case{"--hand firm demo zwidth", "as in 'falconry demo zwidth --hand firm'"},
+                        Case{"--hand firm demo coupling", "the other demos bring their own operator"},
+                        Case{"--list demo", "as in 'falconry demo --list'"},
+                        Case{"--operator=still experiment ball-beam", "as in 'falconry experiment ball-beam --operator=still'"}}) {
     const Result r = run_shell(std::string("'") + FALCONRY_BINARY + "' " + c.args + " --out " + dir.string() + " 2>&1");
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr(c.says)) << c.args;

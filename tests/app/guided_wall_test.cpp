@@ -70,9 +70,12 @@ TEST(GuidedWall, AFaultOrAStallEndsATryAsDisturbedAndItIsNotJudged) {
   EXPECT_FALSE(g.tries()[0].judged());
   EXPECT_STREQ(g.tries()[0].verdict(), "disturbed");
   EXPECT_FALSE(g.current()) << "no try while the force ramps in";
-  // back in full: a new try, which a fault between two frames (its count grew) ends again
+  // back in full: after half a second to settle, a new try, which a fault between two frames (its count grew) ends
   GuidedFrame f{t, true, 0.4, 2000, 0, false};
   f.fault_count = 1;
+  g.observe(f);
+  EXPECT_FALSE(g.current()) << "the tool is still thrown about by the ramp-in";
+  f.t_s = t + kGuidedSettle_s + 0.01;
   g.observe(f);
   ASSERT_TRUE(g.current());
   f.t_s += 0.01;
@@ -81,6 +84,35 @@ TEST(GuidedWall, AFaultOrAStallEndsATryAsDisturbedAndItIsNotJudged) {
   EXPECT_FALSE(g.current());
   EXPECT_EQ(g.disturbed_tries(), 1u) << "the second touched under a tenth of a second: a brush, not kept";
   EXPECT_EQ(g.buzz_K_N_m(), 0.0) << "no buzz was found in what the stall made";
+  // a try that buzzed and then was disturbed is not the step's buzz either
+  g.observe({f.t_s + 0.1, false, 0.4, 3000, 0, false});  // (its fault count back at 0 is one more change: settled by 1 s)
+  t = touch(g, f.t_s + 1.0, 2.0, 3000, 0, 0.4, 3e-3);
+  ASSERT_TRUE(g.current());
+  ASSERT_GT(g.current()->buzz_J, kGuidedBuzz_J);
+  EXPECT_EQ(g.buzz_K_N_m(), 3000.0) << "under way, it buzzed";
+  GuidedFrame stall{t + 0.01, true, 0.39, 3000, 0, false};
+  stall.fault_count = 3;
+  g.observe(stall);
+  EXPECT_TRUE(g.tries().back().disturbed);
+  EXPECT_FALSE(g.tries().back().buzzed());
+  EXPECT_EQ(g.buzz_K_N_m(), 0.0) << "a disturbed try is not judged, its buzz neither";
+}
+
+// a buzz clipped at the force limit does not show: such a try is not judged
+TEST(GuidedWall, ATryAtTheForceLimitIsNotJudged) {
+  GuidedWall g("a", falconry::testing::temp("guided_unused.csv"));
+  double t = 0.0;
+  for (int i = 0; i <= 300; ++i, t = 0.01 * i) {
+    GuidedFrame f{t, true, 0.5 - 3e-3 * t, 12000, 0, false};
+    f.limited = i % 2 == 0;  // half its ticks at the limit
+    g.observe(f);
+  }
+  ASSERT_TRUE(g.current());
+  EXPECT_TRUE(g.current()->at_limit());
+  EXPECT_FALSE(g.current()->judged());
+  EXPECT_FALSE(g.current()->buzzed());
+  EXPECT_FALSE(g.current()->quiet());
+  EXPECT_STREQ(g.current()->verdict(), "at the force limit");
 }
 
 TEST(GuidedWall, StepsFindTheBuzzTheDampingAndTheControllerAndAskForTheirGains) {

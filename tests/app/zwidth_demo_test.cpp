@@ -216,7 +216,22 @@ TEST(ZWidthMap, ABrokenMapIsSaidWithItsFileAndLineAndNoMapIsNone) {
   std::ofstream(dir / "zwidth_summary.json") << R"({"device": "emulated", "rate_Hz": "fast", "hand": "none",
       "physical_damping_Ns_m": 0.35, "max_stable_K_at_B0_N_m": 600})";
   EXPECT_FALSE(read_zwidth_map(dir, map, error));
-  EXPECT_NE(error.find("its key \"rate_Hz\" is of the wrong type"), std::string::npos) << error;
+  EXPECT_NE(error.find("its key \"rate_Hz\" is missing or not a number from 1 to 100000"), std::string::npos) << error;
+  // out of range, or not a whole count
+  for (const char* bad : {R"("physical_damping_Ns_m": 1e300)", R"("points": -1)", R"("points": 169.9)",
+                          R"("complete": "no")"}) {
+    const bool damping = std::string(bad).find("physical") != std::string::npos;
+    std::ofstream(dir / "zwidth_summary.json") << R"({"device": "emulated", "rate_Hz": 1000, "hand": "none",
+        "max_stable_K_at_B0_N_m": 600, )" << (damping ? "" : R"("physical_damping_Ns_m": 0.35, )") << bad << "}";
+    EXPECT_FALSE(read_zwidth_map(dir, map, error)) << bad;
+    const std::string key = std::string(bad).substr(1, std::string(bad).find('"', 1) - 1);
+    EXPECT_NE(error.find("its key \"" + key + "\""), std::string::npos) << bad << ": " << error;
+  }
+  // an editor's byte-order mark and CRLF line ends are no error
+  std::ofstream(dir / "zwidth_summary.json") << R"({"device": "emulated", "rate_Hz": 1000, "hand": "none",
+      "physical_damping_Ns_m": 0.35, "max_stable_K_at_B0_N_m": 600})";
+  std::ofstream(dir / "zwidth.csv") << "\xEF\xBB\xBFK_N_m,B_N_s_m,stable,passive\r\n100,0,1,1\r\n";
+  EXPECT_TRUE(read_zwidth_map(dir, map, error)) << error;
   std::ofstream(dir / "zwidth_summary.json") << "{\"device\": ";
   EXPECT_FALSE(read_zwidth_map(dir, map, error));
   EXPECT_NE(error.find("zwidth_summary.json: not a Z-width summary (not JSON"), std::string::npos) << error;
