@@ -65,6 +65,8 @@ class DeviceRig {
   devices::HapticDevice& device() { return *device_; }
   Clock& clock() { return *clock_; }
   const DeviceChoice& choice() const { return options_.choice; }
+  // how many grips the hand holds the tool by: the stylus both of its own, the others one
+  int grips() const { return options_.choice.kind == DeviceKind::kDualFalcon ? 2 : 1; }
   // the emulated operator, or nullptr for a real device
   devices::OperatorHand* hand() { return hand_.get(); }
   // an emulated device's buttons, as held down now (the first Falcon's: a

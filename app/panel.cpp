@@ -170,8 +170,8 @@ std::string short_number(double v) {
 void draw_zwidth_map(PanelState& st, const Session& session, const engine::PassivityCheck& pc) {
   if (!st.map_read) {
     st.map_read = true;
+    st.map_error.clear();
     st.have_map = !st.map_folder.empty() && read_zwidth_map(st.map_folder, st.zwidth_map, st.map_error);
-    if (st.map_folder.empty()) st.map_error.clear();
   }
   const ZWidthMap* map = st.have_map ? &st.zwidth_map : nullptr;
   const double K = pc.stiffness_N_m, B = pc.damping_N_s_m;
@@ -224,10 +224,10 @@ void draw_zwidth_map(PanelState& st, const Session& session, const engine::Passi
         dl->AddLine(ImVec2(c.x - 2.5f, c.y + 2.5f), ImVec2(c.x + 2.5f, c.y - 2.5f), red);
       }
     }
-  // Colgate and Schenkel: K = 2 (b - B) / T, from B = 0 to where it leaves the axes
+  // Colgate and Schenkel's K for each B, from B = 0 to where it leaves the axes
   std::vector<ImVec2> line;
   for (int i = 0; i <= 100; ++i) {
-    const double bb = std::min(b, b_hi) * i / 100.0, k = 2.0 * (b - bb) / T;
+    const double bb = std::min(b, b_hi) * i / 100.0, k = engine::passive_stiffness_N_m(b, bb, T);
     if (k < k_lo) break;
     if (k <= k_hi) line.emplace_back(X(bb), Y(k));
   }
@@ -247,7 +247,8 @@ void draw_zwidth_map(PanelState& st, const Session& session, const engine::Passi
                         p->stable ? "stable" : "unstable", p->passive ? "" : ", the wall generated energy");
     else
       ImGui::SetTooltip("K %.0f N/m, B %.2f N s/m: %s", mk, mb,
-                        2.0 * (b - mb) / T > mk ? "inside the passivity line" : "outside the passivity line");
+                        engine::passive_stiffness_N_m(b, mb, T) > mk ? "inside the passivity line"
+                                                                     : "outside the passivity line");
   }
 
   // what it shows, in words
@@ -289,6 +290,20 @@ void draw_zwidth_map(PanelState& st, const Session& session, const engine::Passi
 void guide_wrote(PanelState& st, const Status& r) {
   if (!r && r.message() != st.guide_error) st.message = r.message();
   st.guide_error = r ? "" : r.message();
+}
+
+// Ends the guided demo: its last try closed and every try written, counted
+// for the exit's line, and the guide gone. A failed write keeps it open (its
+// tries wait for the next attempt) and is returned.
+Status end_guide(PanelState& st) {
+  if (!st.guide) return Status::ok();
+  const Status r = st.guide->finish();
+  if (!r) return r;
+  st.guide_written += st.guide->written();
+  st.guide_csv = st.guide->csv();
+  st.guide.reset();
+  st.guide_flushed_at = 0;
+  return r;
 }
 
 // The guided wall demo: its step, its text, next (highlighted once the step
@@ -369,12 +384,12 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
   if (back) g.back();
   if (next && !last) g.next();
   if ((next && last) || end) {
-    const std::size_t tries = g.tries().size() + (g.current() ? 1 : 0);
-    const Status r = g.finish();
+    const std::size_t before = st.guide_written;
+    const Status r = end_guide(st);  // g is gone when it ends
+    const std::size_t written = st.guide_written - before;
+    const std::string csv = st.guide_csv.string();
     guide_wrote(st, r);
     if (r) {
-      st.guide_written += g.written();
-      st.guide_csv = g.csv();
       // the gains as they were before the demo
       session.publish_params(st.guide_started_params);
       session.set_passivity_controller(st.guide_started_controller);
@@ -382,28 +397,20 @@ void draw_guide(PanelState& st, Session& session, const engine::HapticSnapshot& 
       std::snprintf(back_to, sizeof back_to, "; the wall is back at K %.0f N/m, B %.2f N s/m, the controller %s",
                     st.guide_started_params[scenes::kWallStiffness], st.guide_started_params[scenes::kWallDamping],
                     st.guide_started_controller ? "on" : "off");
-      st.message = "guided demo: " + tries_text(g.written()) + " in " + g.csv().string() + back_to;
+      st.message = "guided demo: " + tries_text(written) + " in " + csv + back_to;
+      if (next) st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
     }
-    if (r || tries == 0) st.guide.reset();  // unwritten tries keep it open, to try again
-    if (r && next) st.guide.emplace(st.guide_who, st.map_folder / kGuidedCsv);
-    st.guide_flushed_at = 0;
   }
 }
 
 }  // namespace
 
 bool finish_guide(PanelState& st, std::ostream& out, std::ostream& err) {
-  if (st.guide) {
-    const Status r = st.guide->finish();
-    if (!r) {
-      // the window closes: the tries are shown here, to be kept, since the file could not take them
-      err << "falconry: " << r.message() << "; the window is closing, so here they are (save them as a CSV):\n"
-          << GuidedWall::header() << st.guide->unwritten_rows();
-      return false;
-    }
-    st.guide_written += st.guide->written();
-    st.guide_csv = st.guide->csv();
-    st.guide.reset();
+  if (const Status r = end_guide(st); !r) {
+    // the window closes: the tries are shown here, to be kept, since the file could not take them
+    err << "falconry: " << r.message() << "; the window is closing, so here they are (save them as a CSV):\n"
+        << GuidedWall::header() << st.guide->unwritten_rows();
+    return false;
   }
   if (st.guide_written > 0) out << "guided demo: " << tries_text(st.guide_written) << " written to " << st.guide_csv.string() << '\n';
   return true;
@@ -606,14 +613,7 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
   // --- tuning: what the passivity observer sees ---
   if (s && ImGui::CollapsingHeader("Tune", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (session.scene_name() == scenes::WallScene::kName) draw_guide(st, session, *s);
-    else if (st.guide) {  // a switch away from the wall ends it, its tries kept
-      guide_wrote(st, st.guide->finish());
-      if (st.guide_error.empty()) {
-        st.guide_written += st.guide->written();
-        st.guide_csv = st.guide->csv();
-        st.guide.reset();
-      }
-    }
+    else if (st.guide) guide_wrote(st, end_guide(st));  // a switch away from the wall ends it, its tries kept
     const EnergyTrend e = energy_trend(st.history);
     ImGui::PushTextWrapPos(0.0f);
     if (e.generated_J > engine::kGeneratingMuch_J)

@@ -315,8 +315,7 @@ void Session::set_limits(const engine::ForceLimits& limits) {
 
 Session::HandDamping Session::hand_damping() const {
   if (rig_ && rig_->hand() && options_.hand.holds) {
-    const int grips = rig_->choice().kind == DeviceKind::kDualFalcon ? 2 : 1;
-    return {options_.hand.grip.damping_N_s_m * grips, "the emulated hand's"};
+    return {options_.hand.grip.damping_N_s_m * rig_->grips(), "the emulated hand's"};
   }
   return {engine::kAssumedHandDamping_N_s_m, "a relaxed hand's, assumed"};
 }

@@ -226,9 +226,8 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
     if (hand) session.rig()->keep_in_reach(controls.target);
     if (hand && latest) {
       // the stylus is held by both its grips: the hand's stiffness at the handle is theirs together
-      const int grips = session.rig()->choice().kind == DeviceKind::kDualFalcon ? 2 : 1;
       keep_within_reach(controls.target, latest->tool_position_m,
-                        mouse_lead_m(so.hand.grip.stiffness_N_m, grips, session.limits().max_force_N));
+                        mouse_lead_m(so.hand.grip.stiffness_N_m, session.rig()->grips(), session.limits().max_force_N));
     }
     if (hand && !hand->scripted()) {
       hand->set_target(controls.target);

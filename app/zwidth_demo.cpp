@@ -16,6 +16,7 @@
 #include "devices/emulation/falcon_emulator.hpp"
 #include "engine/plot.hpp"
 #include "engine/recorder.hpp"
+#include "engine/safety.hpp"
 
 namespace falconry::app {
 
@@ -67,11 +68,12 @@ bool zwidth_stable(const scenes::ZWidthTrial& t) {
 bool zwidth_passive(const scenes::ZWidthTrial& t) { return t.generated_J <= kZWidthGeneratedPart * t.taken_J; }
 
 double ZWidthResult::colgate_schenkel_K_N_m(bool with_hand) const {
-  return 2.0 * (physical_damping_N_s_m + (with_hand ? hand_damping_N_s_m : 0.0)) / period_s();
+  return engine::passive_stiffness_N_m(physical_damping_N_s_m + (with_hand ? hand_damping_N_s_m : 0.0), 0.0, period_s());
 }
 
 double ZWidthResult::delayed_bound_K_N_m(bool with_hand) const {
-  return (physical_damping_N_s_m + (with_hand ? hand_damping_N_s_m : 0.0)) / (0.5 * period_s() + loop_delay_s);
+  return engine::passive_stiffness_N_m(physical_damping_N_s_m + (with_hand ? hand_damping_N_s_m : 0.0), 0.0, period_s(),
+                                       loop_delay_s);
 }
 
 bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std::string& error) {
@@ -137,7 +139,7 @@ bool run_zwidth(const ZWidthOptions& o, ZWidthResult& r, std::ostream& out, std:
   r.rate_Hz = o.config.rate_hz;
   const Vec3 rest(0, 0, schedule.floor_m);
   r.physical_damping_N_s_m = session.rig()->mechanism_damping_N_s_m(rest, Vec3::UnitZ());
-  r.hand_damping_N_s_m = o.hand == "none" ? 0.0 : so.hand.grip.damping_N_s_m * (choice.kind == DeviceKind::kDualFalcon ? 2 : 1);
+  r.hand_damping_N_s_m = o.hand == "none" ? 0.0 : session.hand_damping().b_N_s_m;
   const double T = 1.0 / o.config.rate_hz;
   const double latency = choice.emulated ? to_seconds(devices::EmulatorOptions{}.reply_latency) : T;
   r.loop_delay_s = std::max(1.0, std::ceil(latency / T - 1e-9)) * T;
@@ -215,14 +217,13 @@ Image zwidth_plot(const ZWidthResult& r) {
   // (drawn over the grid's stiffnesses: on a log axis it falls to K = 0 at B = b)
   double k_lo = INFINITY, k_hi = 0.0;
   for (const ZWidthPointResult& q : r.points) k_lo = std::min(k_lo, q.point.stiffness_N_m), k_hi = std::max(k_hi, q.point.stiffness_N_m);
-  // (with the loop's delay d: K = (b - B) / (T/2 + d))
   auto bound = [&](double b, const std::string& label, Rgb colour, double delay_s = 0.0) {
     PlotSeries line{label, {}, {}, colour};
     line.width = delay_s > 0.0 ? 1.5 : 2.5;
     const double top = r.points.empty() ? 1.0 : r.points.back().point.damping_N_s_m;
     for (int i = 0; i <= 400; ++i) {
       const double B = std::min(b, top) * i / 400.0;
-      const double K = (b - B) / (0.5 * r.period_s() + delay_s);
+      const double K = engine::passive_stiffness_N_m(b, B, r.period_s(), delay_s);
       if (K < 0.7 * k_lo) break;
       if (K > 1.4 * k_hi) continue;
       line.x.push_back(B);

@@ -76,8 +76,12 @@ PassivityCheck passivity(double K, double B, double T, double b) {
   c.physical_damping_N_s_m = b;
   c.required_damping_N_s_m = 0.5 * K * T + std::abs(B);
   c.margin_N_s_m = b - c.required_damping_N_s_m;
-  c.max_stiffness_N_m = std::max(0.0, 2.0 * (b - std::abs(B)) / T);
+  c.max_stiffness_N_m = passive_stiffness_N_m(b, B, T);
   return c;
+}
+
+double passive_stiffness_N_m(double b, double B, double T, double d) {
+  return std::max(0.0, (b - std::abs(B)) / (0.5 * T + d));
 }
 
 }  // namespace falconry::engine

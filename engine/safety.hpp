@@ -82,5 +82,10 @@ struct PassivityCheck {
 inline constexpr double kAssumedHandDamping_N_s_m = 4.0;
 PassivityCheck passivity(double stiffness_N_m, double damping_N_s_m, double period_s,
                          double physical_damping_N_s_m = kAssumedHandDamping_N_s_m);
+// The bound's stiffness: the largest K passive with damping B, from
+// b > K (T/2 + d) + |B| (d: the loop's delay; d = 0 is Colgate and Schenkel's,
+// K = 2 (b - |B|) / T); 0 when B alone is over b.
+double passive_stiffness_N_m(double physical_damping_N_s_m, double damping_N_s_m, double period_s,
+                             double delay_s = 0.0);
 
 }  // namespace falconry::engine

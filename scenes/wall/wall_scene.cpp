@@ -19,7 +19,8 @@ const std::vector<Param<VirtualWallParams>>& wall_params() {
         "under CHAI3D's 3000 N/m rating for a Falcon at 1 kHz; the bound four times that, past where the emulated "
         "Falcon held by the mouse's firm hand buzzes at 1 kHz (between 6400 and 9050 N/m, measured by falconry demo "
         "zwidth --hand firm), so the guided demo can find the buzz; the panel's passivity line (Colgate and "
-        "Schenkel's bound, for the 4 N s/m a relaxed hand adds) says whether the gains are passive at the loop's rate"},
+        "Schenkel's bound, for the emulated hand's damping, or the 4 N s/m a relaxed hand adds on a real device) says "
+        "whether the gains are passive at the loop's rate"},
        FALCONRY_FIELD(VirtualWallParams, stiffness_N_m)},
       {{"damping_N_s_m", "damping", "N s/m", 0.0, 40.0, Origin::chosen,
         "only while in contact and only against motion into the wall, so leaving it never feels sticky; it counts in "

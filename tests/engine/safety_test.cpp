@@ -110,6 +110,9 @@ TEST(Passivity, ColgateAndBrownCondition) {
   EXPECT_FALSE(too_damped.passive()) << "damping needs physical damping too";
   EXPECT_EQ(too_damped.max_stiffness_N_m, 0.0) << "no K is passive: never a negative bound";
   EXPECT_EQ(too_damped.physical_damping_N_s_m, 4.0) << "the b it assumed, to be stated";
+  // the loop's delay d shrinks it: b > K (T/2 + d) + |B|
+  EXPECT_NEAR(passive_stiffness_N_m(4.0, -0.5, 1e-3, 1e-3), 3.5 / 1.5e-3, 1e-9);
+  EXPECT_NEAR(passive_stiffness_N_m(4.0, 0.5, 1e-3), ok.max_stiffness_N_m, 1e-9);
 }
 
 }  // namespace
