@@ -27,6 +27,7 @@ add_library(falconry_app STATIC
   params_command.cpp
   experiment_command.cpp
   needle_experiment.cpp
+  teleop_delay.cpp
   zwidth_demo.cpp
   coupling_demo.cpp
   torque_display_demo.cpp

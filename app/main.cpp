@@ -14,6 +14,7 @@
 #include "app/device_rig.hpp"
 #include "app/demo_command.hpp"
 #include "app/experiment_command.hpp"
+#include "app/teleop_delay.hpp"
 #include "app/headless_command.hpp"
 #include "app/kin_command.hpp"
 #include "app/window_app.hpp"
@@ -89,11 +90,33 @@ int falconry_main(int argc, char** argv) {
   auto* run_cmd = cli.add_subcommand("run", "one Falcon in real time: firmware, homing, a virtual wall, CSV and plot");
   run_cmd->fallthrough();
   auto* experiment_cmd =
-      cli.add_subcommand("experiment", "a seed paper's experiment, headless: ball-beam (seed 001), needle (seed 000)");
+      cli.add_subcommand("experiment", "a seed paper's experiment, headless: ball-beam (seed 001), needle (seed 000), "
+                                       "teleop-delay (seed 000's needle across a delayed link)");
   experiment_cmd->fallthrough();
   app::ExperimentOptions experiment;
   experiment_cmd->add_option("name", experiment.experiment, "which experiment")->required()
-      ->check(CLI::IsMember({"ball-beam", "needle"}));
+      ->check(CLI::IsMember({"ball-beam", "needle", "teleop-delay"}));
+  app::TeleopDelayOptions teleop_delay;
+  std::string delays_text = "0,5,20,50,100", channels_text = "direct,tdpa,wave";
+  experiment_cmd->add_option("--delays", delays_text, "teleop-delay: the delays added each way, ms, comma-separated")
+      ->capture_default_str();
+  experiment_cmd->add_option("--channel", channels_text,
+                             "teleop-delay: the channels to run, comma-separated: direct, tdpa (the time-domain "
+                             "passivity approach), wave (wave variables)")
+      ->capture_default_str();
+  double jitter_ms = 0.0, reorder_ms = 1e3 * teleop_delay.impairment.reorder_s;
+  experiment_cmd->add_option("--jitter-ms", jitter_ms,
+                             "teleop-delay: the mean of an exponential extra delay on each packet");
+  experiment_cmd->add_option("--loss", teleop_delay.impairment.loss, "teleop-delay: the fraction of packets lost");
+  experiment_cmd->add_option("--loss-burst", teleop_delay.impairment.loss_burst,
+                             "teleop-delay: the mean length of a run of lost packets (1: each on its own)");
+  experiment_cmd->add_option("--reorder", teleop_delay.impairment.reorder,
+                             "teleop-delay: the fraction of packets held back --reorder-ms, so later ones overtake them");
+  experiment_cmd->add_option("--reorder-ms", reorder_ms, "teleop-delay: how long a reordered packet is held back")
+      ->capture_default_str();
+  experiment_cmd->add_option("--wave-impedance", teleop_delay.channel.wave_impedance_N_s_m,
+                             "teleop-delay: the wave variables' impedance b, N s/m")
+      ->capture_default_str();
   experiment_cmd->add_option("--operator", experiment.operator_kind,
                              "scripted (an emulated device held by a script), still (an emulated device held at its start pose) or "
                              "human (a real device)")
@@ -353,7 +376,53 @@ int falconry_main(int argc, char** argv) {
     if (cli.count("--device")) demo.device = run.device;
     return written(app::run_demo(demo, std::cout, std::cerr));
   }
+  if (experiment_cmd->parsed() && experiment.experiment == "teleop-delay") {
+    for (const char* flag : {"--operator", "--same-site"}) {
+      if (experiment_cmd->count(flag)) {
+        std::cerr << "falconry: " << flag << " is not for teleop-delay (a scripted operator makes each run's "
+                  << "insertions, a new site each); drop it\n";
+        return 2;
+      }
+    }
+    if (duration_s > 0) {
+      std::cerr << "falconry: teleop-delay's runs last as long as their --penetrations take; drop --duration\n";
+      return 2;
+    }
+    teleop_delay.config = run.config;
+    teleop_delay.session_csv = experiment.session_csv;
+    if (cli.count("--device")) teleop_delay.device = run.device;
+    teleop_delay.scheme = experiment.scheme.empty() ? "coupled" : experiment.scheme;
+    teleop_delay.plan.penetrations = experiment_cmd->count("--penetrations") ? experiment.plan.penetrations : 2;
+    teleop_delay.impairment.jitter_s = 1e-3 * jitter_ms;
+    teleop_delay.impairment.reorder_s = 1e-3 * reorder_ms;
+    teleop_delay.delays_ms.clear();
+    for (const std::string& d : split_list(delays_text)) {
+      double v = 0.0;
+      if (!parse_number(d, v)) {
+        std::cerr << "falconry: --delays takes numbers of milliseconds, comma-separated (got '" << d << "')\n";
+        return 2;
+      }
+      teleop_delay.delays_ms.push_back(v);
+    }
+    teleop_delay.channels.clear();
+    for (const std::string& c : split_list(channels_text)) {
+      engine::ChannelKind k{};
+      if (!engine::parse_channel(c, k)) {
+        std::cerr << "falconry: --channel takes direct, tdpa and wave, comma-separated (got '" << c << "')\n";
+        return 2;
+      }
+      teleop_delay.channels.push_back(k);
+    }
+    return written(app::run_teleop_delay(teleop_delay, std::cout, std::cerr));
+  }
   if (experiment_cmd->parsed()) {
+    for (const char* flag : {"--delays", "--channel", "--jitter-ms", "--loss", "--loss-burst", "--reorder",
+                             "--reorder-ms", "--wave-impedance"}) {
+      if (experiment_cmd->count(flag)) {
+        std::cerr << "falconry: " << flag << " is teleop-delay's; drop it for " << experiment.experiment << '\n';
+        return 2;
+      }
+    }
     experiment.config = run.config;
     if (cli.count("--device")) experiment.device = run.device;
     if (duration_s > 0) {

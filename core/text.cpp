@@ -1,5 +1,8 @@
 #include "core/text.hpp"
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 
 namespace falconry {
@@ -82,6 +85,35 @@ bool has_control_character(std::string_view text) {
     if (u < 0x20 || u == 0x7f || c1_control(text, i) || bidi_control(text, i)) return true;
   }
   return false;
+}
+
+std::vector<std::string> split_list(std::string_view text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    std::string_view item = text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    items.emplace_back(item);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+bool parse_number(std::string_view text, double& value) {
+  const std::string s(text);
+  const char* begin = s.c_str();
+  while (*begin == ' ' || *begin == '\t') ++begin;
+  if (*begin == '\0') return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  while (*end == ' ' || *end == '\t') ++end;
+  if (*end != '\0' || errno == ERANGE || !std::isfinite(v)) return false;
+  value = v;
+  return true;
 }
 
 }  // namespace falconry

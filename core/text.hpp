@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace falconry {
 
@@ -16,5 +17,11 @@ std::string printable(std::string_view text);
 // whether `text` holds a control character, C0, DEL, UTF-8's C1 or a
 // bidirectional override or isolate (a path or a serial number with one is refused)
 bool has_control_character(std::string_view text);
+
+// "0, 5,20" as {"0", "5", "20"}: split at commas, each item's spaces trimmed
+// (an empty item is kept, empty, for the caller to refuse)
+std::vector<std::string> split_list(std::string_view text);
+// the whole of `text` as a finite number (spaces around it allowed); false otherwise
+bool parse_number(std::string_view text, double& value);
 
 }  // namespace falconry

@@ -8,6 +8,8 @@ add_library(falconry_engine STATIC
   snapshot.cpp
   recorder.cpp
   teleoperation.cpp
+  teleop_channel.cpp
+  link_impairment.cpp
   physics_world.cpp
   haptic_runtime.cpp
   passivity_observer.cpp

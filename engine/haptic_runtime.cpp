@@ -124,6 +124,7 @@ bool HapticRuntime::run_tick(const HapticLoop::TickInfo& t) {
   device_status_.store(status, std::memory_order_release);
   const devices::DeviceOutput& o = device_.output();
   observer_.sent(o.force_N, o.torque_Nm);
+  if (sample.valid) task_.rendered(Wrench{o.force_N, o.torque_Nm});
 
   HapticSnapshot& s = snapshots_.back();
   s.t_s = t_s;

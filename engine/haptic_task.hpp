@@ -25,6 +25,10 @@ class HapticTask {
   // the wrench at the tool point (device frame) for the device's pose; `t_s`
   // is the time since the loop started, `dt_s` the nominal period
   virtual Wrench tick(const devices::DeviceSample& sample, double t_s, double dt_s) = 0;
+  // what the device rendered of this tick's wrench (with the fixtures, after
+  // the guard's limits and ramp and the device's own saturation), right after
+  // it was written; not called on a tick without a pose (no tick() either)
+  virtual void rendered(const Wrench& /*wrench*/) {}
   // the task's state into the tick's snapshot, before it is published and recorded
   virtual void annotate(HapticSnapshot& snapshot) const = 0;
   // faults only the task can see (kFault* bits), as of its last tick

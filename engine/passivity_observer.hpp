@@ -29,6 +29,18 @@ struct PortEnergy {
   double total_J() const { return translation_J + rotation_J; }
 };
 
+// The energy through one port split by its direction (the time-domain
+// passivity approach's bookkeeping, Ryu, Artigas and Preusche 2010): work
+// done on the port adds to in_J, work the port did to out_J. Both only grow.
+struct EnergyFlow {
+  double in_J = 0.0;
+  double out_J = 0.0;
+  void add(double work_J) {
+    if (work_J > 0.0) in_J += work_J;
+    else out_J -= work_J;
+  }
+};
+
 class PassivityObserver {
  public:
   // forgets the pose, the held wrench and the energy
@@ -88,6 +100,11 @@ inline constexpr double kMaxControllerDamping_Nm_s_rad = 2.4;
 // (a wall held into at 12 kN/m holds millijoules, and a buzz would go on
 // until it had spent them all). Chosen over Hannaford and Ryu's count alone.
 PassivityControl passivity_control(const PassivityObserver& observer, double period_s, double stored_J = 0.0);
+
+// The damper alpha that takes `deficit_J` out over one period of `period_s`
+// while the port moves `step` a period: alpha |step|^2 / T = deficit, capped
+// at `cap` (0 with no deficit or no motion).
+double passivity_damper(double deficit_J, const Vec3& step, double period_s, double cap);
 
 // How much generated energy is worth a word (the panel's and the guided
 // demo's): a stable contact's impact on a damped wall makes a few millijoules

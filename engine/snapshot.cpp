@@ -13,6 +13,7 @@ std::string fault_text(std::uint32_t f) {
   if (f & kFaultSaturated) s += " saturated";
   if (f & kFaultLimited) s += " at-limit";
   if (f & kFaultSlave) s += " slave-out-of-reach(holding)";
+  if (f & kFaultLink) s += " link-down(no force; back when the other end answers)";
   if (f & kFaultDevice) s += " device-error(zero force while it lasts; a latched one waits for clear fault)";
   return s.empty() ? " none" : s;
 }

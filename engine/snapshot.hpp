@@ -32,6 +32,9 @@ inline constexpr std::uint32_t kFaultSlave = 1u << 5;
 inline constexpr std::uint32_t kFaultDevice = 1u << 6;
 // the wrench was cut to the force or torque limit ([safety] max_force_N, max_torque_Nm)
 inline constexpr std::uint32_t kFaultLimited = 1u << 7;
+// a teleoperation link's other end has been silent past its deadline: no
+// force (the master), the pose held (the slave), until samples return
+inline constexpr std::uint32_t kFaultLink = 1u << 8;
 
 // the names of the bits set in `faults`, each after a space (with what to do
 // where the fault holds until cleared), or " none"
@@ -58,6 +61,26 @@ inline constexpr std::size_t kSceneViewBytes = 1024;
 struct SnapshotBody {
   float position[3] = {0, 0, 0};
   float orientation_wxyz[4] = {1, 0, 0, 0};
+};
+
+// One end of a teleoperation link, as of its tick (engine/teleop_channel.hpp):
+// the link's figures and the passivity layer's energies, translation
+struct LinkFigures {
+  bool active = false;  // this task is an end of a link
+  bool slave = false;   // which end
+  bool up = false;      // samples arriving within the deadline
+  std::uint8_t channel = 0;  // engine::ChannelKind
+  double delay_s = -1.0;     // half the round trip (-1: none measured yet)
+  double jitter_s = 0.0;     // RFC 3550's
+  double age_s = -1.0;       // of the newest sample (-1: none yet)
+  std::uint64_t received = 0, lost = 0, reordered = 0, drops = 0;
+  double energy_in_J = 0.0, energy_out_J = 0.0;  // through this end's port
+  double remote_in_J = 0.0;                      // what the other end says entered there
+  double damping_N_s_m = 0.0;                    // the master's TDPA damper this tick
+  double drift_m = 0.0;                          // the slave's command behind the master's pose
+  double share = 0.0;                            // the master's force ramp after the link returns
+  std::array<double, 3> remote_force_N{};        // the slave's wrench as it arrived (master units)
+  std::array<double, 3> slave_force_now_N{};     // in one process: what the slave returns this tick
 };
 
 struct HapticSnapshot {
@@ -105,6 +128,7 @@ struct HapticSnapshot {
   std::uint32_t device_faults = 0;
   std::uint32_t device_fault_count = 0;
   std::uint32_t device_faults_seen = 0;
+  LinkFigures link{};  // when the task is an end of a teleoperation link
 };
 
 // A scene's view into and out of a snapshot: any trivially copyable struct

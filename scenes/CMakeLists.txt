@@ -12,5 +12,6 @@ add_library(falconry_scenes STATIC
   needle/needle_config.cpp
   needle/needle.cpp
   needle/needle_player.cpp
+  teleop/teleop_scene.cpp
 )
 target_link_libraries(falconry_scenes PUBLIC falconry_engine falconry_render)

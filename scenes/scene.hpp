@@ -40,6 +40,14 @@ struct MouseMapping {
   bool drag_tilts = false;
 };
 
+// What the slave end of a teleoperation link says of its scene besides the
+// wrench (its tool's pose, its joints), as of the scene's last tick.
+struct RemoteState {
+  Vec3 tool_position_m = Vec3::Zero();
+  Eigen::Quaterniond tool_orientation = Eigen::Quaterniond::Identity();
+  std::array<double, 6> joints_rad{};
+};
+
 class Scene : public engine::HapticTask {
  public:
   virtual std::string name() const = 0;  // as on the command line
@@ -65,6 +73,8 @@ class Scene : public engine::HapticTask {
   virtual MouseMapping mouse(const ParamValues& /*live*/) const { return {}; }
   // before the loop starts: what the device can sense (3: position only)
   virtual void attach(int /*degrees_of_freedom*/) {}
+  // haptic thread, after tick(): what a link's slave end publishes of the scene
+  virtual RemoteState remote_state() const { return {}; }
 };
 
 // A scene whose parameters are a table over its settings struct: params(),

@@ -25,7 +25,7 @@ falconry_add_test(NAME engine_test THREADS
   SOURCES engine/haptic_loop_test.cpp engine/loop_statistics_test.cpp engine/safety_test.cpp engine/plot_test.cpp
           engine/workspace_scaling_test.cpp engine/recorder_test.cpp engine/teleoperation_test.cpp
           engine/physics_world_test.cpp engine/haptic_runtime_test.cpp engine/virtual_fixture_test.cpp
-          engine/passivity_observer_test.cpp
+          engine/passivity_observer_test.cpp engine/teleop_channel_test.cpp
   LIBS falconry_scenes)
 # its own program: it replaces malloc to count what a tick allocates
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_app)
@@ -41,7 +41,7 @@ falconry_add_test(NAME app_test THREADS
           app/session_test.cpp app/presets_test.cpp app/headless_command_test.cpp app/experiment_command_test.cpp
           app/mouse_player_test.cpp app/mouse_drag_test.cpp app/needle_experiment_test.cpp app/scene_params_test.cpp
           app/zwidth_demo_test.cpp app/panel_test.cpp app/coupling_demo_test.cpp
-          app/torque_display_demo_test.cpp app/guided_wall_test.cpp
+          app/torque_display_demo_test.cpp app/guided_wall_test.cpp app/teleop_delay_test.cpp
   LIBS falconry_app nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 

@@ -1,0 +1,277 @@
+// The two-port channel between a master's haptic loop and a slave (seed 000's
+// teleoperator split across a link): what each end sends every tick, what
+// each end makes of what it receives, and the passivity layer that keeps the
+// channel from generating energy under delay, jitter and loss.
+//
+// Everything is in the master's units: positions and velocities are the
+// master device's (the slave's scene scales them into its own space, as it
+// does on one machine), forces are what the master displays (the scene's
+// wrench, its force gain applied). The master sends its pose and twist; the
+// slave commands its scene with a pose made from them and returns the
+// scene's wrench. Three channels:
+//
+//   direct  the pose goes through as it is and the wrench comes back as it is;
+//           passive only without delay (seed 000's one-machine case)
+//   tdpa    the time-domain passivity approach (Ryu, Artigas and Preusche
+//           2010): each end splits the power at its port into energy that
+//           entered the channel and energy that left it, and sends the energy
+//           that entered; each end lets no more leave than the other end has
+//           put in. At the master a damper on the hand's motion (the observer
+//           and controller of Hannaford and Ryu, passivity_observer.hpp); at
+//           the slave the pose command's step is shortened (the
+//           position-based form, whose drift is taken back whenever energy
+//           allows, Artigas et al. 2011)
+//   wave    Niemeyer and Slotine's wave variables u = (b xdot + F)/sqrt(2b),
+//           v = (b xdot - F)/sqrt(2b): passive for any constant delay, a
+//           damper b at the master and a compliance 1/b at the slave. A
+//           missing wave sample is made up from the one before, no more of it
+//           than the samples that arrived carried (chosen over a zero wave,
+//           which stutters at every loss)
+//
+// The link's figures (delay from the round trip, RFC 3550 jitter, samples
+// lost, reordered, the age of the newest) are kept by a LinkMonitor on each
+// end. A link whose newest sample is older than its deadline is down: the
+// master displays no force (within a tick of the deadline) and ramps back in
+// when samples return; the slave holds its pose. Plain data and arithmetic:
+// no allocation, no locks, no I/O.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include <Eigen/Geometry>
+
+#include "core/clock.hpp"
+#include "core/eigen_types.hpp"
+#include "devices/haptic_device.hpp"
+#include "engine/passivity_observer.hpp"
+#include "engine/snapshot.hpp"
+
+namespace falconry::engine {
+
+enum class ChannelKind : std::uint8_t { kDirect = 0, kTdpa = 1, kWave = 2 };
+inline constexpr std::array<std::string_view, 3> kChannelNames{"direct", "tdpa", "wave"};
+const char* to_string(ChannelKind kind);
+// "direct", "tdpa" or "wave"; false for anything else
+bool parse_channel(std::string_view name, ChannelKind& kind);
+
+struct ChannelSettings {
+  ChannelKind kind = ChannelKind::kTdpa;
+  // the wave impedance b: the damper the master feels in free motion and the
+  // slave's compliance 1/b. Chosen: 12 N s/m, about the firm hand's own
+  // damping (8 N s/m on each grip), so free motion drags no more than the
+  // hand already does; and 0.06 N m s/rad in rotation (the stylus' torque
+  // range over its turning speeds, 0.25 N m at 4 rad/s)
+  double wave_impedance_N_s_m = 12.0;
+  double wave_impedance_Nm_s_rad = 0.06;
+  // the link is down when its newest sample is older than this. Chosen: 50 ms,
+  // 50 samples at 1 kHz: the longest loss burst a loaded machine's loop stalls
+  // make, and a tenth of the time a hand takes to notice a force has gone
+  Nanos deadline{std::chrono::milliseconds(50)};
+  // the master's force ramps back over this when the link returns (as the
+  // guard's ramp at the start, [safety] ramp_s's default)
+  double ramp_s = 0.5;
+};
+
+// what each end puts in every packet for the other's link figures
+struct PacketStamp {
+  std::uint64_t seq = 0;  // 1, 2, ... a tick
+  Nanos sent{0};          // the sender's clock
+  // the newest packet the sender had from the other end: its stamp, and how
+  // long the sender held it before this packet went (the round trip less that)
+  std::uint64_t echo_seq = 0;
+  Nanos echo_sent{0};
+  Nanos echo_held{0};
+};
+
+// the passivity layer's share of a packet: the energy packets of the TDPA,
+// the wave of the wave variables
+struct ChannelData {
+  // the energy that has entered the channel at the sender's port since the
+  // start, translation and rotation [J] (tdpa)
+  double energy_in_J = 0.0;
+  double energy_in_rotation_J = 0.0;
+  // the wave the sender puts on the channel: u from the master, v from the
+  // slave; translation then rotation [sqrt(W)] (wave)
+  std::array<double, 6> wave{};
+  double period_s = 0.0;  // the sender's tick: the time one wave sample stands for
+};
+
+struct MasterPacket {
+  PacketStamp stamp;
+  Vec3 position_m = Vec3::Zero();  // the master's tool, its device frame
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Vec3 velocity_m_s = Vec3::Zero();
+  Vec3 angular_velocity_rad_s = Vec3::Zero();  // device frame
+  std::uint8_t buttons = 0;
+  std::int32_t degrees_of_freedom = 3;
+  ChannelData channel;
+};
+
+struct SlavePacket {
+  PacketStamp stamp;
+  Vec3 force_N = Vec3::Zero();  // what the master is to display
+  Vec3 torque_Nm = Vec3::Zero();
+  // the slave's tool in its own frame (the needle's tip), for the master's view and ROS
+  Vec3 tool_position_m = Vec3::Zero();
+  Eigen::Quaterniond tool_orientation = Eigen::Quaterniond::Identity();
+  std::array<double, 6> joints_rad{};  // the slave arm's joints, when it has them
+  std::uint32_t faults = 0;           // the slave scene's kFault* bits
+  ChannelData channel;
+};
+
+// One end's view of the link: what arrives, judged against what was sent.
+class LinkMonitor {
+ public:
+  explicit LinkMonitor(Nanos deadline = ChannelSettings{}.deadline) : deadline_(deadline) {}
+  // a packet arrived at `now`: true when it is the newest yet (use it), false
+  // when an older one overtook it (counted as reordered, and dropped)
+  bool arrive(const PacketStamp& stamp, Nanos now);
+  // the round trip of a packet of ours the other end echoed, arriving `now`
+  void echo(const PacketStamp& stamp, Nanos now);
+
+  bool ever() const { return received_ > 0; }
+  // no sample yet, or the newest is older than the deadline
+  bool down(Nanos now) const { return !ever() || now - last_arrival_ > deadline_; }
+  Nanos age(Nanos now) const { return ever() ? now - last_arrival_ : Nanos::max(); }
+  Nanos deadline() const { return deadline_; }
+  std::uint64_t received() const { return received_; }
+  // the sequence numbers skipped: sent and never arrived (or overwritten in a keep-last-1 cache)
+  std::uint64_t lost() const;
+  std::uint64_t reordered() const { return reordered_; }
+  // the times the link went down after it had been up, and came up again
+  std::uint64_t drops() const { return drops_; }
+  // RFC 3550's interarrival jitter [s]: the mean deviation of the transit time
+  double jitter_s() const { return jitter_s_; }
+  // half the newest round trip [s] (a delay each way, as a clock-free estimate), -1 before the first echo
+  double delay_s() const { return delay_s_; }
+  double round_trip_s() const { return round_trip_s_; }
+  const PacketStamp& newest() const { return newest_; }
+  Nanos newest_arrival() const { return last_arrival_; }
+  // counts a drop once when the link is found down (call each tick)
+  void watch(Nanos now);
+
+ private:
+  Nanos deadline_;
+  PacketStamp newest_{};
+  Nanos last_arrival_{0};
+  double last_transit_s_ = 0.0;
+  std::uint64_t first_seq_ = 0, received_ = 0, reordered_ = 0, drops_ = 0;
+  double jitter_s_ = 0.0;
+  double delay_s_ = -1.0, round_trip_s_ = -1.0;
+  bool was_down_ = false;
+};
+
+// The energy each end of the channel keeps, per channel (translation, rotation).
+struct ChannelEnergy {
+  EnergyFlow translation, rotation;
+  // what the other end says has entered at its port
+  double remote_in_J = 0.0, remote_in_rotation_J = 0.0;
+};
+
+// A wave's receiver: the newest wave, held through a missing sample, never
+// putting out more energy than the samples that arrived brought.
+class WaveReceiver {
+ public:
+  // a wave sample arrived (a sample stands for one of the sender's periods)
+  void arrive(const std::array<double, 6>& wave, double period_s);
+  // the wave for this tick
+  std::array<double, 6> take(double period_s);
+  double received_J() const { return received_J_; }
+  double used_J() const { return used_J_; }
+
+ private:
+  std::array<double, 6> last_{};
+  double received_J_ = 0.0, used_J_ = 0.0;
+};
+
+// The master's end: the device's sample in, the wrench to display and the
+// packet to send out.
+class MasterEndpoint {
+ public:
+  explicit MasterEndpoint(const ChannelSettings& settings = {});
+  const ChannelSettings& settings() const { return settings_; }
+
+  // a packet from the slave, at `now` (older than the newest: counted, dropped)
+  void receive(const SlavePacket& packet, Nanos now);
+  // this tick: the wrench to display for the device's sample
+  Wrench tick(const devices::DeviceSample& sample, int degrees_of_freedom, Nanos now, double period_s);
+  // what the device rendered of it (HapticTask::rendered): the energy is
+  // counted against it, and the packet to send is made; outgoing() then holds it
+  void rendered(const Wrench& wrench);
+  const MasterPacket& outgoing() const { return out_; }
+
+  const LinkMonitor& monitor() const { return monitor_; }
+  bool link_down(Nanos now) const { return monitor_.down(now); }
+  double share() const { return share_; }  // the force's ramp after the link returns, 0..1
+  const ChannelEnergy& energy() const { return energy_; }
+  // the TDPA's damper this tick (0 when it was not needed)
+  double damping_N_s_m() const { return damping_N_s_m_; }
+  double damping_Nm_s_rad() const { return damping_Nm_s_rad_; }
+  // the slave's wrench as it arrived, before the channel (what a transparent link would display)
+  const Wrench& received_wrench() const { return received_; }
+  const SlavePacket& newest() const { return newest_; }
+
+ private:
+  ChannelSettings settings_;
+  LinkMonitor monitor_;
+  MasterPacket out_;
+  SlavePacket newest_;
+  Wrench received_, displayed_;  // the last rendered: held until this tick, for the energy count
+  double period_s_ = 0.0;
+  WaveReceiver wave_;
+  ChannelEnergy energy_;
+  Vec3 last_position_m_ = Vec3::Zero();
+  Eigen::Quaterniond last_orientation_ = Eigen::Quaterniond::Identity();
+  Vec3 velocity_ = Vec3::Zero(), angular_velocity_ = Vec3::Zero();
+  bool has_pose_ = false;
+  double share_ = 0.0;
+  double damping_N_s_m_ = 0.0, damping_Nm_s_rad_ = 0.0;
+  Nanos echo_arrival_{0};
+};
+
+// The slave's end: the master's packets in, the sample that commands the
+// slave's scene, and the scene's wrench back out.
+class SlaveEndpoint {
+ public:
+  explicit SlaveEndpoint(const ChannelSettings& settings = {});
+  const ChannelSettings& settings() const { return settings_; }
+
+  void receive(const MasterPacket& packet, Nanos now);
+  // the sample the slave's scene gets this tick: the master's pose through
+  // the channel; held where it is while the link is down. Not valid before
+  // the first packet.
+  const devices::DeviceSample& command(Nanos now, double period_s);
+  int degrees_of_freedom() const { return newest_.degrees_of_freedom; }
+  // the scene's wrench for that command (master units), and what else the
+  // packet carries; outgoing() then holds it
+  void returned(const Wrench& wrench, const Vec3& tool_position_m, const Eigen::Quaterniond& tool_orientation,
+                const std::array<double, 6>& joints_rad, std::uint32_t faults, Nanos now, double period_s);
+  const SlavePacket& outgoing() const { return out_; }
+
+  const LinkMonitor& monitor() const { return monitor_; }
+  const ChannelEnergy& energy() const { return energy_; }
+  // how far the command trails the master's pose as it arrived (the TDPA's
+  // and the wave's drift) [m, rad]
+  double drift_m() const { return (newest_.position_m - sample_.position_m).norm(); }
+  const MasterPacket& newest() const { return newest_; }
+
+ private:
+  ChannelSettings settings_;
+  LinkMonitor monitor_;
+  MasterPacket newest_;
+  SlavePacket out_;
+  devices::DeviceSample sample_;
+  Wrench returned_;  // the scene's last wrench: what the slave side pushes on the channel
+  WaveReceiver wave_;
+  ChannelEnergy energy_;
+  bool started_ = false;
+  Nanos echo_arrival_{0};
+};
+
+// the snapshot's figures of either end at `now`
+LinkFigures link_figures(const MasterEndpoint& master, Nanos now);
+LinkFigures link_figures(const SlaveEndpoint& slave, Nanos now);
+
+}  // namespace falconry::engine

@@ -1,0 +1,364 @@
+#include "engine/teleop_channel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "engine/link_impairment.hpp"
+
+namespace falconry::engine {
+namespace {
+
+constexpr double kT = 1e-3;
+Nanos at(int tick) { return Nanos{std::int64_t(tick) * 1'000'000}; }
+
+PacketStamp stamp(std::uint64_t seq, Nanos sent) {
+  PacketStamp s;
+  s.seq = seq;
+  s.sent = sent;
+  return s;
+}
+
+TEST(LinkMonitor, CountsWhatWasSkippedAndDropsWhatCameLate) {
+  LinkMonitor m(std::chrono::milliseconds(50));
+  EXPECT_TRUE(m.down(at(0)));
+  EXPECT_FALSE(m.ever());
+  EXPECT_TRUE(m.arrive(stamp(1, at(0)), at(1)));
+  EXPECT_TRUE(m.arrive(stamp(2, at(1)), at(2)));
+  // 3 and 4 are late: 5 overtakes them
+  EXPECT_TRUE(m.arrive(stamp(5, at(4)), at(5)));
+  EXPECT_EQ(m.lost(), 2u);
+  EXPECT_FALSE(m.arrive(stamp(3, at(2)), at(6)));
+  EXPECT_EQ(m.reordered(), 1u);
+  EXPECT_EQ(m.lost(), 1u);  // 3 came after all: only 4 is missing
+  EXPECT_EQ(m.newest().seq, 5u);
+  EXPECT_EQ(m.received(), 4u);
+}
+
+TEST(LinkMonitor, AConstantTransitHasNoJitterAndAVaryingOneHasSome) {
+  LinkMonitor steady, varying;
+  for (int k = 1; k <= 200; ++k) {
+    steady.arrive(stamp(k, at(k)), at(k + 7));
+    varying.arrive(stamp(k, at(k)), at(k + 7 + (k % 2) * 2));  // 7 ms and 9 ms in turn
+  }
+  EXPECT_DOUBLE_EQ(steady.jitter_s(), 0.0);
+  // RFC 3550's J converges on the mean |D|: 2 ms
+  EXPECT_NEAR(varying.jitter_s(), 2e-3, 1e-5);
+}
+
+TEST(LinkMonitor, TheRoundTripLeavesOutWhatTheOtherEndHeld) {
+  LinkMonitor m;
+  PacketStamp back = stamp(1, at(100));
+  back.echo_seq = 7;
+  back.echo_sent = at(10);  // ours, sent at 10 ms
+  back.echo_held = std::chrono::milliseconds(3);
+  m.arrive(back, at(30));
+  m.echo(back, at(30));
+  EXPECT_NEAR(m.round_trip_s(), 17e-3, 1e-12);
+  EXPECT_NEAR(m.delay_s(), 8.5e-3, 1e-12);
+}
+
+TEST(LinkMonitor, IsDownPastItsDeadlineAndCountsEachDrop) {
+  LinkMonitor m(std::chrono::milliseconds(50));
+  m.arrive(stamp(1, at(0)), at(0));
+  m.watch(at(50));
+  EXPECT_FALSE(m.down(at(50)));
+  m.watch(at(51));
+  EXPECT_TRUE(m.down(at(51)));
+  m.watch(at(60));
+  EXPECT_EQ(m.drops(), 1u);
+  m.arrive(stamp(2, at(70)), at(70));
+  m.watch(at(70));
+  EXPECT_FALSE(m.down(at(70)));
+  m.watch(at(200));
+  EXPECT_EQ(m.drops(), 2u);
+}
+
+TEST(ImpairedPipe, DelaysEveryPacketByTheDelayAndKeepsTheirOrder) {
+  Impairment im;
+  im.delay_s = 0.020;
+  ImpairedPipe<int> pipe(im);
+  std::vector<std::pair<int, int>> got;  // (packet, tick it arrived)
+  for (int k = 0; k < 100; ++k) {
+    pipe.push(k, at(k));
+    pipe.deliver(at(k), [&](int p) { got.emplace_back(p, k); });
+  }
+  ASSERT_EQ(got.size(), 80u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].first, static_cast<int>(i));
+    EXPECT_EQ(got[i].second, static_cast<int>(i) + 20);
+  }
+}
+
+TEST(ImpairedPipe, LosesTheStatedFractionInBurstsOfTheStatedLength) {
+  Impairment im;
+  im.loss = 0.1;
+  im.loss_burst = 4.0;
+  ImpairedPipe<int> pipe(im);
+  constexpr int kN = 200000;
+  int runs = 0;
+  bool last_lost = false;
+  for (int k = 0; k < kN; ++k) {
+    const bool lost = !pipe.push(k, at(k));
+    pipe.deliver(at(k), [](int) {});
+    runs += lost && !last_lost;
+    last_lost = lost;
+  }
+  const double fraction = double(pipe.lost()) / kN;
+  EXPECT_NEAR(fraction, 0.1, 0.01);
+  EXPECT_NEAR(double(pipe.lost()) / runs, 4.0, 0.3);
+}
+
+TEST(ImpairedPipe, JitterIsExponentialWithTheStatedMeanAndReordersPackets) {
+  Impairment im;
+  im.jitter_s = 0.002;
+  ImpairedPipe<std::pair<int, Nanos>> pipe(im);
+  double sum = 0.0;
+  int n = 0, overtaken = 0, last = -1;
+  for (int k = 0; k < 20000; ++k) {
+    pipe.push({k, at(k)}, at(k));
+    pipe.deliver(at(k), [&](const std::pair<int, Nanos>& p) {
+      // delivered on the tick at or after it was due: the extra delay, to a tick
+      sum += to_seconds(at(k) - p.second);
+      ++n;
+      overtaken += p.first < last;
+      last = std::max(last, p.first);
+    });
+  }
+  // the mean extra delay, rounded up to the next tick: 2 ms + about half a tick
+  EXPECT_NEAR(sum / n, 0.0025, 0.0003);
+  EXPECT_GT(overtaken, 100);
+}
+
+TEST(ImpairedPipe, TheSameSeedGivesTheSameFateToEveryPacket) {
+  Impairment im;
+  im.jitter_s = 0.003;
+  im.loss = 0.05;
+  im.reorder = 0.02;
+  auto run = [&](std::uint64_t seed) {
+    Impairment i = im;
+    i.seed = seed;
+    ImpairedPipe<int> pipe(i);
+    std::vector<std::pair<int, int>> got;
+    for (int k = 0; k < 5000; ++k) {
+      pipe.push(k, at(k));
+      pipe.deliver(at(k), [&](int p) { got.emplace_back(p, k); });
+    }
+    return got;
+  };
+  EXPECT_EQ(run(7), run(7));
+  EXPECT_NE(run(7), run(8));
+}
+
+TEST(Impairment, SaysWhatItDoesAndRefusesWhatIsOutOfRange) {
+  Impairment im;
+  EXPECT_EQ(im.describe(), "none");
+  im.delay_s = 0.02;
+  im.loss = 0.01;
+  im.loss_burst = 3;
+  EXPECT_EQ(im.describe(), "delay 20 ms, loss 1 % (bursts of 3)");
+  EXPECT_TRUE(im.check().empty());
+  im.loss = 1.5;
+  EXPECT_NE(im.check().find("--loss"), std::string::npos);
+  im.loss = 0.0;
+  im.jitter_s = std::nan("");
+  EXPECT_NE(im.check().find("--jitter-ms"), std::string::npos);
+}
+
+TEST(WaveReceiver, AHeldWaveNeverCarriesMoreThanArrived) {
+  WaveReceiver r;
+  r.arrive({1, 0, 0, 0, 0, 0}, kT);
+  const auto first = r.take(kT);
+  EXPECT_DOUBLE_EQ(first[0], 1.0);
+  // nothing new: the held wave has no energy left to carry
+  const auto held = r.take(kT);
+  EXPECT_DOUBLE_EQ(held[0], 0.0);
+  EXPECT_LE(r.used_J(), r.received_J() + 1e-15);
+  // two samples' worth arrive in one: the one held next has its part of it
+  r.arrive({1, 0, 0, 0, 0, 0}, 2 * kT);
+  EXPECT_DOUBLE_EQ(r.take(kT)[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.take(kT)[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.take(kT)[0], 0.0);
+}
+
+TEST(Channel, ParsesItsNames) {
+  ChannelKind k{};
+  EXPECT_TRUE(parse_channel("wave", k));
+  EXPECT_EQ(k, ChannelKind::kWave);
+  EXPECT_STREQ(to_string(ChannelKind::kTdpa), "tdpa");
+  EXPECT_FALSE(parse_channel("TDPA", k));
+  EXPECT_FALSE(parse_channel("", k));
+}
+
+// --- the closed loop, in one dimension ---
+//
+// The master: a grip of 0.15 kg held by a hand (a spring of 300 N/m and a
+// damper of 4 N s/m toward a slow reach of 10 mm, then held), integrated
+// finely between the 1 kHz ticks. The slave: a stiff wall at 4 mm in the
+// master's units (2000 N/m) against the channel's pose command. A link of
+// `delay` each way between them. Returns what the master's port handed the
+// hand beyond what it took (the largest fall of its count) and the largest
+// force displayed.
+struct LoopResult {
+  double handed_J = 0.0;
+  double peak_force_N = 0.0;
+  double deepest_m = 0.0;  // the command's furthest into the wall
+  double free_drag_N = 0.0;  // the largest force displayed before the command meets the wall
+};
+
+LoopResult wall_across_link(ChannelKind kind, double delay_s, double seconds = 6.0) {
+  ChannelSettings cs;
+  cs.kind = kind;
+  cs.ramp_s = 0.0;
+  MasterEndpoint master(cs);
+  SlaveEndpoint slave(cs);
+  Impairment im;
+  im.delay_s = delay_s;
+  ImpairedPipe<MasterPacket> to_slave(im, 1);
+  ImpairedPipe<SlavePacket> to_master(im, 2);
+  constexpr double kMass = 0.15, kHandK = 300.0, kHandB = 4.0, kWallAt = 0.004, kWallK = 500.0;
+  double x = 0.0, v = 0.0;
+  double count = 0.0, best = 0.0;
+  Vec3 held = Vec3::Zero();
+  LoopResult r;
+  const int ticks = static_cast<int>(seconds / kT);
+  for (int k = 0; k < ticks; ++k) {
+    const Nanos now = at(k);
+    to_master.deliver(now, [&](const SlavePacket& p) { master.receive(p, now); });
+    devices::DeviceSample s;
+    s.valid = true;
+    s.position_m = Vec3(x, 0, 0);
+    s.velocity_m_s = Vec3(v, 0, 0);
+    const Wrench w = master.tick(s, 3, now, kT);
+    master.rendered(w);
+    to_slave.push(master.outgoing(), now);
+    to_slave.deliver(now, [&](const MasterPacket& p) { slave.receive(p, now); });
+    const devices::DeviceSample& c = slave.command(now, kT);
+    if (c.valid) {
+      const double into = c.position_m.x() - kWallAt;
+      r.deepest_m = std::max(r.deepest_m, into);
+      const Vec3 f(into > 0.0 ? -kWallK * into : 0.0, 0, 0);
+      slave.returned(Wrench{f, Vec3::Zero()}, c.position_m, Eigen::Quaterniond::Identity(), {}, 0, now, kT);
+      to_master.push(slave.outgoing(), now);
+    }
+    held = w.force_N;
+    if (r.deepest_m <= 0.0) r.free_drag_N = std::max(r.free_drag_N, std::abs(held.x()));
+    r.peak_force_N = std::max(r.peak_force_N, std::abs(held.x()));
+    // the grip over the next period, the force held
+    const double t = k * kT;
+    const double target = 0.010 * std::min(1.0, t / 2.0);
+    const double x0 = x;
+    for (int i = 0; i < 20; ++i) {
+      const double h = kT / 20;
+      const double a = (held.x() + kHandK * (target - x) - kHandB * v) / kMass;
+      v += a * h;
+      x += v * h;
+    }
+    count -= held.x() * (x - x0);
+    best = std::max(best, count);
+    r.handed_J = std::max(r.handed_J, best - count);
+  }
+  return r;
+}
+
+TEST(ChannelClosedLoop, DirectCouplingThroughADelayHandsTheHandEnergyAndTheOthersDoNot) {
+  // no delay: the wall is felt, nothing to speak of is handed back
+  const LoopResult none = wall_across_link(ChannelKind::kDirect, 0.0);
+  EXPECT_LT(none.handed_J, 2e-3);
+  EXPECT_GT(none.peak_force_N, 0.8);
+  // 30 ms each way: the wall pushes back on where the hand was 60 ms ago, and bounces it
+  const LoopResult late = wall_across_link(ChannelKind::kDirect, 0.030);
+  EXPECT_GT(late.handed_J, 20 * none.handed_J + 0.02);
+  for (ChannelKind k : {ChannelKind::kTdpa, ChannelKind::kWave}) {
+    SCOPED_TRACE(to_string(k));
+    const LoopResult r = wall_across_link(k, 0.030);
+    EXPECT_LT(r.handed_J, 0.1 * late.handed_J);
+    EXPECT_LT(r.handed_J, 5e-3);
+    // and the wall is still there: it holds the command off, and is felt
+    EXPECT_GT(r.peak_force_N, 0.5);
+  }
+}
+
+TEST(ChannelClosedLoop, TheWavesPriceIsADragInFreeMotion) {
+  // reaching through free space at 5 mm/s, the direct channel and the TDPA
+  // display nothing; the wave variables' impedance b is felt as a damper
+  const double b = ChannelSettings{}.wave_impedance_N_s_m;
+  EXPECT_LT(wall_across_link(ChannelKind::kDirect, 0.0).free_drag_N, 1e-9);
+  EXPECT_LT(wall_across_link(ChannelKind::kTdpa, 0.0).free_drag_N, 1e-9);
+  const double drag = wall_across_link(ChannelKind::kWave, 0.0).free_drag_N;
+  EXPECT_GT(drag, 0.5 * b * 0.005);
+  EXPECT_LT(drag, 3.0 * b * 0.005);
+}
+
+TEST(MasterEndpoint, TheForceIsZeroOnTheFirstTickPastTheDeadlineAndRampsBack) {
+  ChannelSettings cs;
+  cs.kind = ChannelKind::kDirect;
+  cs.ramp_s = 0.1;
+  MasterEndpoint m(cs);
+  devices::DeviceSample s;
+  s.valid = true;
+  SlavePacket p;
+  p.force_N = Vec3(1, 0, 0);
+  int seq = 0;
+  auto tick = [&](int k, bool packet) {
+    if (packet) {
+      p.stamp.seq = ++seq;
+      p.stamp.sent = at(k);
+      m.receive(p, at(k));
+    }
+    const Wrench w = m.tick(s, 3, at(k), kT);
+    m.rendered(w);
+    return w.force_N.x();
+  };
+  for (int k = 0; k < 200; ++k) tick(k, true);
+  EXPECT_NEAR(tick(200, true), 1.0, 1e-12);
+  // silent from 201 on: the deadline (50 ms) passes after tick 250
+  for (int k = 201; k <= 250; ++k) EXPECT_NEAR(tick(k, false), 1.0, 1e-12) << k;
+  EXPECT_EQ(tick(251, false), 0.0);
+  EXPECT_EQ(m.monitor().drops(), 1u);
+  // back: in over the ramp's 100 ms
+  EXPECT_NEAR(tick(300, true), 0.01, 1e-9);
+  for (int k = 301; k < 350; ++k) tick(k, true);
+  EXPECT_NEAR(tick(350, true), 0.51, 1e-9);
+  for (int k = 351; k < 400; ++k) tick(k, true);
+  EXPECT_NEAR(tick(400, true), 1.0, 1e-12);
+}
+
+TEST(SlaveEndpoint, HoldsItsPoseWhileTheMasterIsGone) {
+  for (ChannelKind kind : {ChannelKind::kDirect, ChannelKind::kTdpa, ChannelKind::kWave}) {
+    SCOPED_TRACE(to_string(kind));
+    ChannelSettings cs;
+    cs.kind = kind;
+    SlaveEndpoint e(cs);
+    EXPECT_FALSE(e.command(at(0), kT).valid);
+    MasterPacket p;
+    for (int k = 0; k < 100; ++k) {
+      p.stamp.seq = k + 1;
+      p.stamp.sent = at(k);
+      p.position_m = Vec3(0.0001 * k, 0, 0);
+      p.velocity_m_s = Vec3(0.1, 0, 0);
+      // the master's wave for its motion (what its end would send with no force)
+      const double b = cs.wave_impedance_N_s_m;
+      p.channel.wave = {std::sqrt(2 * b) * 0.1 / 2, 0, 0, 0, 0, 0};
+      p.channel.period_s = kT;
+      p.channel.energy_in_J = 1.0;  // plenty to spend
+      e.receive(p, at(k));
+      const devices::DeviceSample& c = e.command(at(k), kT);
+      e.returned(Wrench{}, c.position_m, c.orientation, {}, 0, at(k), kT);
+    }
+    const Vec3 last = e.command(at(100), kT).position_m;
+    EXPECT_GT(last.x(), 0.003);  // it followed
+    for (int k = 151; k < 300; ++k) {
+      const devices::DeviceSample& c = e.command(at(k), kT);
+      ASSERT_TRUE(c.valid);
+      EXPECT_EQ(c.position_m, e.command(at(151), kT).position_m);
+      EXPECT_EQ(c.velocity_m_s, Vec3::Zero());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace falconry::engine
