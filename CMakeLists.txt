@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(falconry VERSION 0.1.0 LANGUAGES CXX)
+project(falconry VERSION 0.1.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +29,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(CycloneDDS 0.10 CONFIG REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(devices)

@@ -28,6 +28,7 @@ add_library(falconry_app STATIC
   experiment_command.cpp
   needle_experiment.cpp
   teleop_delay.cpp
+  teleop_command.cpp
   zwidth_demo.cpp
   coupling_demo.cpp
   torque_display_demo.cpp

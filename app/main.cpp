@@ -14,6 +14,7 @@
 #include "app/device_rig.hpp"
 #include "app/demo_command.hpp"
 #include "app/experiment_command.hpp"
+#include "app/teleop_command.hpp"
 #include "app/teleop_delay.hpp"
 #include "app/headless_command.hpp"
 #include "app/kin_command.hpp"
@@ -161,6 +162,56 @@ int falconry_main(int argc, char** argv) {
       "  --duration S (ball-beam; the needle's plan sets its own)   --rate HZ   --out DIR   --config FILE\n"
       "  --firmware FILE   --serial S (a real device, with --operator human)\n"
       "(the clock follows the operator: simulated for scripted and still, real for human)");
+  auto* teleop_cmd = cli.add_subcommand(
+      "teleop", "one end of a teleoperation link over DDS (master: the device here; slave: the scene); see docs/network.md");
+  teleop_cmd->fallthrough();
+  app::TeleopOptions teleop;
+  teleop_cmd->add_option("role", teleop.role, "master or slave")->required()->check(CLI::IsMember({"master", "slave"}));
+  teleop_cmd->add_option("--domain", teleop.dds.domain, "the DDS domain id (ROS_DOMAIN_ID), 0 to 232")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  std::string teleop_channel = "tdpa";
+  teleop_cmd->add_option("--channel", teleop_channel,
+                         "the two-port channel: direct, tdpa (the time-domain passivity approach) or wave (wave "
+                         "variables); both ends the same")
+      ->check(CLI::IsMember({"direct", "tdpa", "wave"}))
+      ->capture_default_str();
+  teleop_cmd->add_option("--namespace", teleop.dds.topic_namespace, "the topics' namespace: rt/<namespace>/...")
+      ->capture_default_str();
+  teleop_cmd->add_flag("--loopback", teleop.dds.loopback,
+                       "DDS on the loopback interface only, multicast off: both ends on this machine");
+  teleop_cmd->add_option("--peer", teleop.dds.peers,
+                         "the other machine, for discovery by unicast (a network without multicast); may repeat");
+  teleop_cmd->add_option("--dds-config", teleop.dds.config_file, "a Cyclone DDS configuration file (XML)")
+      ->check(CLI::ExistingFile);
+  teleop_cmd->add_option("--wave-impedance", teleop.link.channel.wave_impedance_N_s_m,
+                         "wave: the impedance b, N s/m (both ends the same)")
+      ->check(CLI::Range(0.5, 200.0))
+      ->capture_default_str();
+  double teleop_deadline_ms = 1e3 * to_seconds(teleop.link.channel.deadline);
+  teleop_cmd->add_option("--deadline-ms", teleop_deadline_ms,
+                         "the link is down when its newest sample is older than this: the master's force goes to zero")
+      ->check(CLI::Range(5.0, 2000.0))
+      ->capture_default_str();
+  double teleop_delay_ms = 0.0, teleop_jitter_ms = 0.0, teleop_reorder_ms = 1e3 * teleop.link.impairment.reorder_s;
+  teleop_cmd->add_option("--delay-ms", teleop_delay_ms, "impair the link: delay each packet this end sends");
+  teleop_cmd->add_option("--jitter-ms", teleop_jitter_ms, "impair the link: an exponential extra delay of this mean");
+  teleop_cmd->add_option("--loss", teleop.link.impairment.loss, "impair the link: the fraction of packets lost");
+  teleop_cmd->add_option("--loss-burst", teleop.link.impairment.loss_burst,
+                         "impair the link: the mean length of a run of lost packets");
+  teleop_cmd->add_option("--reorder", teleop.link.impairment.reorder,
+                         "impair the link: the fraction of packets held back --reorder-ms");
+  teleop_cmd->add_option("--reorder-ms", teleop_reorder_ms, "impair the link: how long a reordered packet is held");
+  teleop_cmd->add_option("--operator", teleop.operator_kind,
+                         "a headless master's emulated hand: scripted (strokes down and up) or still")
+      ->check(CLI::IsMember({"scripted", "still"}))
+      ->capture_default_str();
+  teleop_cmd->add_flag("--record", teleop.record, "every tick to <out>/teleop_master.csv or teleop_slave.csv");
+  teleop_cmd->footer(
+      "falconry's options, before or after 'teleop':\n"
+      "  --scene S (default: needle)   --device D (the master's; default: auto)   --duration S (default: until "
+      "Ctrl-C)\n"
+      "  --rate HZ (both ends the same)   --headless (the master without a window)   --out DIR   --config FILE");
   auto* devices_cmd = cli.add_subcommand("devices", "list connected Falcons and their firmware state");
   auto* params_cmd = cli.add_subcommand(
       "params", "every scene's parameters (keys, bounds, defaults, origins) as Markdown, or a scene's settings file");
@@ -370,6 +421,28 @@ int falconry_main(int argc, char** argv) {
     return 2;
   }
   if (run_cmd->parsed()) return written(app::run_falcon(run, std::cout, std::cerr));
+  if (teleop_cmd->parsed()) {
+    teleop.config = run.config;
+    teleop.scene = cli.count("--scene") ? scene : "needle";
+    if (cli.count("--device")) teleop.device = run.device;
+    if (duration_s > 0) teleop.duration_s = duration_s;
+    teleop.headless = headless;
+    engine::parse_channel(teleop_channel, teleop.link.channel.kind);
+    teleop.link.channel.deadline = from_seconds(1e-3 * teleop_deadline_ms);
+    teleop.link.impairment.delay_s = 1e-3 * teleop_delay_ms;
+    teleop.link.impairment.jitter_s = 1e-3 * teleop_jitter_ms;
+    teleop.link.impairment.reorder_s = 1e-3 * teleop_reorder_ms;
+    if (teleop.role == "slave") {
+      for (const char* flag : {"--device", "--headless", "--operator"}) {
+        if (std::string(flag) == "--operator" ? teleop_cmd->count(flag) : cli.count(flag)) {
+          std::cerr << "falconry: " << flag << " is the master's; the slave runs its scene headless, with no device: "
+                    << "drop it\n";
+          return 2;
+        }
+      }
+    }
+    return written(app::run_teleop(teleop, std::cout, std::cerr));
+  }
   if (demo_cmd->parsed()) {
     demo.config = run.config;
     demo.hand_given = demo_cmd->count("--hand") > 0;

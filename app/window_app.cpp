@@ -159,6 +159,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   so.clock = o.clock;
   so.spin_us = o.spin_us;
   so.hand = devices::firm_hand();  // the mouse's hand holds its aim (see HandFeel)
+  so.kind = o.kind;
   Session session(so);
   PanelState panel;
   panel.scene = o.scene;

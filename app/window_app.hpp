@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/config.hpp"
+#include "scenes/scene_kind.hpp"
 
 namespace falconry::app {
 
@@ -20,6 +21,9 @@ struct WindowOptions {
   int frames = 0;                    // > 0: quit after this many frames (tests, demos)
   std::filesystem::path ui_map;      // writes each panel widget's rectangle here (UI tests)
   std::filesystem::path screenshot;  // a PNG of the last frame (Esc, closed, or --frames)
+  // a scene that is not in the registry (a teleoperation link's master end),
+  // opened whatever scene the panel asks for (it outlives the window)
+  const scenes::SceneKind* kind = nullptr;
 };
 
 // what run_window returns when there is no display to open a window on

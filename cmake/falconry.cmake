@@ -2,7 +2,7 @@
 
 add_library(falconry_warnings INTERFACE)
 target_compile_options(falconry_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-qual -Wformat=2
+  -Wall -Wextra -Wpedantic -Wshadow $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor> -Wcast-qual -Wformat=2
   -Wimplicit-fallthrough -Wmissing-declarations -Werror)
 target_include_directories(falconry_warnings INTERFACE ${PROJECT_SOURCE_DIR})
 

@@ -17,3 +17,4 @@ add_library(falconry_engine STATIC
 target_link_libraries(falconry_engine PUBLIC falconry_devices Threads::Threads PRIVATE PkgConfig::STB PkgConfig::BULLET)
 
 add_subdirectory(render)
+add_subdirectory(net)

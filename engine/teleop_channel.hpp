@@ -121,6 +121,18 @@ struct SlavePacket {
   ChannelData channel;
 };
 
+// The slave's coupling, for those who watch it (falconry_msgs/CouplingState):
+// seed 000's Fig. 7 as the slave runs it.
+struct CouplingInfo {
+  std::uint8_t scheme = 0;  // 0 uncoupled, 1 coupled
+  double share = 0.0;
+  Vec3 master_target_m = Vec3::Zero(), reference_m = Vec3::Zero(), tool_m = Vec3::Zero();
+  Eigen::Quaterniond master_target_q = Eigen::Quaterniond::Identity(), reference_q = Eigen::Quaterniond::Identity(),
+                     tool_q = Eigen::Quaterniond::Identity();
+  Vec3 sensor_force_N = Vec3::Zero(), sensor_torque_Nm = Vec3::Zero();
+  double depth_m = 0.0;
+};
+
 // One end's view of the link: what arrives, judged against what was sent.
 class LinkMonitor {
  public:

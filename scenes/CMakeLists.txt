@@ -13,5 +13,6 @@ add_library(falconry_scenes STATIC
   needle/needle.cpp
   needle/needle_player.cpp
   teleop/teleop_scene.cpp
+  teleop/remote_scenes.cpp
 )
-target_link_libraries(falconry_scenes PUBLIC falconry_engine falconry_render)
+target_link_libraries(falconry_scenes PUBLIC falconry_engine falconry_render falconry_net)

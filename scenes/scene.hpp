@@ -21,6 +21,7 @@
 #include "engine/render/draw_list.hpp"
 #include "engine/safety.hpp"
 #include "engine/snapshot.hpp"
+#include "engine/teleop_channel.hpp"
 #include "core/param_table.hpp"
 
 namespace falconry::scenes {
@@ -46,6 +47,8 @@ struct RemoteState {
   Vec3 tool_position_m = Vec3::Zero();
   Eigen::Quaterniond tool_orientation = Eigen::Quaterniond::Identity();
   std::array<double, 6> joints_rad{};
+  bool has_coupling = false;  // a teleoperation scene's coupling (falconry_msgs/CouplingState)
+  engine::CouplingInfo coupling{};
 };
 
 class Scene : public engine::HapticTask {

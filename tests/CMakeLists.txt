@@ -27,6 +27,15 @@ falconry_add_test(NAME engine_test THREADS
           engine/physics_world_test.cpp engine/haptic_runtime_test.cpp engine/virtual_fixture_test.cpp
           engine/passivity_observer_test.cpp engine/teleop_channel_test.cpp
   LIBS falconry_scenes)
+# the DDS layer: the wire's bytes, and two processes over loopback
+falconry_add_test(NAME net_test THREADS
+  SOURCES engine/net/dds_wire_test.cpp
+  LIBS falconry_net falconry_msgs)
+
+# two falconry processes, the two ends of a link (not under the sanitizers'
+# programs: their slowdown would be the link's delay)
+falconry_add_test(NAME teleop_process_test SOURCES app/teleop_process_test.cpp LIBS Threads::Threads)
+
 # its own program: it replaces malloc to count what a tick allocates
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_app)
 falconry_add_test(NAME render_test SOURCES render/render_test.cpp render/mesh_test.cpp LIBS falconry_render)

@@ -185,6 +185,23 @@ Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
   return Wrench{config_.force_gain * f, dof_ >= 5 ? Vec3(config_.torque_gain * t) : Vec3::Zero()};
 }
 
+RemoteState NeedleScene::remote_state() const {
+  RemoteState r{tool_.position_m, tool_.orientation, q_, true, {}};
+  engine::CouplingInfo& c = r.coupling;
+  c.scheme = static_cast<std::uint8_t>(config_.scheme);
+  c.share = blend_;
+  c.master_target_m = x_m_.position_m;
+  c.master_target_q = x_m_.orientation;
+  c.reference_m = admittance_.position_m();
+  c.reference_q = admittance_.orientation();
+  c.tool_m = tool_.position_m;
+  c.tool_q = tool_.orientation;
+  c.sensor_force_N = sensor_.force_N;
+  c.sensor_torque_Nm = sensor_.torque_Nm;
+  c.depth_m = tissue_force_.depth_m;
+  return r;
+}
+
 void NeedleScene::annotate(engine::HapticSnapshot& s) const {
   annotate_params(s);
   NeedleView v;

@@ -74,7 +74,7 @@ class NeedleScene final : public TableScene<NeedleConfig> {
   void home_camera(engine::OrbitCamera& camera) const override;
   std::string overlay(const engine::HapticSnapshot& snapshot) const override;
   void attach(int degrees_of_freedom) override { dof_ = degrees_of_freedom; }
-  RemoteState remote_state() const override { return RemoteState{tool_.position_m, tool_.orientation, q_}; }
+  RemoteState remote_state() const override;
 
   // --- haptic thread (and the scripted operator, which runs there) ---
   bool homed() const { return homed_; }

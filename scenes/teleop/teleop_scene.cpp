@@ -1,5 +1,6 @@
 #include "scenes/teleop/teleop_scene.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace falconry::scenes {
@@ -55,17 +56,20 @@ std::uint32_t TeleopScene::faults() const {
 }
 
 std::string TeleopScene::overlay(const engine::HapticSnapshot& s) const {
-  std::string text = slave_->overlay(s);
+  return slave_->overlay(s) + "\n" + link_line(s.link);
+}
+
+std::string link_line(const engine::LinkFigures& l) {
   char line[200];
-  const engine::LinkFigures& l = s.link;
   if (!l.up) {
-    std::snprintf(line, sizeof line, "\nLINK %s: no force", l.received ? "DOWN" : "WAITING FOR THE SLAVE");
+    std::snprintf(line, sizeof line, "LINK %s: %s", l.received ? "DOWN" : "WAITING FOR THE OTHER END",
+                  l.slave ? "holding the pose" : "no force");
   } else {
-    std::snprintf(line, sizeof line, "\nlink %s  delay %.1f ms  jitter %.2f ms  lost %llu",
-                  engine::to_string(static_cast<engine::ChannelKind>(l.channel)), 1e3 * l.delay_s, 1e3 * l.jitter_s,
-                  static_cast<unsigned long long>(l.lost));
+    std::snprintf(line, sizeof line, "link %s  delay %.2f ms  jitter %.2f ms  lost %llu  age %.1f ms",
+                  engine::to_string(static_cast<engine::ChannelKind>(l.channel)), 1e3 * std::max(0.0, l.delay_s),
+                  1e3 * l.jitter_s, static_cast<unsigned long long>(l.lost), 1e3 * l.age_s);
   }
-  return text + line;
+  return line;
 }
 
 std::vector<engine::SnapshotField> link_fields() {
@@ -89,14 +93,21 @@ std::vector<engine::SnapshotField> link_fields() {
   return f;
 }
 
-SceneKind teleop_kind(const SceneKind& scene, const TeleopLinkOptions& options) {
+SceneKind wrapped_kind(const SceneKind& scene, const std::string& title, WrappedSettings::Wrap wrap) {
   SceneKind k = scene;
-  k.title = scene.title + " across a link";
+  k.title = title;
   const auto defaults = scene.defaults;
-  k.defaults = [defaults, options] { return std::make_unique<TeleopSettings>(defaults(), options); };
+  k.defaults = [defaults, wrap] { return std::make_unique<WrappedSettings>(defaults(), wrap); };
+  for (engine::SnapshotField& f : link_fields()) k.view_fields.push_back(std::move(f));
+  return k;
+}
+
+SceneKind teleop_kind(const SceneKind& scene, const TeleopLinkOptions& options) {
+  SceneKind k = wrapped_kind(scene, scene.title + " across a link", [options](std::unique_ptr<Scene> s) {
+    return std::make_unique<TeleopScene>(std::move(s), options);
+  });
   const auto player = scene.player;
   if (player) k.player = [player](Scene& s) { return player(static_cast<TeleopScene&>(s).slave()); };
-  for (engine::SnapshotField& f : link_fields()) k.view_fields.push_back(std::move(f));
   return k;
 }
 

@@ -9,6 +9,7 @@
 // of delay each way.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "engine/link_impairment.hpp"
@@ -61,29 +62,35 @@ class TeleopScene final : public Scene {
   double t_s_ = 0.0, dt_s_ = 0.0;
 };
 
-// The settings of a scene to be run across a link: the scene's own (every
-// key as it has them), and the link's options, fixed for the run.
-class TeleopSettings final : public SceneSettings {
+// The settings of a scene that runs inside another (an end of a link): the
+// scene's own (every key as it has them), and what wraps the scene it makes.
+class WrappedSettings final : public SceneSettings {
  public:
-  TeleopSettings(std::unique_ptr<SceneSettings> scene, const TeleopLinkOptions& options)
-      : scene_(std::move(scene)), options_(options) {}
+  using Wrap = std::function<std::unique_ptr<Scene>(std::unique_ptr<Scene>)>;
+  WrappedSettings(std::unique_ptr<SceneSettings> scene, Wrap wrap) : scene_(std::move(scene)), wrap_(std::move(wrap)) {}
   const std::vector<ParamSpec>& specs() const override { return scene_->specs(); }
   double get(std::size_t i) const override { return scene_->get(i); }
   void set(std::size_t i, double value) override { scene_->set(i, value); }
   std::string check() const override { return scene_->check(); }
-  std::unique_ptr<Scene> make() const override { return std::make_unique<TeleopScene>(scene_->make(), options_); }
+  std::unique_ptr<Scene> make() const override { return wrap_(scene_->make()); }
   std::unique_ptr<SceneSettings> clone() const override {
-    return std::make_unique<TeleopSettings>(scene_->clone(), options_);
+    return std::make_unique<WrappedSettings>(scene_->clone(), wrap_);
   }
 
  private:
   std::unique_ptr<SceneSettings> scene_;
-  TeleopLinkOptions options_;
+  Wrap wrap_;
 };
+
+// `scene`'s kind with its scenes made by `wrap`, the link's columns added to its view's
+SceneKind wrapped_kind(const SceneKind& scene, const std::string& title, WrappedSettings::Wrap wrap);
 
 // `scene` run across a link: its name, file and view, the link's columns
 // added; its player plays the slave's scene
 SceneKind teleop_kind(const SceneKind& scene, const TeleopLinkOptions& options);
+
+// the status line of a link's end, for the overlay and the terminal
+std::string link_line(const engine::LinkFigures& link);
 
 // the link's CSV columns (link_delay_s, link_lost, ...)
 std::vector<engine::SnapshotField> link_fields();

@@ -1,0 +1,287 @@
+#include "app/teleop_command.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <ostream>
+#include <thread>
+
+#include "app/session.hpp"
+#include "app/window_app.hpp"
+#include "engine/haptic_runtime.hpp"
+#include "scenes/registry.hpp"
+#include "scenes/teleop/remote_scenes.hpp"
+
+namespace falconry::app {
+
+namespace {
+
+using engine::net::DdsEndpoint;
+using engine::net::SessionInfo;
+
+SessionInfo info_of(const TeleopOptions& o, const std::string& role, const std::string& state) {
+  SessionInfo s;
+  s.role = role;
+  s.state = state;
+  s.scene = o.scene;
+  s.channel = o.link.channel.kind;
+  s.rate_hz = o.config.rate_hz;
+  s.wave_impedance_N_s_m = o.link.channel.wave_impedance_N_s_m;
+  s.wave_impedance_Nm_s_rad = o.link.channel.wave_impedance_Nm_s_rad;
+  s.deadline_s = to_seconds(o.link.channel.deadline);
+  return s;
+}
+
+// Watches the other end's session state from its own thread: says when it
+// comes and goes, and ends the run (a SIGTERM to ourselves, which every run
+// obeys at zero force) when it cannot work with this one.
+class PeerWatch {
+ public:
+  PeerWatch(DdsEndpoint& link, SessionInfo mine, std::ostream& out, std::ostream& err)
+      : link_(link), mine_(std::move(mine)), out_(out), err_(err), thread_([this] { run(); }) {}
+  ~PeerWatch() {
+    stop_ = true;
+    thread_.join();
+  }
+  bool mismatched() const { return mismatched_; }
+  bool seen() const { return seen_; }
+
+ private:
+  void run() {
+    std::string last_state;
+    while (!stop_) {
+      SessionInfo theirs;
+      if (link_.peer(theirs)) {
+        if (!seen_) {
+          out_ << "teleop: the " << theirs.role << " is there (" << to_string(theirs.channel) << " channel, "
+               << theirs.rate_hz << " Hz" << (theirs.scene.empty() ? std::string() : ", scene " + theirs.scene)
+               << ")\n"
+               << std::flush;
+          seen_ = true;
+        }
+        if (const std::string why = engine::net::mismatch(mine_, theirs); !why.empty() && !mismatched_) {
+          err_ << "falconry: " << why << '\n' << std::flush;
+          mismatched_ = true;
+          std::raise(SIGTERM);
+        }
+        if (theirs.state != last_state && theirs.state == "leaving")
+          out_ << "teleop: the " << theirs.role << " has left\n" << std::flush;
+        last_state = theirs.state;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  DdsEndpoint& link_;
+  SessionInfo mine_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::atomic<bool> stop_{false}, mismatched_{false}, seen_{false};
+  std::thread thread_;
+};
+
+std::string link_summary(const engine::LinkFigures& l, const char* other) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "link: %llu packets from the %s, %llu lost, %llu reordered, down %llu time%s; delay %.2f ms "
+                "(half the round trip), jitter %.3f ms",
+                static_cast<unsigned long long>(l.received), other, static_cast<unsigned long long>(l.lost),
+                static_cast<unsigned long long>(l.reordered), static_cast<unsigned long long>(l.drops),
+                l.drops == 1 ? "" : "s", 1e3 * std::max(0.0, l.delay_s), 1e3 * l.jitter_s);
+  return line;
+}
+
+int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std::ostream& err) {
+  const scenes::SceneKind* base = scenes::find_scene(o.scene);
+  const scenes::SceneKind kind = scenes::remote_slave_kind(*base, link, o.link);
+  const std::unique_ptr<scenes::SceneSettings> settings = kind.defaults();
+  if (Status s = load_scene_settings(kind, o.config, *settings); !s) {
+    err << "falconry: " << s.message() << '\n';
+    return 2;
+  }
+  std::unique_ptr<scenes::Scene> scene = settings->make();
+  scenes::LinkDevice device;
+  RealTimeClock clock;
+  engine::RuntimeOptions ro;
+  ro.rate_hz = o.config.rate_hz;
+  ro.limits = o.config.limits;
+  ro.request_realtime = true;
+  ro.cpu = o.config.haptic_cpu;
+  if (o.duration_s > 0.0) ro.duration = from_seconds(o.duration_s);
+  std::unique_ptr<engine::Recorder> recorder;
+  if (o.record) {
+    Status rs;
+    recorder = std::make_unique<engine::Recorder>(o.config.out / "teleop_slave.csv", scenes::session_fields(kind, *scene), rs);
+    if (!rs) {
+      err << "falconry: " << rs.message() << '\n';
+      return 2;
+    }
+  }
+  engine::HapticRuntime runtime(clock, device, *scene, ro);
+  (void)device.start(clock, {});
+  runtime.start(recorder.get());
+  link.announce(info_of(o, "slave", "running"));
+  out << "teleop slave: " << scene->title() << " on domain " << o.dds.domain << ", topics under rt/"
+      << o.dds.topic_namespace << "/, " << o.config.rate_hz << " Hz; link impairment "
+      << o.link.impairment.describe() << "; waiting for the master (Ctrl-C ends)\n"
+      << std::flush;
+  int code = 0;
+  {
+    PeerWatch watch(link, info_of(o, "slave", "running"), out, err);
+    auto next = std::chrono::steady_clock::now();
+    while (runtime.running() && !interrupted()) {
+      next += std::chrono::seconds(1);
+      while (std::chrono::steady_clock::now() < next && runtime.running() && !interrupted())
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const engine::HapticSnapshot& s = runtime.latest();
+      out << "teleop slave: " << scenes::link_line(s.link) << '\n' << std::flush;
+    }
+    if (watch.mismatched()) code = 2;
+  }
+  link.announce(info_of(o, "slave", "leaving"));
+  runtime.stop();
+  const engine::HapticSnapshot& s = runtime.latest();
+  out << "teleop slave: " << link_summary(s.link, "master") << '\n';
+  const auto* remote = static_cast<const scenes::RemoteSlaveScene*>(scene.get());
+  out << "teleop slave: " << remote->params_taken() << " parameter set" << (remote->params_taken() == 1 ? "" : "s")
+      << " from the master applied\n";
+  if (recorder) {
+    const Status rs = recorder->stop();
+    out << "wrote " << recorder->written() << " rows to " << (o.config.out / "teleop_slave.csv").string() << '\n';
+    if (!rs) {
+      err << "falconry: " << rs.message() << '\n';
+      code = 2;
+    }
+  }
+  return code;
+}
+
+int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std::ostream& err) {
+  const scenes::SceneKind* base = scenes::find_scene(o.scene);
+  const scenes::SceneKind kind = scenes::remote_master_kind(*base, link, o.link);
+  link.announce(info_of(o, "master", "running"));
+  PeerWatch watch(link, info_of(o, "master", "running"), out, err);
+  out << "teleop master: " << o.scene << " on a remote slave, domain " << o.dds.domain << ", topics under rt/"
+      << o.dds.topic_namespace << "/, the " << to_string(o.link.channel.kind) << " channel; link impairment "
+      << o.link.impairment.describe() << '\n'
+      << std::flush;
+  int code = 0;
+  engine::LinkFigures last{};
+  if (!o.headless) {
+    WindowOptions w;
+    w.config = o.config;
+    w.scene = o.scene;
+    w.device = o.device;
+    w.kind = &kind;
+    code = run_window(w, out, err);
+    if (code != kNoDisplay) {
+      link.announce(info_of(o, "master", "leaving"));
+      return watch.mismatched() ? 2 : code;
+    }
+    out << "teleop master: no display; running headless (--headless says so)\n";
+  }
+  SessionOptions so;
+  so.config = o.config;
+  so.kind = &kind;
+  so.duration = o.duration_s > 0.0 ? from_seconds(o.duration_s) : Nanos::max();
+  so.keep_every = 0;
+  so.write_csv = o.record;
+  so.record_csv = o.config.out / "teleop_master.csv";
+  if (o.record) so.keep_every = 1000;
+  if (o.operator_kind == "still") so.script = [](double) { return devices::HandPose(); };
+  else so.script = teleop_strokes(0.012);
+  Session session(so);
+  std::string error;
+  if (!session.open(o.scene, o.device, error)) {
+    err << "falconry: " << error << '\n';
+    link.announce(info_of(o, "master", "leaving"));
+    return 2;
+  }
+  if (session.wait_started() != SessionPhase::kRunning) {
+    err << "falconry: " << session.message() << '\n';
+    link.announce(info_of(o, "master", "leaving"));
+    return 2;
+  }
+  std::thread status([&] {
+    auto next = std::chrono::steady_clock::now();
+    while (session.running()) {
+      next += std::chrono::seconds(1);
+      while (std::chrono::steady_clock::now() < next && session.running())
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (const engine::HapticSnapshot* s = session.latest()) {
+        last = s->link;
+        out << "teleop master: " << scenes::link_line(s->link) << "  force " << s->force_N.norm() << " N\n"
+            << std::flush;
+      }
+    }
+  });
+  code = session.run_and_report(out, err);
+  status.join();
+  link.announce(info_of(o, "master", "leaving"));
+  out << "teleop master: " << link_summary(last, "slave") << '\n';
+  if (!watch.seen()) {
+    err << "falconry: no slave answered on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
+        << "/; start 'falconry teleop slave --domain " << o.dds.domain << "' (on the other machine, with the same "
+        << "--namespace), and see docs/network.md if it runs and is not found\n";
+    if (code == 0) code = 2;
+  }
+  return watch.mismatched() ? 2 : code;
+}
+
+}  // namespace
+
+devices::PoseTrajectory teleop_strokes(double depth_m) {
+  return [depth_m](double t) {
+    constexpr double kHold = 1.0, kStroke = 4.0;
+    double z = 0.0;
+    if (t > kHold) {
+      const double phase = std::fmod(t - kHold, 2.0 * kStroke) / kStroke;  // 0..2
+      z = -depth_m * (phase < 1.0 ? phase : 2.0 - phase);
+    }
+    return devices::HandPose(Vec3(0.0, 0.0, z), Eigen::Quaterniond::Identity());
+  };
+}
+
+int run_teleop(const TeleopOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.role != "master" && o.role != "slave") {
+    err << "falconry: teleop takes master or slave (got '" << o.role << "')\n";
+    return 2;
+  }
+  if (!scenes::find_scene(o.scene)) {
+    err << "falconry: unknown scene '" << o.scene << "'; the scenes are:";
+    for (const std::string& n : scenes::scene_names()) err << ' ' << n;
+    err << '\n';
+    return 2;
+  }
+  if (const std::string bad = o.link.impairment.check(); !bad.empty()) {
+    err << "falconry: " << bad << '\n';
+    return 2;
+  }
+  if (!(o.duration_s >= 0.0) || !std::isfinite(o.duration_s)) {
+    err << "falconry: --duration must be 0 (until Ctrl-C) or more\n";
+    return 2;
+  }
+  if (o.role == "master" && o.operator_kind != "scripted" && o.operator_kind != "still") {
+    err << "falconry: --operator must be scripted or still (got '" << o.operator_kind << "')\n";
+    return 2;
+  }
+  if (o.record) {
+    if (Status s = make_run_folder(o.config.out); !s) {
+      err << "falconry: " << s.message() << '\n';
+      return 2;
+    }
+  }
+  std::string error;
+  engine::net::DdsOptions dds = o.dds;
+  dds.deadline = o.link.channel.deadline;
+  const auto link =
+      DdsEndpoint::open(o.role == "master" ? DdsEndpoint::Role::kMaster : DdsEndpoint::Role::kSlave, dds, error);
+  if (!link) {
+    err << "falconry: " << error << '\n';
+    return 2;
+  }
+  return o.role == "master" ? run_master(o, *link, out, err) : run_slave(o, *link, out, err);
+}
+
+}  // namespace falconry::app

@@ -1,0 +1,206 @@
+// Two real processes, a teleoperation link's two ends, over Cyclone DDS on
+// the loopback interface only (multicast off), each test in a DDS domain and
+// a topic namespace of its own, every run bounded by its --duration:
+// discovery, 1 kHz with no sample lost, the slave killed (the master's force
+// is zero from the first tick past the deadline) and back, and an impaired link.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/support/temp_path.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv{const_cast<char*>(FALCONRY_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, FALCONRY_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p);
+  return std::string((std::istreambuf_iterator<char>(f)), {});
+}
+
+// the columns of a CSV by name, every row
+std::map<std::string, std::vector<double>> read_csv(const fs::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> names;
+  std::stringstream h(line);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::size_t i = 0;
+    for (std::string cell; std::getline(ss, cell, ',') && i < names.size(); ++i)
+      cols[names[i]].push_back(std::strtod(cell.c_str(), nullptr));
+  }
+  return cols;
+}
+
+class TeleopProcesses : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = falconry::testing::temp("teleop_processes");
+    fs::create_directories(dir);
+    // a domain and a namespace of this process' own: tests side by side do not meet
+    domain = std::to_string(1 + getpid() % 200);
+    ns = "t";
+    ns.append(std::to_string(getpid()));
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::vector<std::string> common(const std::string& role) {
+    return {"teleop", role, "--loopback", "--domain", domain, "--namespace", ns};
+  }
+  std::vector<std::string> slave(double seconds, std::vector<std::string> more = {}) {
+    std::vector<std::string> a = common("slave");
+    a.insert(a.end(), {"--duration", std::to_string(seconds), "--out", (dir / "slave").string()});
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  }
+  std::vector<std::string> master(double seconds, std::vector<std::string> more = {}) {
+    std::vector<std::string> a = common("master");
+    a.insert(a.end(), {"--headless", "--device", "emulated-dual-falcon", "--duration", std::to_string(seconds),
+                       "--record", "--out", (dir / "master").string()});
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  }
+  fs::path dir;
+  std::string domain, ns;
+};
+
+TEST_F(TeleopProcesses, TheyFindEachOtherAndLoseNoSampleAt1kHzFor5s) {
+  const pid_t s = spawn(slave(60), dir / "slave.log");
+  const pid_t m = spawn(master(5), dir / "master.log");
+  const int master_code = wait_exit(m);
+  kill(s, SIGTERM);  // as Ctrl-C: the slave ends at its next tick, and says what it saw
+  const int slave_code = wait_exit(s);
+  const std::string ml = read_text(dir / "master.log"), sl = read_text(dir / "slave.log");
+  EXPECT_EQ(master_code, 0) << ml;
+  EXPECT_EQ(slave_code, 0) << sl;
+  EXPECT_THAT(ml, HasSubstr("teleop: the slave is there (tdpa channel, 1000 Hz, scene needle)"));
+  EXPECT_THAT(sl, HasSubstr("teleop: the master is there (tdpa channel, 1000 Hz"));
+  // every sample of the master's 5 s came, and every one of the slave's answers
+  EXPECT_THAT(ml, HasSubstr(" 0 lost, 0 reordered")) << ml;
+  EXPECT_THAT(sl, HasSubstr(" 0 lost, 0 reordered")) << sl;
+  EXPECT_THAT(sl, HasSubstr("1 parameter set from the master applied"));
+  const auto rows = read_csv(dir / "master" / "teleop_master.csv");
+  ASSERT_GT(rows.at("t_s").size(), 4500u);
+  double up = 0.0;
+  for (double v : rows.at("link_up")) up += v;
+  EXPECT_GT(up, 4000.0);
+  EXPECT_THAT(ml, HasSubstr("device left at zero force"));
+}
+
+TEST_F(TeleopProcesses, TheMastersForceIsZeroPastTheDeadlineWhenTheSlaveIsKilledAndComesBack) {
+  pid_t s = spawn(slave(30), dir / "slave.log");
+  const pid_t m = spawn(master(10, {"--deadline-ms", "20"}), dir / "master.log");
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  kill(s, SIGKILL);
+  wait_exit(s);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  s = spawn(slave(30), dir / "slave2.log");
+  const int master_code = wait_exit(m);
+  kill(s, SIGTERM);
+  wait_exit(s);
+  const std::string ml = read_text(dir / "master.log");
+  EXPECT_EQ(master_code, 0) << ml;
+  const auto rows = read_csv(dir / "master" / "teleop_master.csv");
+  const auto& age = rows.at("link_age_s");
+  const auto &fx = rows.at("fx_N"), &fy = rows.at("fy_N"), &fz = rows.at("fz_N");
+  const auto& up = rows.at("link_up");
+  std::size_t past = 0, forced = 0, back = 0;
+  bool was_down = false;
+  for (std::size_t i = 0; i < age.size(); ++i) {
+    const double f = std::hypot(fx[i], fy[i], fz[i]);
+    if (up[i] > 0.5 && f > 0.0) ++forced;
+    // 5 ms past the 20 ms deadline and later: nothing in the hand
+    if (age[i] > 0.020 + 0.005) {
+      ++past;
+      EXPECT_EQ(f, 0.0) << "row " << i << " age " << age[i];
+    }
+    if (up[i] < 0.5 && age[i] > 0.0) was_down = true;
+    if (was_down && up[i] > 0.5) ++back;
+  }
+  EXPECT_GT(past, 500u) << "the slave was gone for two seconds";
+  EXPECT_GT(forced, 1000u) << "the slave's force reached the hand before and after";
+  EXPECT_GT(back, 1000u) << "the link came back with the new slave";
+  EXPECT_THAT(ml, HasSubstr("down 1 time"));
+  EXPECT_THAT(ml, HasSubstr("device left at zero force"));
+}
+
+TEST_F(TeleopProcesses, AnImpairedLinkDelaysAndLosesWhatItIsToldAndTheMasterStaysWithinItsLimits) {
+  const std::vector<std::string> impair{"--delay-ms", "20", "--loss", "0.05", "--jitter-ms", "1"};
+  const pid_t s = spawn(slave(60, impair), dir / "slave.log");
+  const pid_t m = spawn(master(6, impair), dir / "master.log");
+  const int master_code = wait_exit(m);
+  kill(s, SIGTERM);
+  EXPECT_EQ(wait_exit(s), 0) << read_text(dir / "slave.log");
+  const std::string ml = read_text(dir / "master.log");
+  EXPECT_EQ(master_code, 0) << ml;
+  EXPECT_THAT(ml, HasSubstr("link impairment delay 20 ms, jitter 1 ms (exponential), loss 5 %"));
+  const auto rows = read_csv(dir / "master" / "teleop_master.csv");
+  const auto& delay = rows.at("link_delay_s");
+  const auto& lost = rows.at("link_lost");
+  const auto& received = rows.at("link_up");
+  ASSERT_FALSE(delay.empty());
+  // 20 ms each way, a millisecond's jitter and each end's wait for its next
+  // tick: a round trip of some 43 ms, half of it shown
+  EXPECT_GT(delay.back(), 0.020);
+  EXPECT_LT(delay.back(), 0.026);
+  // about 5 % of some 5000 samples (the master sees what the slave sent through the loss)
+  EXPECT_GT(lost.back(), 100.0);
+  EXPECT_LT(lost.back(), 600.0);
+  (void)received;
+  EXPECT_THAT(ml, HasSubstr("0 ticks at a force or torque limit"));
+}
+
+TEST_F(TeleopProcesses, EndsThatDisagreeOnTheChannelRefuseEachOther) {
+  const pid_t s = spawn(slave(20, {"--channel", "wave"}), dir / "slave.log");
+  const pid_t m = spawn(master(20), dir / "master.log");
+  const int master_code = wait_exit(m);
+  const int slave_code = wait_exit(s);
+  const std::string ml = read_text(dir / "master.log");
+  EXPECT_EQ(master_code, 2) << ml;
+  EXPECT_EQ(slave_code, 2) << read_text(dir / "slave.log");
+  EXPECT_THAT(ml, HasSubstr("the other end runs the wave channel, this one tdpa: give both the same --channel"));
+  EXPECT_THAT(ml, HasSubstr("at zero force"));
+}
+
+}  // namespace
