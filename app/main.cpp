@@ -427,6 +427,8 @@ int falconry_main(int argc, char** argv) {
     if (cli.count("--device")) teleop.device = run.device;
     if (duration_s > 0) teleop.duration_s = duration_s;
     teleop.headless = headless;
+    teleop.frames = frames;
+    if (!screenshot.empty()) teleop.screenshot = screenshot;
     engine::parse_channel(teleop_channel, teleop.link.channel.kind);
     teleop.link.channel.deadline = from_seconds(1e-3 * teleop_deadline_ms);
     teleop.link.impairment.delay_s = 1e-3 * teleop_delay_ms;

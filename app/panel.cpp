@@ -12,6 +12,7 @@
 #include "engine/passivity_observer.hpp"
 #include "scenes/wall/wall_scene.hpp"
 #include "scenes/registry.hpp"
+#include "scenes/teleop/teleop_scene.hpp"
 
 namespace falconry::app {
 
@@ -502,6 +503,20 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
   }
 
   // --- status ---
+  if (s && s->link.active && ImGui::CollapsingHeader("Link", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const engine::LinkFigures& l = s->link;
+    ImGui::TextWrapped("%s", scenes::link_line(l).c_str());
+    ImGui::TextWrapped("%llu packets from the %s: %llu lost, %llu reordered; down %llu time%s",
+                       static_cast<unsigned long long>(l.received), l.slave ? "master" : "slave",
+                       static_cast<unsigned long long>(l.lost), static_cast<unsigned long long>(l.reordered),
+                       static_cast<unsigned long long>(l.drops), l.drops == 1 ? "" : "s");
+    // the passivity layer's books: what entered and left this end's port, and what the other end put in
+    ImGui::TextWrapped("energy here: in %.1f mJ, out %.1f mJ; the other end's in %.1f mJ", 1e3 * l.energy_in_J,
+                       1e3 * l.energy_out_J, 1e3 * l.remote_in_J);
+    if (l.channel == static_cast<std::uint8_t>(engine::ChannelKind::kTdpa) && !l.slave)
+      ImGui::TextWrapped("TDPA damper now %.1f N s/m", l.damping_N_s_m);
+    if (l.share < 1.0 && l.up && !l.slave) ImGui::TextWrapped("force ramping back: %.0f %%", 100.0 * l.share);
+  }
   if (ImGui::CollapsingHeader("Device status", ImGuiTreeNodeFlags_DefaultOpen)) {
     // a headless frame is drawn from the run's rows once the run is over: it says so, and when
     const bool replay = st.replay_t_s >= 0.0;

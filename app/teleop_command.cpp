@@ -174,6 +174,8 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
     w.scene = o.scene;
     w.device = o.device;
     w.kind = &kind;
+    w.frames = o.frames;
+    w.screenshot = o.screenshot;
     code = run_window(w, out, err);
     if (code != kNoDisplay) {
       link.announce(info_of(o, "master", "leaving"));

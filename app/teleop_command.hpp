@@ -15,6 +15,7 @@
 // ramps back when the slave returns; the slave holds its pose meanwhile.
 #pragma once
 
+#include <filesystem>
 #include <iosfwd>
 #include <string>
 
@@ -37,6 +38,8 @@ struct TeleopOptions {
   // or still (held where it takes over)
   std::string operator_kind = "scripted";
   bool record = false;  // every tick to <out>/teleop_<role>.csv
+  int frames = 0;                    // the master's window: quit after this many (0: when closed)
+  std::filesystem::path screenshot;  // and a PNG of its last frame
 };
 
 int run_teleop(const TeleopOptions& options, std::ostream& out, std::ostream& err);

@@ -1,6 +1,8 @@
 #include "engine/net/dds_link.hpp"
 
 #include <dds/dds.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <array>
@@ -175,19 +177,20 @@ struct DdsEndpoint::Impl {
   dds_entity_t participant = 0;
   // ours and theirs
   dds_entity_t w_pose = 0, w_twist = 0, w_channel = 0, w_wrench = 0, w_slave_pose = 0, w_joints = 0, w_coupling = 0;
-  dds_entity_t r_pose = 0, r_twist = 0, r_channel = 0, r_wrench = 0;
+  dds_entity_t r_channel = 0;
   dds_entity_t w_session = 0, r_session = 0, w_params = 0, r_params = 0, w_view = 0, r_view = 0;
   int observe_tick = 0, view_tick = 0;
   std::uint64_t params_seq = 0;
 
-  // The haptic thread does no DDS call of its own: it hands its packets to
-  // the writer thread and takes what the listener (Cyclone's delivery
-  // thread) has put in the incoming queues, each a copy through a
-  // lock-free ring.
+  // The haptic thread makes no DDS call: it hands its packets to the
+  // writer thread through a lock-free ring (never waiting on Cyclone's
+  // locks), and pops what the listener (Cyclone's delivery thread) has
+  // queued into another.
   SpscRing<Outgoing, 64> outgoing;
   std::counting_semaphore<> wake{0};
   std::atomic<bool> stopping{false};
   std::thread writer;
+  std::counting_semaphore<> arrived{0};  // a packet was queued (for wait())
   SpscRing<MasterPacket, 64> from_master;
   SpscRing<SlavePacket, 64> from_slave;
   TripleBuffer<ViewSlot> views;
@@ -197,13 +200,8 @@ struct DdsEndpoint::Impl {
   ViewSlot view_out{};
   std::atomic<bool> view_pending{false};
 
-  // the listener's: the newest of each, kept between deliveries (a pose and
-  // its channel state may come in different ones)
-  PoseStamped pose{};
-  TwistStamped twist{};
-  WrenchStamped wrench{};
+  // the listener's sample (Cyclone reuses its frame_id's buffer)
   ChannelState channel{};
-  bool have_pose = false, have_twist = false, have_wrench = false;
 
   ~Impl() {
     if (writer.joinable()) {
@@ -214,9 +212,6 @@ struct DdsEndpoint::Impl {
     // the listeners stop with the participant
     if (participant > 0) dds_delete(participant);
     // the strings Cyclone allocated into the kept samples
-    dds_sample_free(&pose, &geometry_msgs_msg_dds__PoseStamped__desc, DDS_FREE_CONTENTS);
-    dds_sample_free(&twist, &geometry_msgs_msg_dds__TwistStamped__desc, DDS_FREE_CONTENTS);
-    dds_sample_free(&wrench, &geometry_msgs_msg_dds__WrenchStamped__desc, DDS_FREE_CONTENTS);
     dds_sample_free(&channel, &falconry_msgs_msg_dds__ChannelState__desc, DDS_FREE_CONTENTS);
   }
 
@@ -226,6 +221,13 @@ struct DdsEndpoint::Impl {
     return t;
   }
 
+  // the writer thread's: the control path's sample first, then the ROS 2
+  // copies and (the slave's) the observations
+  void write_channel(const MasterPacket& p);
+  void write_channel(const SlavePacket& p);
+  ChannelState out_channel{};
+  Outgoing spare{};               // the haptic thread's, copied into the ring
+  std::uint64_t ros_dropped = 0;  // packets a full ring (a stalled writer) left out
   void write_master(const MasterPacket& p);
   void write_slave(const SlavePacket& p, const CouplingInfo* coupling);
   void write_view();
@@ -285,20 +287,6 @@ dds_qos_t* control_qos() {
 
 void on_channel(dds_entity_t, void* arg) { static_cast<DdsEndpoint::Impl*>(arg)->deliver(); }
 void on_view(dds_entity_t, void* arg) { static_cast<DdsEndpoint::Impl*>(arg)->deliver_view(); }
-
-// the newest sample of `reader` into `into` (Cyclone reuses its strings); false when none
-template <class T>
-bool take_newest(dds_entity_t reader, T& into) {
-  bool got = false;
-  for (int guard = 0; guard < 64; ++guard) {
-    void* samples[1] = {&into};
-    dds_sample_info_t info[1];
-    const dds_return_t n = dds_take(reader, samples, info, 1, 1);
-    if (n <= 0) break;
-    got = got || info[0].valid_data;
-  }
-  return got;
-}
 
 }  // namespace
 
@@ -378,13 +366,10 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
     m.w_pose = dds_create_writer(m.participant, t_pose, state, nullptr);
     m.w_twist = dds_create_writer(m.participant, t_twist, state, nullptr);
     m.w_channel = dds_create_writer(m.participant, t_mchannel, state, nullptr);
-    m.r_wrench = dds_create_reader(m.participant, t_wrench, state_in, nullptr);
     m.r_channel = dds_create_reader(m.participant, t_schannel, state_in, channel_listener);
     m.w_params = dds_create_writer(m.participant, t_params, control, nullptr);
     m.r_view = dds_create_reader(m.participant, t_view, observe, view_listener);
   } else {
-    m.r_pose = dds_create_reader(m.participant, t_pose, state_in, nullptr);
-    m.r_twist = dds_create_reader(m.participant, t_twist, state_in, nullptr);
     m.r_channel = dds_create_reader(m.participant, t_mchannel, state_in, channel_listener);
     m.w_wrench = dds_create_writer(m.participant, t_wrench, state, nullptr);
     m.w_channel = dds_create_writer(m.participant, t_schannel, state, nullptr);
@@ -412,63 +397,78 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
       error = std::string("cannot create the DDS readers and writers: ") + dds_strretcode(e);
       return nullptr;
     }
+  m.out_channel.header.frame_id = frame(kMasterFrame);
   m.writer = std::thread([&m] { m.run_writer(); });
   return std::unique_ptr<DdsEndpoint>(new DdsEndpoint(role, std::move(impl)));
 }
 
 void DdsEndpoint::send(const MasterPacket& p) {
-  Outgoing o;
+  Impl& m = *impl_;
+  Outgoing& o = m.spare;
   o.master = true;
   o.m = p;
-  impl_->outgoing.push(o);
-  impl_->wake.release();
+  if (m.outgoing.try_push(o)) m.wake.release();
+  else ++m.ros_dropped;
 }
 
 void DdsEndpoint::send(const SlavePacket& p, const CouplingInfo* coupling) {
-  Outgoing o;
+  Impl& m = *impl_;
+  Outgoing& o = m.spare;
   o.master = false;
   o.s = p;
   o.has_coupling = coupling != nullptr;
   if (coupling) o.coupling = *coupling;
-  impl_->outgoing.push(o);
-  impl_->wake.release();
+  if (m.outgoing.try_push(o)) m.wake.release();
+  else ++m.ros_dropped;
+}
+
+void DdsEndpoint::Impl::write_channel(const MasterPacket& p) {
+  ChannelState& c = out_channel;
+  c.header.stamp = wall_stamp();
+  put_stamp(c, p.stamp);
+  put_channel(c, p.channel);
+  c.buttons = p.buttons;
+  c.degrees_of_freedom = p.degrees_of_freedom;
+  put(c.pose, p.position_m, p.orientation);
+  put(c.twist.linear, p.velocity_m_s);
+  put(c.twist.angular, p.angular_velocity_rad_s);
+  dds_write(w_channel, &c);
+}
+
+void DdsEndpoint::Impl::write_channel(const SlavePacket& p) {
+  ChannelState& c = out_channel;
+  c.header.stamp = wall_stamp();
+  put_stamp(c, p.stamp);
+  put_channel(c, p.channel);
+  c.faults = p.faults;
+  put(c.wrench.force, p.force_N);
+  put(c.wrench.torque, p.torque_Nm);
+  dds_write(w_channel, &c);
 }
 
 void DdsEndpoint::Impl::write_master(const MasterPacket& p) {
-  Impl& m = *this;
+  write_channel(p);
   const builtin_interfaces_msg_dds__Time_ stamp = wall_stamp();
   PoseStamped out_pose{};
   out_pose.header = {stamp, frame(kMasterFrame)};
   put(out_pose.pose, p.position_m, p.orientation);
-  dds_write(m.w_pose, &out_pose);
+  dds_write(w_pose, &out_pose);
   TwistStamped out_twist{};
   out_twist.header = {stamp, frame(kMasterFrame)};
   put(out_twist.twist.linear, p.velocity_m_s);
   put(out_twist.twist.angular, p.angular_velocity_rad_s);
-  dds_write(m.w_twist, &out_twist);
-  ChannelState out_channel{};
-  out_channel.header = {stamp, frame(kMasterFrame)};
-  put_stamp(out_channel, p.stamp);
-  put_channel(out_channel, p.channel);
-  out_channel.buttons = p.buttons;
-  out_channel.degrees_of_freedom = p.degrees_of_freedom;
-  dds_write(m.w_channel, &out_channel);
+  dds_write(w_twist, &out_twist);
 }
 
 void DdsEndpoint::Impl::write_slave(const SlavePacket& p, const CouplingInfo* coupling) {
   Impl& m = *this;
+  write_channel(p);
   const builtin_interfaces_msg_dds__Time_ stamp = wall_stamp();
   WrenchStamped out_wrench{};
   out_wrench.header = {stamp, frame(kMasterFrame)};
   put(out_wrench.wrench.force, p.force_N);
   put(out_wrench.wrench.torque, p.torque_Nm);
-  dds_write(m.w_wrench, &out_wrench);
-  ChannelState out_channel{};
-  out_channel.header = {stamp, frame(kMasterFrame)};
-  put_stamp(out_channel, p.stamp);
-  put_channel(out_channel, p.channel);
-  out_channel.faults = p.faults;
-  dds_write(m.w_channel, &out_channel);
+  dds_write(w_wrench, &out_wrench);
   if (++m.observe_tick < kObserveEvery) return;
   m.observe_tick = 0;
   PoseStamped out_pose{};
@@ -549,13 +549,7 @@ bool DdsEndpoint::take_view(std::byte* view, std::size_t bytes) {
 }
 
 void DdsEndpoint::Impl::deliver() {
-  if (role == DdsEndpoint::Role::kMaster) {
-    have_wrench = take_newest(r_wrench, wrench) || have_wrench;
-  } else {
-    have_pose = take_newest(r_pose, pose) || have_pose;
-    have_twist = take_newest(r_twist, twist) || have_twist;
-  }
-  // every channel state that came: each is a packet (the newest of the rest with it)
+  // every channel state that came: each is a packet
   for (int guard = 0; guard < 64; ++guard) {
     void* samples[1] = {&channel};
     dds_sample_info_t info[1];
@@ -566,28 +560,23 @@ void DdsEndpoint::Impl::deliver() {
       p.stamp = get_stamp(channel);
       p.channel = get_channel(channel);
       p.faults = channel.faults;
-      if (have_wrench) {
-        p.force_N = finite(get(wrench.wrench.force));
-        p.torque_Nm = finite(get(wrench.wrench.torque));
-      }
+      p.force_N = finite(get(channel.wrench.force));
+      p.torque_Nm = finite(get(channel.wrench.torque));
       from_slave.push(p);
     } else {
-      // a channel state before any pose: nothing to command yet
-      if (!have_pose) continue;
       MasterPacket p;
       p.stamp = get_stamp(channel);
       p.channel = get_channel(channel);
       p.buttons = channel.buttons;
       p.degrees_of_freedom =
           channel.degrees_of_freedom == 6 || channel.degrees_of_freedom == 5 ? channel.degrees_of_freedom : 3;
-      p.position_m = finite(get(pose.pose.position));
-      p.orientation = get(pose.pose.orientation);
-      if (have_twist) {
-        p.velocity_m_s = finite(get(twist.twist.linear));
-        p.angular_velocity_rad_s = finite(get(twist.twist.angular));
-      }
+      p.position_m = finite(get(channel.pose.position));
+      p.orientation = get(channel.pose.orientation);
+      p.velocity_m_s = finite(get(channel.twist.linear));
+      p.angular_velocity_rad_s = finite(get(channel.twist.angular));
       from_master.push(p);
     }
+    arrived.release();
   }
 }
 
@@ -607,6 +596,11 @@ bool DdsEndpoint::take(MasterPacket& p) {
   return false;
 }
 
+bool DdsEndpoint::wait(Nanos timeout) {
+  if (impl_->from_master.size() + impl_->from_slave.size() > 0) return true;
+  return impl_->arrived.try_acquire_for(timeout);
+}
+
 DdsStatus DdsEndpoint::status() {
   Impl& m = *impl_;
   DdsStatus s;
@@ -616,7 +610,7 @@ DdsStatus DdsEndpoint::status() {
   if (dds_get_liveliness_changed_status(m.r_channel, &alive) == DDS_RETCODE_OK) s.peers_alive = alive.alive_count;
   dds_publication_matched_status_t matched{};
   if (dds_get_publication_matched_status(m.w_channel, &matched) == DDS_RETCODE_OK) s.matched = matched.current_count;
-  s.queue_dropped = m.outgoing.dropped() + m.from_master.dropped() + m.from_slave.dropped();
+  s.queue_dropped = m.ros_dropped + m.from_master.dropped() + m.from_slave.dropped();
   return s;
 }
 

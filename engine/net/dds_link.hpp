@@ -19,9 +19,10 @@
 //   session         falconry_msgs/SessionState  on change, reliable, transient local, keep last 1 per end
 //   params          falconry_msgs/ParamSet      on change, reliable, transient local, keep last 1
 // The haptic thread makes no DDS call: send() hands the packet to a writer
-// thread and take() pops what Cyclone's delivery thread (a listener) has
-// queued, each through a lock-free ring, so the tick neither allocates nor
-// waits on the network (bench/ measures what it costs).
+// thread through a lock-free ring, and take() pops what Cyclone's delivery
+// thread (a listener) has queued into another, so a tick never waits on
+// Cyclone's locks nor allocates (bench/net_bench measures what a tick
+// costs, and the round trip, which pays for the two hand-offs).
 #pragma once
 
 #include <cstdint>
@@ -85,7 +86,7 @@ std::string mismatch(const SessionInfo& mine, const SessionInfo& theirs);
 // what the DDS layer itself has seen
 struct DdsStatus {
   std::uint32_t deadline_missed = 0;  // the state readers' requested deadline, missed
-  std::uint64_t queue_dropped = 0;    // packets a full ring (a stalled thread) dropped, both ways
+  std::uint64_t queue_dropped = 0;    // packets a full ring (a stalled thread) left out, either way
   std::uint32_t peers_alive = 0;      // the other end's state writers DDS holds alive
   std::uint32_t matched = 0;          // the other end's state readers our writers reach
 };
@@ -111,6 +112,9 @@ class DdsEndpoint {
   // the newest packet from the other end since the last take; false when none
   bool take(SlavePacket& packet);
   bool take(MasterPacket& packet);
+  // waits up to `timeout` for a packet to come (not on a haptic thread: for
+  // benchmarks and tools); true when one is there to take
+  bool wait(Nanos timeout);
   DdsStatus status();
 
   // --- any one thread ---

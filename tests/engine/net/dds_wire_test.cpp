@@ -184,6 +184,9 @@ TEST_F(Wire, FalconrysChannelStateIsLaidOutAsItsDocumentSays) {
   s.buttons = 3;
   s.degrees_of_freedom = 5;
   s.faults = 32;
+  s.pose = {{0.1, 0.2, 0.3}, {0.0, 0.0, 0.0, 1.0}};
+  s.twist = {{1, 2, 3}, {4, 5, 6}};
+  s.wrench = {{-1, -2, -3}, {-4, -5, -6}};
   s.energy_in_j = 0.5;
   s.energy_in_rotation_j = 0.25;
   for (int i = 0; i < 6; ++i) s.wave[i] = i;
@@ -204,6 +207,9 @@ TEST_F(Wire, FalconrysChannelStateIsLaidOutAsItsDocumentSays) {
   c.put<std::uint8_t>(3);
   c.put<std::int32_t>(5);
   c.put<std::uint32_t>(32);
+  // the pose (a point and a quaternion), the twist, the wrench: 19 doubles from an 8-aligned offset
+  for (double v : {0.1, 0.2, 0.3, 0.0, 0.0, 0.0, 1.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, -1.0, -2.0, -3.0, -4.0, -5.0, -6.0})
+    c.put<double>(v);
   c.put<double>(0.5);
   c.put<double>(0.25);
   for (int i = 0; i < 6; ++i) c.put<double>(i);
