@@ -174,6 +174,7 @@ struct DdsEndpoint::Impl {
   DdsOptions options;
   TopicNames names;
   DdsEndpoint::Role role = DdsEndpoint::Role::kMaster;
+  dds_entity_t domain = 0;  // the domain this end made with its configuration (or 0)
   dds_entity_t participant = 0;
   // ours and theirs
   dds_entity_t w_pose = 0, w_twist = 0, w_channel = 0, w_wrench = 0, w_slave_pose = 0, w_joints = 0, w_coupling = 0;
@@ -211,6 +212,7 @@ struct DdsEndpoint::Impl {
     }
     // the listeners stop with the participant
     if (participant > 0) dds_delete(participant);
+    if (domain > 0) dds_delete(domain);
     // the strings Cyclone allocated into the kept samples
     dds_sample_free(&channel, &falconry_msgs_msg_dds__ChannelState__desc, DDS_FREE_CONTENTS);
   }
@@ -325,6 +327,7 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
   if (!xml.empty()) {
     // a domain this process has already made (both ends in one process) keeps its configuration
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());
+    if (d > 0) impl->domain = d;
     if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) {
       error = std::string("Cyclone DDS refused its configuration (") + dds_strretcode(d) +
               "): check the file given to --dds-config, and each --peer";

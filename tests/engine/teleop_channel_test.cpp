@@ -12,10 +12,10 @@
 namespace falconry::engine {
 namespace {
 
-constexpr double kT = 1e-3;
-Nanos at(int tick) { return Nanos{std::int64_t(tick) * 1'000'000}; }
+constexpr double kTick = 1e-3;
+Nanos tick_time(int tick) { return Nanos{std::int64_t(tick) * 1'000'000}; }
 
-PacketStamp stamp(std::uint64_t seq, Nanos sent) {
+PacketStamp packet_stamp(std::uint64_t seq, Nanos sent) {
   PacketStamp s;
   s.seq = seq;
   s.sent = sent;
@@ -24,14 +24,14 @@ PacketStamp stamp(std::uint64_t seq, Nanos sent) {
 
 TEST(LinkMonitor, CountsWhatWasSkippedAndDropsWhatCameLate) {
   LinkMonitor m(std::chrono::milliseconds(50));
-  EXPECT_TRUE(m.down(at(0)));
+  EXPECT_TRUE(m.down(tick_time(0)));
   EXPECT_FALSE(m.ever());
-  EXPECT_TRUE(m.arrive(stamp(1, at(0)), at(1)));
-  EXPECT_TRUE(m.arrive(stamp(2, at(1)), at(2)));
+  EXPECT_TRUE(m.arrive(packet_stamp(1, tick_time(0)), tick_time(1)));
+  EXPECT_TRUE(m.arrive(packet_stamp(2, tick_time(1)), tick_time(2)));
   // 3 and 4 are late: 5 overtakes them
-  EXPECT_TRUE(m.arrive(stamp(5, at(4)), at(5)));
+  EXPECT_TRUE(m.arrive(packet_stamp(5, tick_time(4)), tick_time(5)));
   EXPECT_EQ(m.lost(), 2u);
-  EXPECT_FALSE(m.arrive(stamp(3, at(2)), at(6)));
+  EXPECT_FALSE(m.arrive(packet_stamp(3, tick_time(2)), tick_time(6)));
   EXPECT_EQ(m.reordered(), 1u);
   EXPECT_EQ(m.lost(), 1u);  // 3 came after all: only 4 is missing
   EXPECT_EQ(m.newest().seq, 5u);
@@ -41,8 +41,8 @@ TEST(LinkMonitor, CountsWhatWasSkippedAndDropsWhatCameLate) {
 TEST(LinkMonitor, AConstantTransitHasNoJitterAndAVaryingOneHasSome) {
   LinkMonitor steady, varying;
   for (int k = 1; k <= 200; ++k) {
-    steady.arrive(stamp(k, at(k)), at(k + 7));
-    varying.arrive(stamp(k, at(k)), at(k + 7 + (k % 2) * 2));  // 7 ms and 9 ms in turn
+    steady.arrive(packet_stamp(k, tick_time(k)), tick_time(k + 7));
+    varying.arrive(packet_stamp(k, tick_time(k)), tick_time(k + 7 + (k % 2) * 2));  // 7 ms and 9 ms in turn
   }
   EXPECT_DOUBLE_EQ(steady.jitter_s(), 0.0);
   // RFC 3550's J converges on the mean |D|: 2 ms
@@ -51,29 +51,29 @@ TEST(LinkMonitor, AConstantTransitHasNoJitterAndAVaryingOneHasSome) {
 
 TEST(LinkMonitor, TheRoundTripLeavesOutWhatTheOtherEndHeld) {
   LinkMonitor m;
-  PacketStamp back = stamp(1, at(100));
+  PacketStamp back = packet_stamp(1, tick_time(100));
   back.echo_seq = 7;
-  back.echo_sent = at(10);  // ours, sent at 10 ms
+  back.echo_sent = tick_time(10);  // ours, sent at 10 ms
   back.echo_held = std::chrono::milliseconds(3);
-  m.arrive(back, at(30));
-  m.echo(back, at(30));
+  m.arrive(back, tick_time(30));
+  m.echo(back, tick_time(30));
   EXPECT_NEAR(m.round_trip_s(), 17e-3, 1e-12);
   EXPECT_NEAR(m.delay_s(), 8.5e-3, 1e-12);
 }
 
 TEST(LinkMonitor, IsDownPastItsDeadlineAndCountsEachDrop) {
   LinkMonitor m(std::chrono::milliseconds(50));
-  m.arrive(stamp(1, at(0)), at(0));
-  m.watch(at(50));
-  EXPECT_FALSE(m.down(at(50)));
-  m.watch(at(51));
-  EXPECT_TRUE(m.down(at(51)));
-  m.watch(at(60));
+  m.arrive(packet_stamp(1, tick_time(0)), tick_time(0));
+  m.watch(tick_time(50));
+  EXPECT_FALSE(m.down(tick_time(50)));
+  m.watch(tick_time(51));
+  EXPECT_TRUE(m.down(tick_time(51)));
+  m.watch(tick_time(60));
   EXPECT_EQ(m.drops(), 1u);
-  m.arrive(stamp(2, at(70)), at(70));
-  m.watch(at(70));
-  EXPECT_FALSE(m.down(at(70)));
-  m.watch(at(200));
+  m.arrive(packet_stamp(2, tick_time(70)), tick_time(70));
+  m.watch(tick_time(70));
+  EXPECT_FALSE(m.down(tick_time(70)));
+  m.watch(tick_time(200));
   EXPECT_EQ(m.drops(), 2u);
 }
 
@@ -83,8 +83,8 @@ TEST(ImpairedPipe, DelaysEveryPacketByTheDelayAndKeepsTheirOrder) {
   ImpairedPipe<int> pipe(im);
   std::vector<std::pair<int, int>> got;  // (packet, tick it arrived)
   for (int k = 0; k < 100; ++k) {
-    pipe.push(k, at(k));
-    pipe.deliver(at(k), [&](int p) { got.emplace_back(p, k); });
+    pipe.push(k, tick_time(k));
+    pipe.deliver(tick_time(k), [&](int p) { got.emplace_back(p, k); });
   }
   ASSERT_EQ(got.size(), 80u);
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -102,8 +102,8 @@ TEST(ImpairedPipe, LosesTheStatedFractionInBurstsOfTheStatedLength) {
   int runs = 0;
   bool last_lost = false;
   for (int k = 0; k < kN; ++k) {
-    const bool lost = !pipe.push(k, at(k));
-    pipe.deliver(at(k), [](int) {});
+    const bool lost = !pipe.push(k, tick_time(k));
+    pipe.deliver(tick_time(k), [](int) {});
     runs += lost && !last_lost;
     last_lost = lost;
   }
@@ -119,10 +119,10 @@ TEST(ImpairedPipe, JitterIsExponentialWithTheStatedMeanAndReordersPackets) {
   double sum = 0.0;
   int n = 0, overtaken = 0, last = -1;
   for (int k = 0; k < 20000; ++k) {
-    pipe.push({k, at(k)}, at(k));
-    pipe.deliver(at(k), [&](const std::pair<int, Nanos>& p) {
+    pipe.push({k, tick_time(k)}, tick_time(k));
+    pipe.deliver(tick_time(k), [&](const std::pair<int, Nanos>& p) {
       // delivered on the tick at or after it was due: the extra delay, to a tick
-      sum += to_seconds(at(k) - p.second);
+      sum += to_seconds(tick_time(k) - p.second);
       ++n;
       overtaken += p.first < last;
       last = std::max(last, p.first);
@@ -144,8 +144,8 @@ TEST(ImpairedPipe, TheSameSeedGivesTheSameFateToEveryPacket) {
     ImpairedPipe<int> pipe(i);
     std::vector<std::pair<int, int>> got;
     for (int k = 0; k < 5000; ++k) {
-      pipe.push(k, at(k));
-      pipe.deliver(at(k), [&](int p) { got.emplace_back(p, k); });
+      pipe.push(k, tick_time(k));
+      pipe.deliver(tick_time(k), [&](int p) { got.emplace_back(p, k); });
     }
     return got;
   };
@@ -170,18 +170,18 @@ TEST(Impairment, SaysWhatItDoesAndRefusesWhatIsOutOfRange) {
 
 TEST(WaveReceiver, AHeldWaveNeverCarriesMoreThanArrived) {
   WaveReceiver r;
-  r.arrive({1, 0, 0, 0, 0, 0}, kT);
-  const auto first = r.take(kT);
+  r.arrive({1, 0, 0, 0, 0, 0}, kTick);
+  const auto first = r.take(kTick);
   EXPECT_DOUBLE_EQ(first[0], 1.0);
   // nothing new: the held wave has no energy left to carry
-  const auto held = r.take(kT);
+  const auto held = r.take(kTick);
   EXPECT_DOUBLE_EQ(held[0], 0.0);
   EXPECT_LE(r.used_J(), r.received_J() + 1e-15);
   // two samples' worth arrive in one: the one held next has its part of it
-  r.arrive({1, 0, 0, 0, 0, 0}, 2 * kT);
-  EXPECT_DOUBLE_EQ(r.take(kT)[0], 1.0);
-  EXPECT_DOUBLE_EQ(r.take(kT)[0], 1.0);
-  EXPECT_DOUBLE_EQ(r.take(kT)[0], 0.0);
+  r.arrive({1, 0, 0, 0, 0, 0}, 2 * kTick);
+  EXPECT_DOUBLE_EQ(r.take(kTick)[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.take(kTick)[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.take(kTick)[0], 0.0);
 }
 
 TEST(Channel, ParsesItsNames) {
@@ -224,35 +224,35 @@ LoopResult wall_across_link(ChannelKind kind, double delay_s, double seconds = 6
   double count = 0.0, best = 0.0;
   Vec3 held = Vec3::Zero();
   LoopResult r;
-  const int ticks = static_cast<int>(seconds / kT);
+  const int ticks = static_cast<int>(seconds / kTick);
   for (int k = 0; k < ticks; ++k) {
-    const Nanos now = at(k);
+    const Nanos now = tick_time(k);
     to_master.deliver(now, [&](const SlavePacket& p) { master.receive(p, now); });
     devices::DeviceSample s;
     s.valid = true;
     s.position_m = Vec3(x, 0, 0);
     s.velocity_m_s = Vec3(v, 0, 0);
-    const Wrench w = master.tick(s, 3, now, kT);
+    const Wrench w = master.tick(s, 3, now, kTick);
     master.rendered(w);
     to_slave.push(master.outgoing(), now);
     to_slave.deliver(now, [&](const MasterPacket& p) { slave.receive(p, now); });
-    const devices::DeviceSample& c = slave.command(now, kT);
+    const devices::DeviceSample& c = slave.command(now, kTick);
     if (c.valid) {
       const double into = c.position_m.x() - kWallAt;
       r.deepest_m = std::max(r.deepest_m, into);
       const Vec3 f(into > 0.0 ? -kWallK * into : 0.0, 0, 0);
-      slave.returned(Wrench{f, Vec3::Zero()}, c.position_m, Eigen::Quaterniond::Identity(), {}, 0, now, kT);
+      slave.returned(Wrench{f, Vec3::Zero()}, c.position_m, Eigen::Quaterniond::Identity(), {}, 0, now, kTick);
       to_master.push(slave.outgoing(), now);
     }
     held = w.force_N;
     if (r.deepest_m <= 0.0) r.free_drag_N = std::max(r.free_drag_N, std::abs(held.x()));
     r.peak_force_N = std::max(r.peak_force_N, std::abs(held.x()));
     // the grip over the next period, the force held
-    const double t = k * kT;
+    const double t = k * kTick;
     const double target = 0.010 * std::min(1.0, t / 2.0);
     const double x0 = x;
     for (int i = 0; i < 20; ++i) {
-      const double h = kT / 20;
+      const double h = kTick / 20;
       const double a = (held.x() + kHandK * (target - x) - kHandB * v) / kMass;
       v += a * h;
       x += v * h;
@@ -306,10 +306,10 @@ TEST(MasterEndpoint, TheForceIsZeroOnTheFirstTickPastTheDeadlineAndRampsBack) {
   auto tick = [&](int k, bool packet) {
     if (packet) {
       p.stamp.seq = ++seq;
-      p.stamp.sent = at(k);
-      m.receive(p, at(k));
+      p.stamp.sent = tick_time(k);
+      m.receive(p, tick_time(k));
     }
-    const Wrench w = m.tick(s, 3, at(k), kT);
+    const Wrench w = m.tick(s, 3, tick_time(k), kTick);
     m.rendered(w);
     return w.force_N.x();
   };
@@ -333,28 +333,28 @@ TEST(SlaveEndpoint, HoldsItsPoseWhileTheMasterIsGone) {
     ChannelSettings cs;
     cs.kind = kind;
     SlaveEndpoint e(cs);
-    EXPECT_FALSE(e.command(at(0), kT).valid);
+    EXPECT_FALSE(e.command(tick_time(0), kTick).valid);
     MasterPacket p;
     for (int k = 0; k < 100; ++k) {
       p.stamp.seq = k + 1;
-      p.stamp.sent = at(k);
+      p.stamp.sent = tick_time(k);
       p.position_m = Vec3(0.0001 * k, 0, 0);
       p.velocity_m_s = Vec3(0.1, 0, 0);
       // the master's wave for its motion (what its end would send with no force)
       const double b = cs.wave_impedance_N_s_m;
       p.channel.wave = {std::sqrt(2 * b) * 0.1 / 2, 0, 0, 0, 0, 0};
-      p.channel.period_s = kT;
+      p.channel.period_s = kTick;
       p.channel.energy_in_J = 1.0;  // plenty to spend
-      e.receive(p, at(k));
-      const devices::DeviceSample& c = e.command(at(k), kT);
-      e.returned(Wrench{}, c.position_m, c.orientation, {}, 0, at(k), kT);
+      e.receive(p, tick_time(k));
+      const devices::DeviceSample& c = e.command(tick_time(k), kTick);
+      e.returned(Wrench{}, c.position_m, c.orientation, {}, 0, tick_time(k), kTick);
     }
-    const Vec3 last = e.command(at(100), kT).position_m;
+    const Vec3 last = e.command(tick_time(100), kTick).position_m;
     EXPECT_GT(last.x(), 0.003);  // it followed
     for (int k = 151; k < 300; ++k) {
-      const devices::DeviceSample& c = e.command(at(k), kT);
+      const devices::DeviceSample& c = e.command(tick_time(k), kTick);
       ASSERT_TRUE(c.valid);
-      EXPECT_EQ(c.position_m, e.command(at(151), kT).position_m);
+      EXPECT_EQ(c.position_m, e.command(tick_time(151), kTick).position_m);
       EXPECT_EQ(c.velocity_m_s, Vec3::Zero());
     }
   }

@@ -52,12 +52,13 @@ class Wire : public ::testing::Test {
         "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><General><Interfaces>"
         "<NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
         "<Discovery><ParticipantIndex>none</ParticipantIndex><Peers/></Discovery></Domain></CycloneDDS>";
-    dds_create_domain(domain_, xml);
+    domain_handle_ = dds_create_domain(domain_, xml);
     participant_ = dds_create_participant(domain_, nullptr, nullptr);
     ASSERT_GT(participant_, 0) << dds_strretcode(participant_);
   }
   void TearDown() override {
     if (participant_ > 0) dds_delete(participant_);
+    if (domain_handle_ > 0) dds_delete(domain_handle_);
   }
   // the bytes of `sample` as a reader of `desc` on `topic` receives them
   Bytes wire(const dds_topic_descriptor_t* desc, const char* topic, const void* sample, std::string& type_name) {
@@ -87,6 +88,7 @@ class Wire : public ::testing::Test {
   }
 
   dds_domainid_t domain_ = 0;
+  dds_entity_t domain_handle_ = 0;
   dds_entity_t participant_ = 0;
 };
 
