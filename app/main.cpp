@@ -134,7 +134,8 @@ int falconry_main(int argc, char** argv) {
   experiment_cmd->add_flag("--same-site", experiment.plan.same_site,
                            "needle: every insertion through the first one's hole (default: a new site each time)");
   experiment_cmd->add_flag("--session-csv", experiment.session_csv,
-                           "also write every tick's every column to session.csv (10-20 MB; the figures do not need it)");
+                           "also write every tick's every column to session.csv (teleop-delay: "
+                           "session_<channel>_<delay>ms.csv for each run; 10-20 MB each; the figures do not need it)");
   auto* demo_cmd = cli.add_subcommand("demo", "a gain-tuning demo, headless: a CSV, a picture and a summary (--list names them)");
   demo_cmd->fallthrough();
   app::DemoOptions demo;
@@ -168,6 +169,7 @@ int falconry_main(int argc, char** argv) {
   app::TeleopOptions teleop;
   teleop_cmd->add_option("role", teleop.role, "master or slave")->required()->check(CLI::IsMember({"master", "slave"}));
   teleop_cmd->add_option("--domain", teleop.dds.domain, "the DDS domain id (ROS_DOMAIN_ID), 0 to 232")
+      ->check(decimal)
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   std::string teleop_channel = "tdpa";
@@ -191,6 +193,7 @@ int falconry_main(int argc, char** argv) {
   double teleop_deadline_ms = 1e3 * to_seconds(teleop.link.channel.deadline);
   teleop_cmd->add_option("--deadline-ms", teleop_deadline_ms,
                          "the link is down when its newest sample is older than this: the master's force goes to zero")
+      ->check(decimal)
       ->check(CLI::Range(5.0, 2000.0))
       ->capture_default_str();
   double teleop_delay_ms = 0.0, teleop_jitter_ms = 0.0, teleop_reorder_ms = 1e3 * teleop.link.impairment.reorder_s;
@@ -421,6 +424,14 @@ int falconry_main(int argc, char** argv) {
     return 2;
   }
   if (run_cmd->parsed()) return written(app::run_falcon(run, std::cout, std::cerr));
+  if (teleop_cmd->parsed() &&
+      refuse({"--clock", "--spin", "--no-panel", "--ui-map"},
+             "is not for 'teleop' (both ends run on the real clock, and the master's window as it is); drop it"))
+    return 2;
+  if (teleop_cmd->parsed() && teleop.role == "slave" &&
+      refuse({"--frames", "--screenshot", "--firmware", "--serial"},
+             "is the master's (the slave has no window and no device); drop it"))
+    return 2;
   if (teleop_cmd->parsed()) {
     teleop.config = run.config;
     teleop.scene = cli.count("--scene") ? scene : "needle";

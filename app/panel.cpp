@@ -506,15 +506,16 @@ void draw_panel(Session& session, PanelState& st, const engine::HapticSnapshot* 
   if (s && s->link.active && ImGui::CollapsingHeader("Link", ImGuiTreeNodeFlags_DefaultOpen)) {
     const engine::LinkFigures& l = s->link;
     ImGui::TextWrapped("%s", scenes::link_line(l).c_str());
-    ImGui::TextWrapped("%llu packets from the %s: %llu lost, %llu reordered; down %llu time%s",
+    ImGui::TextWrapped("%llu packets from the %s: %llu lost, %llu reordered; down %llu time%s; %llu session%s",
                        static_cast<unsigned long long>(l.received), l.slave ? "master" : "slave",
                        static_cast<unsigned long long>(l.lost), static_cast<unsigned long long>(l.reordered),
-                       static_cast<unsigned long long>(l.drops), l.drops == 1 ? "" : "s");
+                       static_cast<unsigned long long>(l.drops), l.drops == 1 ? "" : "s",
+                       static_cast<unsigned long long>(l.sessions), l.sessions == 1 ? "" : "s");
     // the passivity layer's books: what entered and left this end's port, and what the other end put in
     ImGui::TextWrapped("energy here: in %.1f mJ, out %.1f mJ; the other end's in %.1f mJ", 1e3 * l.energy_in_J,
                        1e3 * l.energy_out_J, 1e3 * l.remote_in_J);
     if (l.channel == static_cast<std::uint8_t>(engine::ChannelKind::kTdpa) && !l.slave)
-      ImGui::TextWrapped("TDPA damper now %.1f N s/m", l.damping_N_s_m);
+      ImGui::TextWrapped("TDPA holding back %.3f N now", l.held_back_N);
     if (l.share < 1.0 && l.up && !l.slave) ImGui::TextWrapped("force ramping back: %.0f %%", 100.0 * l.share);
   }
   if (ImGui::CollapsingHeader("Device status", ImGuiTreeNodeFlags_DefaultOpen)) {

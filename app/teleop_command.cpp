@@ -68,6 +68,8 @@ class PeerWatch {
         }
         if (theirs.state != last_state && theirs.state == "leaving")
           out_ << "teleop: the " << theirs.role << " has left\n" << std::flush;
+        if (theirs.state != last_state && theirs.state == "starting")
+          out_ << "teleop: the " << theirs.role << " is starting its device\n" << std::flush;
         last_state = theirs.state;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -79,6 +81,33 @@ class PeerWatch {
   std::ostream& err_;
   std::atomic<bool> stop_{false}, mismatched_{false}, seen_{false};
   std::thread thread_;
+};
+
+// Says when the link goes down and comes back (the status line says how it is once a second).
+class LinkWatch {
+ public:
+  LinkWatch(const char* me, const char* other, Nanos deadline, std::ostream& out)
+      : me_(me), other_(other), deadline_ms_(1e3 * to_seconds(deadline)), out_(out) {}
+  void see(const engine::LinkFigures& l) {
+    if (l.up && !up_) {
+      out_ << "teleop " << me_ << ": the link is up" << (l.sessions > 1 ? " again, a new " + std::string(other_) : "")
+           << (ever_ ? std::string() : "") << '\n'
+           << std::flush;
+      ever_ = true;
+    } else if (!l.up && up_) {
+      out_ << "teleop " << me_ << ": the link is down: nothing from the " << other_ << " for " << deadline_ms_
+           << " ms (" << (std::string(me_) == "master" ? "no force" : "holding the pose") << ")\n"
+           << std::flush;
+    }
+    up_ = l.up;
+  }
+
+ private:
+  const char* me_;
+  const char* other_;
+  double deadline_ms_;
+  std::ostream& out_;
+  bool up_ = false, ever_ = false;
 };
 
 std::string link_summary(const engine::LinkFigures& l, const char* other) {
@@ -129,11 +158,14 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   int code = 0;
   {
     PeerWatch watch(link, info_of(o, "slave", "running"), out, err);
+    LinkWatch changes("slave", "master", o.link.channel.deadline, out);
     auto next = std::chrono::steady_clock::now();
     while (runtime.running() && !interrupted()) {
       next += std::chrono::seconds(1);
-      while (std::chrono::steady_clock::now() < next && runtime.running() && !interrupted())
+      while (std::chrono::steady_clock::now() < next && runtime.running() && !interrupted()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        changes.see(runtime.latest().link);
+      }
       const engine::HapticSnapshot& s = runtime.latest();
       out << "teleop slave: " << scenes::link_line(s.link) << '\n' << std::flush;
     }
@@ -143,6 +175,11 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   runtime.stop();
   const engine::HapticSnapshot& s = runtime.latest();
   out << "teleop slave: " << link_summary(s.link, "master") << '\n';
+  if (s.link.foreign) {
+    err << "falconry: a second master sent on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
+        << "/ (" << s.link.foreign << " of its packets ignored): stop it, or give each pair its own --namespace\n";
+    code = 2;
+  }
   const auto* remote = static_cast<const scenes::RemoteSlaveScene*>(scene.get());
   out << "teleop slave: " << remote->params_taken() << " parameter set" << (remote->params_taken() == 1 ? "" : "s")
       << " from the master applied\n";
@@ -160,7 +197,8 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
 int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std::ostream& err) {
   const scenes::SceneKind* base = scenes::find_scene(o.scene);
   const scenes::SceneKind kind = scenes::remote_master_kind(*base, link, o.link);
-  link.announce(info_of(o, "master", "running"));
+  // "starting" while the device comes up (homing takes seconds), "running" once its loop runs
+  link.announce(info_of(o, "master", o.headless ? "starting" : "running"));
   PeerWatch watch(link, info_of(o, "master", "running"), out, err);
   out << "teleop master: " << o.scene << " on a remote slave, domain " << o.dds.domain << ", topics under rt/"
       << o.dds.topic_namespace << "/, the " << to_string(o.link.channel.kind) << " channel; link impairment "
@@ -192,7 +230,7 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   so.record_csv = o.config.out / "teleop_master.csv";
   if (o.record) so.keep_every = 1000;
   if (o.operator_kind == "still") so.script = [](double) { return devices::HandPose(); };
-  else so.script = teleop_strokes(0.012);
+  else so.script = teleop_strokes(kTeleopStrokeDepth_m);
   Session session(so);
   std::string error;
   if (!session.open(o.scene, o.device, error)) {
@@ -205,12 +243,16 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
     link.announce(info_of(o, "master", "leaving"));
     return 2;
   }
+  link.announce(info_of(o, "master", "running"));
   std::thread status([&] {
+    LinkWatch changes("master", "slave", o.link.channel.deadline, out);
     auto next = std::chrono::steady_clock::now();
     while (session.running()) {
       next += std::chrono::seconds(1);
-      while (std::chrono::steady_clock::now() < next && session.running())
+      while (std::chrono::steady_clock::now() < next && session.running()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (const engine::HapticSnapshot* s = session.latest()) changes.see(s->link);
+      }
       if (const engine::HapticSnapshot* s = session.latest()) {
         last = s->link;
         out << "teleop master: " << scenes::link_line(s->link) << "  force " << s->force_N.norm() << " N\n"
@@ -222,10 +264,19 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   status.join();
   link.announce(info_of(o, "master", "leaving"));
   out << "teleop master: " << link_summary(last, "slave") << '\n';
+  if (last.foreign) {
+    err << "falconry: a second slave answered on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
+        << "/ (" << last.foreign << " of its packets ignored): stop it, or give each pair its own --namespace\n";
+    if (code == 0) code = 2;
+  }
   if (!watch.seen()) {
     err << "falconry: no slave answered on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
-        << "/; start 'falconry teleop slave --domain " << o.dds.domain << "' (on the other machine, with the same "
-        << "--namespace), and see docs/network.md if it runs and is not found\n";
+        << "/; start 'falconry teleop slave --domain " << o.dds.domain
+        << (o.dds.topic_namespace != engine::net::DdsOptions{}.topic_namespace ? " --namespace " + o.dds.topic_namespace
+                                                                               : std::string())
+        << (o.dds.loopback ? " --loopback" : "") << (o.scene != "needle" ? " --scene " + o.scene : std::string())
+        << "'" << (o.dds.loopback ? "" : " on the other machine")
+        << ", and see docs/network.md if it runs and is not found\n";
     if (code == 0) code = 2;
   }
   return watch.mismatched() ? 2 : code;
@@ -235,7 +286,8 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
 
 devices::PoseTrajectory teleop_strokes(double depth_m) {
   return [depth_m](double t) {
-    constexpr double kHold = 1.0, kStroke = 4.0;
+    // held still while the device homes (about 3 s) and a second after, so the scene homes where the strokes start
+    constexpr double kHold = 4.0, kStroke = 4.0;
     double z = 0.0;
     if (t > kHold) {
       const double phase = std::fmod(t - kHold, 2.0 * kStroke) / kStroke;  // 0..2
@@ -258,6 +310,15 @@ int run_teleop(const TeleopOptions& o, std::ostream& out, std::ostream& err) {
   }
   if (const std::string bad = o.link.impairment.check(); !bad.empty()) {
     err << "falconry: " << bad << '\n';
+    return 2;
+  }
+  const double deadline_ms = 1e3 * to_seconds(o.link.channel.deadline);
+  if (!(deadline_ms >= 5.0 && deadline_ms <= 2000.0)) {
+    err << "falconry: --deadline-ms must be 5 to 2000\n";
+    return 2;
+  }
+  if (!(o.link.channel.wave_impedance_N_s_m >= 0.5 && o.link.channel.wave_impedance_N_s_m <= 200.0)) {
+    err << "falconry: --wave-impedance must be 0.5 to 200 N s/m\n";
     return 2;
   }
   if (!(o.duration_s >= 0.0) || !std::isfinite(o.duration_s)) {

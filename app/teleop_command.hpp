@@ -45,7 +45,10 @@ struct TeleopOptions {
 int run_teleop(const TeleopOptions& options, std::ostream& out, std::ostream& err);
 
 // The headless master's scripted hand: strokes of `depth_m` straight down
-// and back up, 4 s each way, after a second held still (the scene homes).
+// and back up, 4 s each way, after 4 s held still (the device homes, then the scene).
 devices::PoseTrajectory teleop_strokes(double depth_m);
+// how deep: the needle's home is 10 mm above the skin and the experiment's
+// insertions go 25 mm below it (scenes/needle/needle_player.hpp)
+inline constexpr double kTeleopStrokeDepth_m = 0.035;
 
 }  // namespace falconry::app

@@ -146,6 +146,22 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     err << "falconry: --scheme must be uncoupled or coupled (got '" << o.scheme << "')\n";
     return 2;
   }
+  if (!(o.channel.wave_impedance_N_s_m >= 0.5 && o.channel.wave_impedance_N_s_m <= 200.0)) {
+    err << "falconry: --wave-impedance must be 0.5 to 200 N s/m\n";
+    return 2;
+  }
+  for (std::size_t i = 0; i < o.delays_ms.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.delays_ms[i] == o.delays_ms[j]) {
+        err << "falconry: --delays gives " << o.delays_ms[i] << " twice; give each delay once\n";
+        return 2;
+      }
+  for (std::size_t i = 0; i < o.channels.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.channels[i] == o.channels[j]) {
+        err << "falconry: --channel gives " << engine::to_string(o.channels[i]) << " twice; give each channel once\n";
+        return 2;
+      }
   if (const std::string bad = o.impairment.check(); !bad.empty()) {
     err << "falconry: " << bad << '\n';
     return 2;

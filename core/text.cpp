@@ -103,6 +103,8 @@ std::vector<std::string> split_list(std::string_view text) {
 }
 
 bool parse_number(std::string_view text, double& value) {
+  // decimal only: strtod would also read hex (0x10), inf and nan
+  if (text.find_first_of("xXiInN") != std::string_view::npos) return false;
   const std::string s(text);
   const char* begin = s.c_str();
   while (*begin == ' ' || *begin == '\t') ++begin;

@@ -21,7 +21,8 @@ bool has_control_character(std::string_view text);
 // "0, 5,20" as {"0", "5", "20"}: split at commas, each item's spaces trimmed
 // (an empty item is kept, empty, for the caller to refuse)
 std::vector<std::string> split_list(std::string_view text);
-// the whole of `text` as a finite number (spaces around it allowed); false otherwise
+// the whole of `text` as a finite decimal number (spaces around it allowed;
+// no hex, inf or nan); false otherwise
 bool parse_number(std::string_view text, double& value);
 
 }  // namespace falconry

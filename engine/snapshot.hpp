@@ -74,9 +74,11 @@ struct LinkFigures {
   double jitter_s = 0.0;     // RFC 3550's
   double age_s = -1.0;       // of the newest sample (-1: none yet)
   std::uint64_t received = 0, lost = 0, reordered = 0, drops = 0;
+  std::uint64_t foreign = 0;   // packets from a second end on the same topics, ignored
+  std::uint64_t sessions = 0;  // runs of the other end seen (a restart is another)
   double energy_in_J = 0.0, energy_out_J = 0.0;  // through this end's port
   double remote_in_J = 0.0;                      // what the other end says entered there
-  double damping_N_s_m = 0.0;                    // the master's TDPA damper this tick
+  double held_back_N = 0.0;                      // the force the master's TDPA took away this tick
   double drift_m = 0.0;                          // the slave's command behind the master's pose
   double share = 0.0;                            // the master's force ramp after the link returns
   std::array<double, 3> remote_force_N{};        // the slave's wrench as it arrived (master units)

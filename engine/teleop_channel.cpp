@@ -1,6 +1,8 @@
 #include "engine/teleop_channel.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <random>
 #include <cmath>
 
 #include "core/low_pass.hpp"
@@ -64,29 +66,55 @@ bool parse_channel(std::string_view name, ChannelKind& kind) {
 
 // --- LinkMonitor ---
 
-bool LinkMonitor::arrive(const PacketStamp& stamp, Nanos now) {
+std::uint64_t new_session_id() {
+  static std::atomic<std::uint64_t> counter{0};
+  std::random_device rd;
+  const std::uint64_t id = (std::uint64_t{rd()} << 32) ^ rd() ^ (counter.fetch_add(1) * 0x9E3779B97F4A7C15ull);
+  return id ? id : 1;
+}
+
+LinkMonitor::Arrival LinkMonitor::arrive(const PacketStamp& stamp, Nanos now) {
+  Arrival what = Arrival::kUse;
+  if (following_ && stamp.session != peer_session_) {
+    // another end while ours is up: not followed
+    if (!down(now)) {
+      ++foreign_;
+      return Arrival::kForeign;
+    }
+    // ours has gone: this is its successor (a restart)
+    lost_before_ += lost();
+    session_received_ = 0;
+    what = Arrival::kNewSession;
+  }
+  if (!following_) what = Arrival::kNewSession;
+  if (what == Arrival::kNewSession) {
+    following_ = true;
+    peer_session_ = stamp.session;
+    ++sessions_;
+    first_seq_ = stamp.seq;
+    newest_ = PacketStamp{};
+  }
   const double transit = to_seconds(now - stamp.sent);
-  if (received_ > 0) {
+  if (session_received_ > 0) {
     // RFC 3550 section 6.4.1: J += (|D| - J) / 16, D the change in transit time
     jitter_s_ += (std::abs(transit - last_transit_s_) - jitter_s_) / 16.0;
-  } else {
-    first_seq_ = stamp.seq;
   }
   last_transit_s_ = transit;
   ++received_;
-  if (received_ > 1 && stamp.seq <= newest_.seq) {
+  ++session_received_;
+  if (session_received_ > 1 && stamp.seq <= newest_.seq) {
     ++reordered_;
-    return false;
+    return Arrival::kLate;
   }
   newest_ = stamp;
   last_arrival_ = now;
-  return true;
+  return what;
 }
 
 std::uint64_t LinkMonitor::lost() const {
-  if (received_ == 0) return 0;
+  if (session_received_ == 0) return lost_before_;
   const std::uint64_t expected = newest_.seq - first_seq_ + 1;
-  return expected > received_ ? expected - received_ : 0;
+  return lost_before_ + (expected > session_received_ ? expected - session_received_ : 0);
 }
 
 void LinkMonitor::echo(const PacketStamp& stamp, Nanos now) {
@@ -126,17 +154,31 @@ std::array<double, 6> WaveReceiver::take(double period_s) {
 
 // --- MasterEndpoint ---
 
-MasterEndpoint::MasterEndpoint(const ChannelSettings& settings) : settings_(settings), monitor_(settings.deadline) {}
+MasterEndpoint::MasterEndpoint(const ChannelSettings& settings) : settings_(settings), monitor_(settings.deadline) {
+  out_.stamp.session = new_session_id();
+}
+
+void MasterEndpoint::restart_books() {
+  energy_ = ChannelEnergy{};
+  wave_ = WaveReceiver{};
+  share_ = 0.0;
+}
 
 void MasterEndpoint::receive(const SlavePacket& p, Nanos now) {
-  if (!monitor_.arrive(p.stamp, now)) return;
+  const LinkMonitor::Arrival a = monitor_.arrive(p.stamp, now);
+  if (a == LinkMonitor::Arrival::kLate || a == LinkMonitor::Arrival::kForeign) return;
+  // a slave's first packet: the books start with it (nothing exchanged with
+  // it yet; what went before, with no slave or another, is no budget of its)
+  if (a == LinkMonitor::Arrival::kNewSession) restart_books();
   monitor_.echo(p.stamp, now);
   echo_arrival_ = now;
   newest_ = p;
   received_ = Wrench{p.force_N, p.torque_Nm};
-  energy_.remote_in_J = p.channel.energy_in_J;
-  energy_.remote_in_rotation_J = p.channel.energy_in_rotation_J;
-  wave_.arrive(p.channel.wave, p.channel.period_s);
+  // its energy counts once its books are against this session
+  const bool ours = p.stamp.peer_session == out_.stamp.session;
+  energy_.remote_in_J = ours ? p.channel.energy_in_J : 0.0;
+  energy_.remote_in_rotation_J = ours ? p.channel.energy_in_rotation_J : 0.0;
+  if (ours) wave_.arrive(p.channel.wave, p.channel.period_s);
 }
 
 Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, double T) {
@@ -165,7 +207,7 @@ Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, 
   share_ = down ? 0.0 : std::min(1.0, share_ + (settings_.ramp_s > 0.0 ? T / settings_.ramp_s : 1.0));
   const Vec3 v = velocity_, w = angular_velocity_;
   Wrench out;
-  damping_N_s_m_ = damping_Nm_s_rad_ = 0.0;
+  damping_N_s_m_ = damping_Nm_s_rad_ = held_back_N_ = 0.0;
   const double b = settings_.wave_impedance_N_s_m, br = settings_.wave_impedance_Nm_s_rad;
   switch (settings_.kind) {
     case ChannelKind::kDirect:
@@ -178,6 +220,7 @@ Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, 
       // no more may leave here than the slave has put in (ahead of this
       // period, by the motion the device reports now)
       damping_N_s_m_ = master_damper(out.force_N, v * T, T, energy_.remote_in_J - energy_.translation.out_J);
+      held_back_N_ = damping_N_s_m_ * v.norm();
       damping_Nm_s_rad_ =
           master_damper(out.torque_Nm, w * T, T, energy_.remote_in_rotation_J - energy_.rotation.out_J);
       break;
@@ -200,6 +243,7 @@ Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, 
   MasterPacket& p = out_;
   p.stamp.seq += 1;
   p.stamp.sent = now;
+  p.stamp.peer_session = monitor_.peer_session();
   p.stamp.echo_seq = monitor_.newest().seq;
   p.stamp.echo_sent = monitor_.newest().sent;
   p.stamp.echo_held = monitor_.ever() ? now - echo_arrival_ : Nanos{0};
@@ -229,16 +273,26 @@ void MasterEndpoint::rendered(const Wrench& w) {
 
 // --- SlaveEndpoint ---
 
-SlaveEndpoint::SlaveEndpoint(const ChannelSettings& settings) : settings_(settings), monitor_(settings.deadline) {}
+SlaveEndpoint::SlaveEndpoint(const ChannelSettings& settings) : settings_(settings), monitor_(settings.deadline) {
+  out_.stamp.session = new_session_id();
+}
 
 void SlaveEndpoint::receive(const MasterPacket& p, Nanos now) {
-  if (!monitor_.arrive(p.stamp, now)) return;
+  const LinkMonitor::Arrival a = monitor_.arrive(p.stamp, now);
+  if (a == LinkMonitor::Arrival::kLate || a == LinkMonitor::Arrival::kForeign) return;
+  if (a == LinkMonitor::Arrival::kNewSession) {
+    // a new master: the books start again; the command goes on from the pose
+    // it holds (the TDPA brings it to the new master's as energy allows)
+    energy_ = ChannelEnergy{};
+    wave_ = WaveReceiver{};
+  }
   monitor_.echo(p.stamp, now);
   echo_arrival_ = now;
   newest_ = p;
-  energy_.remote_in_J = p.channel.energy_in_J;
-  energy_.remote_in_rotation_J = p.channel.energy_in_rotation_J;
-  wave_.arrive(p.channel.wave, p.channel.period_s);
+  const bool ours = p.stamp.peer_session == out_.stamp.session;
+  energy_.remote_in_J = ours ? p.channel.energy_in_J : 0.0;
+  energy_.remote_in_rotation_J = ours ? p.channel.energy_in_rotation_J : 0.0;
+  if (ours) wave_.arrive(p.channel.wave, p.channel.period_s);
   if (!started_) {
     // the command starts where the master is
     sample_.position_m = p.position_m;
@@ -311,6 +365,7 @@ void SlaveEndpoint::returned(const Wrench& w, const Vec3& tool_p, const Eigen::Q
   SlavePacket& p = out_;
   p.stamp.seq += 1;
   p.stamp.sent = now;
+  p.stamp.peer_session = monitor_.peer_session();
   p.stamp.echo_seq = monitor_.newest().seq;
   p.stamp.echo_sent = monitor_.newest().sent;
   p.stamp.echo_held = monitor_.ever() ? now - echo_arrival_ : Nanos{0};
@@ -338,6 +393,8 @@ LinkFigures monitor_figures(const LinkMonitor& m, const ChannelSettings& c, cons
   f.lost = m.lost();
   f.reordered = m.reordered();
   f.drops = m.drops();
+  f.foreign = m.foreign();
+  f.sessions = m.sessions();
   f.energy_in_J = e.translation.in_J;
   f.energy_out_J = e.translation.out_J;
   f.remote_in_J = e.remote_in_J;
@@ -347,7 +404,7 @@ LinkFigures monitor_figures(const LinkMonitor& m, const ChannelSettings& c, cons
 
 LinkFigures link_figures(const MasterEndpoint& m, Nanos now) {
   LinkFigures f = monitor_figures(m.monitor(), m.settings(), m.energy(), now);
-  f.damping_N_s_m = m.damping_N_s_m();
+  f.held_back_N = m.held_back_N();
   f.share = m.share();
   for (int i = 0; i < 3; ++i) f.remote_force_N[static_cast<std::size_t>(i)] = m.received_wrench().force_N[i];
   return f;

@@ -76,6 +76,12 @@ struct ChannelSettings {
 
 // what each end puts in every packet for the other's link figures
 struct PacketStamp {
+  // the sender's run, drawn at random when it starts: a restarted end is a
+  // new session, whose sequence starts again from 1
+  std::uint64_t session = 0;
+  // the other end's session this sender's books are against (0: none yet):
+  // its energy packet counts only for the session it names
+  std::uint64_t peer_session = 0;
   std::uint64_t seq = 0;  // 1, 2, ... a tick
   Nanos sent{0};          // the sender's clock
   // the newest packet the sender had from the other end: its stamp, and how
@@ -133,13 +139,30 @@ struct CouplingInfo {
   double depth_m = 0.0;
 };
 
+// a session id for an end starting now (random, never 0)
+std::uint64_t new_session_id();
+
 // One end's view of the link: what arrives, judged against what was sent.
+// It follows one session of the other end: a packet of another session is
+// a second end on the same topics while this one is up (counted as foreign,
+// and dropped), or the other end restarted once this one has gone past its
+// deadline (a new session: its counts start again).
 class LinkMonitor {
  public:
   explicit LinkMonitor(Nanos deadline = ChannelSettings{}.deadline) : deadline_(deadline) {}
-  // a packet arrived at `now`: true when it is the newest yet (use it), false
-  // when an older one overtook it (counted as reordered, and dropped)
-  bool arrive(const PacketStamp& stamp, Nanos now);
+  enum class Arrival {
+    kUse,         // the newest of the session: use it
+    kNewSession,  // the first of a new session of the other end: start its books again, then use it
+    kLate,        // an older one overtook it: counted as reordered, dropped
+    kForeign,     // from another end than the one followed: counted, dropped
+  };
+  // a packet arrived at `now`
+  Arrival arrive(const PacketStamp& stamp, Nanos now);
+  // the other end's session followed (0 before the first packet)
+  std::uint64_t peer_session() const { return peer_session_; }
+  // sessions of the other end seen (a restart makes another), packets from a second end
+  std::uint64_t sessions() const { return sessions_; }
+  std::uint64_t foreign() const { return foreign_; }
   // the round trip of a packet of ours the other end echoed, arriving `now`
   void echo(const PacketStamp& stamp, Nanos now);
 
@@ -170,6 +193,10 @@ class LinkMonitor {
   Nanos last_arrival_{0};
   double last_transit_s_ = 0.0;
   std::uint64_t first_seq_ = 0, received_ = 0, reordered_ = 0, drops_ = 0;
+  std::uint64_t peer_session_ = 0, sessions_ = 0, foreign_ = 0;
+  bool following_ = false;
+  std::uint64_t lost_before_ = 0;  // the sessions before this one's
+  std::uint64_t session_received_ = 0;
   double jitter_s_ = 0.0;
   double delay_s_ = -1.0, round_trip_s_ = -1.0;
   bool was_down_ = false;
@@ -221,11 +248,17 @@ class MasterEndpoint {
   // the TDPA's damper this tick (0 when it was not needed)
   double damping_N_s_m() const { return damping_N_s_m_; }
   double damping_Nm_s_rad() const { return damping_Nm_s_rad_; }
+  // the force the damper took away this tick (alpha |v|: the damping alone
+  // says little near a still hand, where alpha is large and its force small)
+  double held_back_N() const { return held_back_N_; }
   // the slave's wrench as it arrived, before the channel (what a transparent link would display)
   const Wrench& received_wrench() const { return received_; }
   const SlavePacket& newest() const { return newest_; }
+  std::uint64_t session() const { return out_.stamp.session; }
 
  private:
+  // a new session of the slave: this end's books start again with it
+  void restart_books();
   ChannelSettings settings_;
   LinkMonitor monitor_;
   MasterPacket out_;
@@ -239,7 +272,7 @@ class MasterEndpoint {
   Vec3 velocity_ = Vec3::Zero(), angular_velocity_ = Vec3::Zero();
   bool has_pose_ = false;
   double share_ = 0.0;
-  double damping_N_s_m_ = 0.0, damping_Nm_s_rad_ = 0.0;
+  double damping_N_s_m_ = 0.0, damping_Nm_s_rad_ = 0.0, held_back_N_ = 0.0;
   Nanos echo_arrival_{0};
 };
 
@@ -268,6 +301,7 @@ class SlaveEndpoint {
   // and the wave's drift) [m, rad]
   double drift_m() const { return (newest_.position_m - sample_.position_m).norm(); }
   const MasterPacket& newest() const { return newest_; }
+  std::uint64_t session() const { return out_.stamp.session; }
 
  private:
   ChannelSettings settings_;

@@ -1,6 +1,7 @@
 #include "engine/net/dds_link.hpp"
 
 #include <dds/dds.h>
+#include <netdb.h>
 #include <pthread.h>
 #include <sched.h>
 
@@ -8,6 +9,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -17,6 +19,7 @@
 #include <thread>
 
 #include "core/exchange.hpp"
+#include "core/text.hpp"
 
 #include <falconry_messages.h>
 #include <ros_messages.h>
@@ -62,6 +65,8 @@ Eigen::Quaterniond get(const geometry_msgs_msg_dds__Quaternion_& q) {
 }
 
 void put_stamp(ChannelState& c, const PacketStamp& s) {
+  c.session = s.session;
+  c.peer_session = s.peer_session;
   c.seq = s.seq;
   c.sent_ns = s.sent.count();
   c.echo_seq = s.echo_seq;
@@ -70,6 +75,8 @@ void put_stamp(ChannelState& c, const PacketStamp& s) {
 }
 PacketStamp get_stamp(const ChannelState& c) {
   PacketStamp s;
+  s.session = c.session;
+  s.peer_session = c.peer_session;
   s.seq = c.seq;
   s.sent = Nanos{c.sent_ns};
   s.echo_seq = c.echo_seq;
@@ -121,6 +128,10 @@ TopicNames topic_names(const std::string& ns) {
 
 std::string check_namespace(const std::string& ns) {
   if (ns.empty()) return "the topic namespace is empty; give one such as 'falconry' or 'lab/falconry'";
+  if (ns.size() > kMaxNamespace)
+    return "the topic namespace is " + std::to_string(ns.size()) + " characters long; give at most " +
+           std::to_string(kMaxNamespace);
+  if (ns.front() == '/') return "the topic namespace starts with '/'; give it without (rt/ and the '/' are added)";
   bool start = true;
   for (char c : ns) {
     const bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
@@ -131,7 +142,7 @@ std::string check_namespace(const std::string& ns) {
       continue;
     }
     if (!letter && !digit)
-      return "the topic namespace '" + ns + "' holds '" + std::string(1, c) +
+      return "the topic namespace '" + printable(ns) + "' holds '" + printable(std::string(1, c)) +
              "'; ROS 2 names take letters, digits, '_' and '/'";
     if (start && digit) return "a part of the topic namespace '" + ns + "' starts with a digit; ROS 2 names may not";
     start = false;
@@ -150,9 +161,14 @@ std::string mismatch(const SessionInfo& a, const SessionInfo& b) {
   if (a.channel == ChannelKind::kWave &&
       (a.wave_impedance_N_s_m != b.wave_impedance_N_s_m || a.wave_impedance_Nm_s_rad != b.wave_impedance_Nm_s_rad))
     return "the two ends' wave impedances differ: give both the same --wave-impedance";
-  if (a.rate_hz != b.rate_hz)
-    return "the other end runs at " + std::to_string(static_cast<int>(b.rate_hz)) + " Hz, this one at " +
-           std::to_string(static_cast<int>(a.rate_hz)) + " Hz: give both the same --rate";
+  if (a.rate_hz != b.rate_hz) {
+    char line[160];
+    std::snprintf(line, sizeof line, "the other end runs at %.10g Hz, this one at %.10g Hz: give both the same --rate",
+                  b.rate_hz, a.rate_hz);
+    return line;
+  }
+  if (!a.scene.empty() && !b.scene.empty() && a.scene != b.scene)
+    return "the other end runs the " + b.scene + " scene, this one " + a.scene + ": give both the same --scene";
   return {};
 }
 
@@ -304,11 +320,23 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
     error = bad;
     return nullptr;
   }
-  for (const std::string& p : o.peers)
-    if (p.empty() || p.find_first_of("<>\"&' ") != std::string::npos) {
-      error = "--peer '" + p + "' is not a host name or an address";
+  for (const std::string& p : o.peers) {
+    if (!p.empty() && p.front() == '-') {
+      error = "--peer '" + printable(p) + "' looks like a flag: give the other machine's host name or address after --peer";
       return nullptr;
     }
+    // an address or a name this machine can look up (IPv4: Cyclone's UDP here)
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    addrinfo* found = nullptr;
+    const bool bad_chars = p.empty() || p.find_first_of("<>\"&' \t\r\n:") != std::string::npos;
+    if (bad_chars || getaddrinfo(p.c_str(), nullptr, &hints, &found) != 0) {
+      if (found) freeaddrinfo(found);
+      error = "--peer '" + printable(p) + "' is not an IPv4 address or a host name this machine can look up";
+      return nullptr;
+    }
+    freeaddrinfo(found);
+  }
   auto impl = std::make_unique<Impl>();
   impl->options = o;
   impl->names = topic_names(o.topic_namespace);

@@ -65,7 +65,9 @@ struct TopicNames {
   std::string session, params;
 };
 TopicNames topic_names(const std::string& topic_namespace);
-// a namespace is a ROS 2 name: letters, digits and '_', '/' between parts; empty when sound
+// a namespace is a ROS 2 name: letters, digits and '_', '/' between parts,
+// at most kMaxNamespace characters; empty when sound
+inline constexpr std::size_t kMaxNamespace = 200;
 std::string check_namespace(const std::string& topic_namespace);
 
 // each end's part in a session

@@ -65,11 +65,15 @@ std::string link_line(const engine::LinkFigures& l) {
     std::snprintf(line, sizeof line, "LINK %s: %s", l.received ? "DOWN" : "WAITING FOR THE OTHER END",
                   l.slave ? "holding the pose" : "no force");
   } else {
-    std::snprintf(line, sizeof line, "link %s  delay %.2f ms  jitter %.2f ms  lost %llu  age %.1f ms",
+    std::snprintf(line, sizeof line, "link %s  delay %.2f ms  jitter %.2f ms  lost %llu  reordered %llu  age %.1f ms",
                   engine::to_string(static_cast<engine::ChannelKind>(l.channel)), 1e3 * std::max(0.0, l.delay_s),
-                  1e3 * l.jitter_s, static_cast<unsigned long long>(l.lost), 1e3 * l.age_s);
+                  1e3 * l.jitter_s, static_cast<unsigned long long>(l.lost),
+                  static_cast<unsigned long long>(l.reordered), 1e3 * l.age_s);
   }
-  return line;
+  std::string text = line;
+  if (l.foreign)
+    text += "  IGNORING " + std::to_string(l.foreign) + " packets from a second " + (l.slave ? "master" : "slave");
+  return text;
 }
 
 std::vector<engine::SnapshotField> link_fields() {
@@ -84,7 +88,8 @@ std::vector<engine::SnapshotField> link_fields() {
   f.push_back({"link_energy_in_J", [](const HapticSnapshot& s) { return s.link.energy_in_J; }});
   f.push_back({"link_energy_out_J", [](const HapticSnapshot& s) { return s.link.energy_out_J; }});
   f.push_back({"link_remote_in_J", [](const HapticSnapshot& s) { return s.link.remote_in_J; }});
-  f.push_back({"link_damping_N_s_m", [](const HapticSnapshot& s) { return s.link.damping_N_s_m; }});
+  f.push_back({"link_held_back_N", [](const HapticSnapshot& s) { return s.link.held_back_N; }});
+  f.push_back({"link_foreign", [](const HapticSnapshot& s) { return static_cast<double>(s.link.foreign); }});
   f.push_back({"link_drift_m", [](const HapticSnapshot& s) { return s.link.drift_m; }});
   const char* axis[3] = {"x", "y", "z"};
   for (std::size_t i = 0; i < 3; ++i)

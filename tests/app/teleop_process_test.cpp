@@ -88,9 +88,9 @@ class TeleopProcesses : public ::testing::Test {
   std::vector<std::string> common(const std::string& role) {
     return {"teleop", role, "--loopback", "--domain", domain, "--namespace", ns};
   }
-  std::vector<std::string> slave(double seconds, std::vector<std::string> more = {}) {
+  std::vector<std::string> slave(double seconds, std::vector<std::string> more = {}, const char* out = "slave") {
     std::vector<std::string> a = common("slave");
-    a.insert(a.end(), {"--duration", std::to_string(seconds), "--out", (dir / "slave").string()});
+    a.insert(a.end(), {"--duration", std::to_string(seconds), "--out", (dir / out).string()});
     a.insert(a.end(), more.begin(), more.end());
     return a;
   }
@@ -161,7 +161,10 @@ TEST_F(TeleopProcesses, TheMastersForceIsZeroPastTheDeadlineWhenTheSlaveIsKilled
   EXPECT_GT(past, 500u) << "the slave was gone for two seconds";
   EXPECT_GT(forced, 1000u) << "the slave's force reached the hand before and after";
   EXPECT_GT(back, 1000u) << "the link came back with the new slave";
-  EXPECT_THAT(ml, HasSubstr("down 1 time"));
+  // the new slave is a new session, followed at once (not dropped as older than the old one's packets)
+  EXPECT_THAT(ml, HasSubstr("teleop master: the link is down: nothing from the slave for 20 ms (no force)"));
+  EXPECT_THAT(ml, HasSubstr("teleop master: the link is up again, a new slave"));
+  EXPECT_THAT(ml, HasSubstr(" 0 reordered"));
   EXPECT_THAT(ml, HasSubstr("device left at zero force"));
 }
 
@@ -189,6 +192,23 @@ TEST_F(TeleopProcesses, AnImpairedLinkDelaysAndLosesWhatItIsToldAndTheMasterStay
   EXPECT_LT(lost.back(), 600.0);
   (void)received;
   EXPECT_THAT(ml, HasSubstr("0 ticks at a force or torque limit"));
+}
+
+TEST_F(TeleopProcesses, ASecondSlaveOnTheSameTopicsIsIgnoredAndSaid) {
+  const pid_t s1 = spawn(slave(60), dir / "slave.log");
+  const pid_t m = spawn(master(10), dir / "master.log");
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  const pid_t s2 = spawn(slave(60, {}, "slave2"), dir / "slave2.log");
+  const int master_code = wait_exit(m);
+  kill(s1, SIGTERM);
+  kill(s2, SIGTERM);
+  wait_exit(s1);
+  wait_exit(s2);
+  const std::string ml = read_text(dir / "master.log");
+  EXPECT_EQ(master_code, 2) << ml;
+  EXPECT_THAT(ml, HasSubstr("falconry: a second slave answered on domain"));
+  EXPECT_THAT(ml, HasSubstr("stop it, or give each pair its own --namespace"));
+  EXPECT_THAT(ml, HasSubstr("device left at zero force"));
 }
 
 TEST_F(TeleopProcesses, EndsThatDisagreeOnTheChannelRefuseEachOther) {

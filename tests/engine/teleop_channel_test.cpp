@@ -15,8 +15,9 @@ namespace {
 constexpr double kTick = 1e-3;
 Nanos tick_time(int tick) { return Nanos{std::int64_t(tick) * 1'000'000}; }
 
-PacketStamp packet_stamp(std::uint64_t seq, Nanos sent) {
+PacketStamp packet_stamp(std::uint64_t seq, Nanos sent, std::uint64_t session = 1) {
   PacketStamp s;
+  s.session = session;
   s.seq = seq;
   s.sent = sent;
   return s;
@@ -26,16 +27,77 @@ TEST(LinkMonitor, CountsWhatWasSkippedAndDropsWhatCameLate) {
   LinkMonitor m(std::chrono::milliseconds(50));
   EXPECT_TRUE(m.down(tick_time(0)));
   EXPECT_FALSE(m.ever());
-  EXPECT_TRUE(m.arrive(packet_stamp(1, tick_time(0)), tick_time(1)));
-  EXPECT_TRUE(m.arrive(packet_stamp(2, tick_time(1)), tick_time(2)));
+  using A = LinkMonitor::Arrival;
+  EXPECT_EQ(m.arrive(packet_stamp(1, tick_time(0)), tick_time(1)), A::kNewSession);
+  EXPECT_EQ(m.arrive(packet_stamp(2, tick_time(1)), tick_time(2)), A::kUse);
   // 3 and 4 are late: 5 overtakes them
-  EXPECT_TRUE(m.arrive(packet_stamp(5, tick_time(4)), tick_time(5)));
+  EXPECT_EQ(m.arrive(packet_stamp(5, tick_time(4)), tick_time(5)), A::kUse);
   EXPECT_EQ(m.lost(), 2u);
-  EXPECT_FALSE(m.arrive(packet_stamp(3, tick_time(2)), tick_time(6)));
+  EXPECT_EQ(m.arrive(packet_stamp(3, tick_time(2)), tick_time(6)), A::kLate);
   EXPECT_EQ(m.reordered(), 1u);
   EXPECT_EQ(m.lost(), 1u);  // 3 came after all: only 4 is missing
   EXPECT_EQ(m.newest().seq, 5u);
   EXPECT_EQ(m.received(), 4u);
+}
+
+TEST(LinkMonitor, FollowsOneEndIgnoresASecondAndTakesARestartedOneOnceTheFirstIsGone) {
+  using A = LinkMonitor::Arrival;
+  LinkMonitor m(std::chrono::milliseconds(50));
+  for (int k = 1; k <= 100; ++k) ASSERT_NE(m.arrive(packet_stamp(k, tick_time(k), 11), tick_time(k)), A::kForeign);
+  // a second end on the same topics while the first is up: not followed
+  EXPECT_EQ(m.arrive(packet_stamp(1, tick_time(101), 22), tick_time(101)), A::kForeign);
+  EXPECT_EQ(m.arrive(packet_stamp(101, tick_time(101), 11), tick_time(101)), A::kUse);
+  EXPECT_EQ(m.foreign(), 1u);
+  EXPECT_EQ(m.peer_session(), 11u);
+  // the first end stops; after the deadline its successor (counting from 1 again) is taken up
+  EXPECT_EQ(m.arrive(packet_stamp(1, tick_time(140), 33), tick_time(140)), A::kForeign);
+  EXPECT_EQ(m.arrive(packet_stamp(1, tick_time(160), 33), tick_time(160)), A::kNewSession);
+  EXPECT_EQ(m.arrive(packet_stamp(2, tick_time(161), 33), tick_time(161)), A::kUse);
+  EXPECT_FALSE(m.down(tick_time(161)));
+  EXPECT_EQ(m.sessions(), 2u);
+  EXPECT_EQ(m.lost(), 0u);
+  EXPECT_EQ(m.newest().seq, 2u);
+}
+
+TEST(MasterEndpoint, ARestartedSlaveIsFeltAgainAndItsBooksStartFromNothing) {
+  ChannelSettings cs;
+  cs.kind = ChannelKind::kTdpa;
+  cs.ramp_s = 0.0;
+  MasterEndpoint m(cs);
+  devices::DeviceSample s;
+  s.valid = true;
+  auto run = [&](int from, int to, std::uint64_t session, double energy_in) {
+    SlavePacket p;
+    p.stamp.session = session;
+    p.stamp.peer_session = m.session();
+    p.force_N = Vec3(1, 0, 0);
+    p.channel.energy_in_J = energy_in;
+    for (int k = from; k < to; ++k) {
+      p.stamp.seq = static_cast<std::uint64_t>(k - from + 1);
+      p.stamp.sent = tick_time(k);
+      m.receive(p, tick_time(k));
+      m.rendered(m.tick(s, 3, tick_time(k), kTick));
+    }
+  };
+  run(0, 1000, 5, 7.0);
+  EXPECT_DOUBLE_EQ(m.energy().remote_in_J, 7.0);
+  // silence past the deadline, then a new slave counting from 1
+  for (int k = 1000; k < 1100; ++k) m.rendered(m.tick(s, 3, tick_time(k), kTick));
+  EXPECT_TRUE(m.link_down(tick_time(1099)));
+  run(1100, 1200, 6, 0.5);
+  EXPECT_FALSE(m.link_down(tick_time(1199)));
+  EXPECT_EQ(m.monitor().sessions(), 2u);
+  EXPECT_EQ(m.monitor().reordered(), 0u);
+  // the new slave's energy alone, not the old one's 7 J
+  EXPECT_DOUBLE_EQ(m.energy().remote_in_J, 0.5);
+  // and a packet whose books are against another master's session brings no budget
+  SlavePacket stray;
+  stray.stamp.session = 6;
+  stray.stamp.peer_session = m.session() + 1;
+  stray.stamp.seq = 1000;
+  stray.channel.energy_in_J = 99.0;
+  m.receive(stray, tick_time(1200));
+  EXPECT_DOUBLE_EQ(m.energy().remote_in_J, 0.0);
 }
 
 TEST(LinkMonitor, AConstantTransitHasNoJitterAndAVaryingOneHasSome) {
@@ -335,6 +397,7 @@ TEST(SlaveEndpoint, HoldsItsPoseWhileTheMasterIsGone) {
     SlaveEndpoint e(cs);
     EXPECT_FALSE(e.command(tick_time(0), kTick).valid);
     MasterPacket p;
+    p.stamp.peer_session = e.session();  // the master's books are against this slave
     for (int k = 0; k < 100; ++k) {
       p.stamp.seq = k + 1;
       p.stamp.sent = tick_time(k);

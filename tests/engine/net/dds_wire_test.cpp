@@ -177,6 +177,8 @@ TEST_F(Wire, FalconrysChannelStateIsLaidOutAsItsDocumentSays) {
   falconry_msgs_msg_dds__ChannelState_ s{};
   s.header.stamp = {1, 2};
   s.header.frame_id = const_cast<char*>("m");
+  s.session = 0x1122334455667788ull;
+  s.peer_session = 7;
   s.seq = 42;
   s.sent_ns = 1000000;
   s.echo_seq = 41;
@@ -200,6 +202,8 @@ TEST_F(Wire, FalconrysChannelStateIsLaidOutAsItsDocumentSays) {
   c.put<std::int32_t>(1);
   c.put<std::uint32_t>(2);
   c.str("m");
+  c.put<std::uint64_t>(0x1122334455667788ull);
+  c.put<std::uint64_t>(7);
   c.put<std::uint64_t>(42);
   c.put<std::int64_t>(1000000);
   c.put<std::uint64_t>(41);
