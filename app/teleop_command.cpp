@@ -156,15 +156,25 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
       << o.link.impairment.describe() << "; waiting for the master (Ctrl-C ends)\n"
       << std::flush;
   int code = 0;
+  std::uint64_t params_taken = 0;
   {
     PeerWatch watch(link, info_of(o, "slave", "running"), out, err);
     LinkWatch changes("slave", "master", o.link.channel.deadline, out);
+    std::vector<std::string> keys;
+    std::vector<double> values;
     auto next = std::chrono::steady_clock::now();
     while (runtime.running() && !interrupted()) {
       next += std::chrono::seconds(1);
       while (std::chrono::steady_clock::now() < next && runtime.running() && !interrupted()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        changes.see(runtime.latest().link);
+        const engine::HapticSnapshot& now = runtime.latest();
+        changes.see(now.link);
+        // the master's gain set, by key over the values in effect, through
+        // the runtime's inbox as any gain change goes (taken between ticks)
+        if (link.take_params(keys, values)) {
+          runtime.publish_params(scenes::apply_by_key(*scene, now.params, keys, values));
+          ++params_taken;
+        }
       }
       const engine::HapticSnapshot& s = runtime.latest();
       out << "teleop slave: " << scenes::link_line(s.link) << '\n' << std::flush;
@@ -180,8 +190,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
         << "/ (" << s.link.foreign << " of its packets ignored): stop it, or give each pair its own --namespace\n";
     code = 2;
   }
-  const auto* remote = static_cast<const scenes::RemoteSlaveScene*>(scene.get());
-  out << "teleop slave: " << remote->params_taken() << " parameter set" << (remote->params_taken() == 1 ? "" : "s")
+  out << "teleop slave: " << params_taken << " parameter set" << (params_taken == 1 ? "" : "s")
       << " from the master applied\n";
   if (recorder) {
     const Status rs = recorder->stop();

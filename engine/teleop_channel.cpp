@@ -123,6 +123,15 @@ void LinkMonitor::echo(const PacketStamp& stamp, Nanos now) {
   delay_s_ = 0.5 * round_trip_s_;
 }
 
+void LinkMonitor::stamp(PacketStamp& out, Nanos now) const {
+  out.seq += 1;
+  out.sent = now;
+  out.peer_session = peer_session_;
+  out.echo_seq = newest_.seq;
+  out.echo_sent = newest_.sent;
+  out.echo_held = ever() ? now - last_arrival_ : Nanos{0};
+}
+
 void LinkMonitor::watch(Nanos now) {
   const bool d = down(now);
   if (d && !was_down_ && ever()) ++drops_;
@@ -171,7 +180,6 @@ void MasterEndpoint::receive(const SlavePacket& p, Nanos now) {
   // it yet; what went before, with no slave or another, is no budget of its)
   if (a == LinkMonitor::Arrival::kNewSession) restart_books();
   monitor_.echo(p.stamp, now);
-  echo_arrival_ = now;
   newest_ = p;
   received_ = Wrench{p.force_N, p.torque_Nm};
   // its energy counts once its books are against this session
@@ -241,12 +249,7 @@ Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, 
   if (!s.valid) out = Wrench{};
   // what goes in the packet besides what the rendering decides
   MasterPacket& p = out_;
-  p.stamp.seq += 1;
-  p.stamp.sent = now;
-  p.stamp.peer_session = monitor_.peer_session();
-  p.stamp.echo_seq = monitor_.newest().seq;
-  p.stamp.echo_sent = monitor_.newest().sent;
-  p.stamp.echo_held = monitor_.ever() ? now - echo_arrival_ : Nanos{0};
+  monitor_.stamp(p.stamp, now);
   p.position_m = s.position_m;
   p.orientation = s.orientation;
   p.velocity_m_s = v;
@@ -287,7 +290,6 @@ void SlaveEndpoint::receive(const MasterPacket& p, Nanos now) {
     wave_ = WaveReceiver{};
   }
   monitor_.echo(p.stamp, now);
-  echo_arrival_ = now;
   newest_ = p;
   const bool ours = p.stamp.peer_session == out_.stamp.session;
   energy_.remote_in_J = ours ? p.channel.energy_in_J : 0.0;
@@ -363,12 +365,7 @@ void SlaveEndpoint::returned(const Wrench& w, const Vec3& tool_p, const Eigen::Q
                              const std::array<double, 6>& joints, std::uint32_t faults, Nanos now, double T) {
   returned_ = w;
   SlavePacket& p = out_;
-  p.stamp.seq += 1;
-  p.stamp.sent = now;
-  p.stamp.peer_session = monitor_.peer_session();
-  p.stamp.echo_seq = monitor_.newest().seq;
-  p.stamp.echo_sent = monitor_.newest().sent;
-  p.stamp.echo_held = monitor_.ever() ? now - echo_arrival_ : Nanos{0};
+  monitor_.stamp(p.stamp, now);
   p.force_N = w.force_N;
   p.torque_Nm = w.torque_Nm;
   p.tool_position_m = tool_p;

@@ -186,6 +186,9 @@ class LinkMonitor {
   Nanos newest_arrival() const { return last_arrival_; }
   // counts a drop once when the link is found down (call each tick)
   void watch(Nanos now);
+  // the next packet's stamp of this end, sent at `now`: its sequence, the
+  // session its books are against, and the echo of the newest packet taken
+  void stamp(PacketStamp& out, Nanos now) const;
 
  private:
   Nanos deadline_;
@@ -273,7 +276,6 @@ class MasterEndpoint {
   bool has_pose_ = false;
   double share_ = 0.0;
   double damping_N_s_m_ = 0.0, damping_Nm_s_rad_ = 0.0, held_back_N_ = 0.0;
-  Nanos echo_arrival_{0};
 };
 
 // The slave's end: the master's packets in, the sample that commands the
@@ -313,7 +315,6 @@ class SlaveEndpoint {
   WaveReceiver wave_;
   ChannelEnergy energy_;
   bool started_ = false;
-  Nanos echo_arrival_{0};
 };
 
 // the snapshot's figures of either end at `now`

@@ -249,6 +249,12 @@ struct DdsEndpoint::Impl {
   void write_master(const MasterPacket& p);
   void write_slave(const SlavePacket& p, const CouplingInfo* coupling);
   void write_view();
+  void write_params();
+  // the master's parameter sets: keys set before the loop, values from the haptic thread
+  std::vector<std::string> param_keys;
+  std::vector<char*> param_key_ptrs;
+  TripleBuffer<std::array<double, kSnapshotParams>> params_out{};
+  std::atomic<bool> params_pending{false};
   void run_writer() {
     while (true) {
       wake.acquire();
@@ -258,6 +264,7 @@ struct DdsEndpoint::Impl {
         else write_slave(o->s, o->has_coupling ? &o->coupling : nullptr);
       }
       if (view_pending.exchange(false, std::memory_order_acq_rel)) write_view();
+      if (params_pending.exchange(false, std::memory_order_acq_rel)) write_params();
     }
   }
   // Cyclone's delivery thread: the other end's channel state came
@@ -686,16 +693,32 @@ bool DdsEndpoint::peer(SessionInfo& theirs) {
   return got;
 }
 
-void DdsEndpoint::publish_params(const std::vector<std::string>& keys, const std::vector<double>& values) {
-  std::vector<char*> k;
-  for (const std::string& s : keys) k.push_back(const_cast<char*>(s.c_str()));
-  std::vector<double> v = values;
+void DdsEndpoint::set_param_keys(const std::vector<std::string>& keys) {
+  Impl& m = *impl_;
+  m.param_keys = keys;
+  if (m.param_keys.size() > kSnapshotParams) m.param_keys.resize(kSnapshotParams);
+  m.param_key_ptrs.clear();
+  for (const std::string& k : m.param_keys) m.param_key_ptrs.push_back(const_cast<char*>(k.c_str()));
+}
+
+void DdsEndpoint::send_params(const std::array<double, kSnapshotParams>& values) {
+  Impl& m = *impl_;
+  m.params_out.back() = values;
+  m.params_out.publish();
+  m.params_pending.store(true, std::memory_order_release);
+  m.wake.release();
+}
+
+void DdsEndpoint::Impl::write_params() {
+  params_out.update();
+  std::array<double, kSnapshotParams> v = params_out.front();
+  const auto n = static_cast<std::uint32_t>(param_key_ptrs.size());
   ParamSet p{};
   p.header = {wall_stamp(), frame(kMasterFrame)};
-  p.set_seq = ++impl_->params_seq;
-  p.keys = {static_cast<std::uint32_t>(k.size()), static_cast<std::uint32_t>(k.size()), k.data(), false};
-  p.values = {static_cast<std::uint32_t>(v.size()), static_cast<std::uint32_t>(v.size()), v.data(), false};
-  dds_write(impl_->w_params, &p);
+  p.set_seq = ++params_seq;
+  p.keys = {n, n, param_key_ptrs.data(), false};
+  p.values = {n, n, v.data(), false};
+  dds_write(w_params, &p);
 }
 
 bool DdsEndpoint::take_params(std::vector<std::string>& keys, std::vector<double>& values) {

@@ -25,6 +25,7 @@
 // costs, and the round trip, which pays for the two hand-offs).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -123,8 +124,13 @@ class DdsEndpoint {
   void announce(const SessionInfo& mine);
   // the other end's newest session state; false before one came
   bool peer(SessionInfo& theirs);
-  // a parameter set (master), and the newest one that came (slave); false when none is new
-  void publish_params(const std::vector<std::string>& keys, const std::vector<double>& values);
+  // the master's parameter sets: their keys, once, before the loop runs
+  // (any thread), then each set from the haptic thread, handed to the writer
+  // thread as the packets are (no DDS call, no allocation); at most
+  // kSnapshotParams values, in the keys' order
+  void set_param_keys(const std::vector<std::string>& keys);
+  void send_params(const std::array<double, kSnapshotParams>& values);
+  // the newest set that came (slave, not on the haptic thread); false when none is new
   bool take_params(std::vector<std::string>& keys, std::vector<double>& values);
 
   struct Impl;  // (its callbacks are Cyclone's)

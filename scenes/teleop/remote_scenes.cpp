@@ -5,24 +5,28 @@
 
 namespace falconry::scenes {
 
-namespace {
-
-// how often the slave looks for a new parameter set (a tenth of a second at 1 kHz)
-constexpr int kParamsEvery = 100;
-
 std::vector<std::string> keys_of(const Scene& s) {
   std::vector<std::string> keys;
   for (const ParamSpec& p : s.params()) keys.push_back(p.key);
   return keys;
 }
 
-}  // namespace
+ParamValues apply_by_key(const Scene& scene, ParamValues live, const std::vector<std::string>& keys,
+                         const std::vector<double>& values) {
+  const std::vector<ParamSpec>& specs = scene.params();
+  for (std::size_t i = 0; i < keys.size() && i < values.size(); ++i)
+    for (std::size_t j = 0; j < specs.size() && j < live.size(); ++j)
+      if (keys[i] == specs[j].key && std::isfinite(values[i])) live[j] = specs[j].clamp(values[i]);
+  return live;
+}
 
 // --- the master's end ---
 
 RemoteMasterScene::RemoteMasterScene(std::unique_ptr<Scene> shown, engine::net::DdsEndpoint& link,
                                      const TeleopLinkOptions& o)
-    : shown_(std::move(shown)), link_(link), options_(o), master_(o.channel), out_(o.impairment, 1), keys_(keys_of(*shown_)) {}
+    : shown_(std::move(shown)), link_(link), options_(o), master_(o.channel), out_(o.impairment, 1) {
+  link_.set_param_keys(keys_of(*shown_));
+}
 
 std::string RemoteMasterScene::title() const {
   return shown_->title() + ", remote (" + engine::to_string(options_.channel.kind) + ")";
@@ -31,8 +35,7 @@ std::string RemoteMasterScene::title() const {
 void RemoteMasterScene::apply(const ParamValues& values) {
   shown_->apply(values);
   // the set as the table clamps it, so both ends hold the same values
-  const ParamValues clamped = shown_->values();
-  link_.publish_params(keys_, std::vector<double>(clamped.begin(), clamped.begin() + static_cast<std::ptrdiff_t>(keys_.size())));
+  link_.send_params(shown_->values());
 }
 
 Wrench RemoteMasterScene::tick(const devices::DeviceSample& sample, double t_s, double dt) {
@@ -72,9 +75,7 @@ std::string RemoteMasterScene::overlay(const engine::HapticSnapshot& s) const {
 
 RemoteSlaveScene::RemoteSlaveScene(std::unique_ptr<Scene> scene, engine::net::DdsEndpoint& link,
                                    const TeleopLinkOptions& o)
-    : scene_(std::move(scene)), link_(link), options_(o), slave_end_(o.channel), out_(o.impairment, 3), keys_(keys_of(*scene_)) {
-  values_.reserve(keys_.size());
-}
+    : scene_(std::move(scene)), link_(link), options_(o), slave_end_(o.channel), out_(o.impairment, 3) {}
 
 std::string RemoteSlaveScene::title() const {
   return scene_->title() + ", for a remote master (" + engine::to_string(options_.channel.kind) + ")";
@@ -85,19 +86,7 @@ Wrench RemoteSlaveScene::tick(const devices::DeviceSample&, double t_s, double d
   now_ = now;
   engine::MasterPacket p;
   while (link_.take(p)) slave_end_.receive(p, now);
-  if (++tick_ % kParamsEvery == 0) {
-    std::vector<std::string> keys;
-    std::vector<double> values;
-    if (link_.take_params(keys, values)) {
-      // by key: a key this scene does not have is left out, one it has and was not sent keeps its value
-      ParamValues v = scene_->values();
-      for (std::size_t i = 0; i < keys.size(); ++i)
-        for (std::size_t j = 0; j < keys_.size() && j < v.size(); ++j)
-          if (keys[i] == keys_[j] && std::isfinite(values[i])) v[j] = values[i];
-      scene_->apply(v);
-      ++params_taken_;
-    }
-  }
+  ++tick_;
   const devices::DeviceSample& command = slave_end_.command(now, dt);
   if (!command.valid) return Wrench{};
   if (!dof_attached_) {

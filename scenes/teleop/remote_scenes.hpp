@@ -52,7 +52,6 @@ class RemoteMasterScene final : public Scene {
   TeleopLinkOptions options_;
   engine::MasterEndpoint master_;
   engine::ImpairedPipe<engine::MasterPacket> out_;  // the impairment, on the way out
-  std::vector<std::string> keys_;
   int dof_ = 3;
   Nanos now_{0};
   // the newest view from the slave, for the frame (the haptic thread's)
@@ -81,8 +80,6 @@ class RemoteSlaveScene final : public Scene {
   }
   void home_camera(engine::OrbitCamera& camera) const override { scene_->home_camera(camera); }
   std::string overlay(const engine::HapticSnapshot& snapshot) const override;
-  // parameter sets from the master taken so far
-  std::uint64_t params_taken() const { return params_taken_; }
 
  private:
   std::unique_ptr<Scene> scene_;
@@ -93,9 +90,6 @@ class RemoteSlaveScene final : public Scene {
   Nanos now_{0};
   int tick_ = 0;
   engine::HapticSnapshot view_{};  // the scene's annotation, for the view it publishes
-  std::vector<std::string> keys_;
-  std::vector<double> values_;
-  std::uint64_t params_taken_ = 0;
   bool dof_attached_ = false;
 };
 
@@ -112,6 +106,13 @@ class LinkDevice final : public devices::SampledDevice {
   devices::DeviceStatus read(Nanos) override { return devices::DeviceStatus::ok; }
   devices::DeviceStatus write(const Vec3& force_N, const Vec3& torque_Nm) override;
 };
+
+// a scene's live parameter keys, in ParamValues order
+std::vector<std::string> keys_of(const Scene& scene);
+// `live` with each of `keys` the scene has set to its value (clamped to its
+// bounds; a key it does not have, or a value that is not finite, left out)
+ParamValues apply_by_key(const Scene& scene, ParamValues live, const std::vector<std::string>& keys,
+                         const std::vector<double>& values);
 
 // `scene` as either end of a link over `link`: the scene's name, file and
 // view, the link's columns added

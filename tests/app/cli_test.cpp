@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/spawn.hpp"
+
 extern char** environ;
 
 namespace {
@@ -262,19 +264,8 @@ std::string read_text(const std::filesystem::path& p) {
   return std::string((std::istreambuf_iterator<char>(f)), {});
 }
 
-// the command in the background, its stdout and stderr to `log`
 pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  std::vector<char*> argv{const_cast<char*>(FALCONRY_BINARY)};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, FALCONRY_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
+  return falconry::testing::spawn_falconry(args, log);
 }
 
 // a named pipe nobody reads among a run's files is refused before the

@@ -6,9 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,27 +20,16 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/spawn.hpp"
 #include "tests/support/temp_path.hpp"
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<char*> argv{const_cast<char*>(FALCONRY_BINARY)};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, FALCONRY_BINARY, &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  return falconry::testing::spawn_falconry(args, log);
 }
 
 int wait_exit(pid_t pid) {
