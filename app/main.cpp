@@ -118,6 +118,13 @@ int falconry_main(int argc, char** argv) {
   experiment_cmd->add_option("--wave-impedance", teleop_delay.channel.wave_impedance_N_s_m,
                              "teleop-delay: the wave variables' impedance b, N s/m")
       ->capture_default_str();
+  experiment_cmd->add_flag("--remote", teleop_delay.remote,
+                           "teleop-delay: each run's slave in a process of its own ('falconry teleop slave'), over "
+                           "DDS on the loopback interface, in real time");
+  experiment_cmd->add_option("--domain", teleop_delay.domain, "teleop-delay --remote: the DDS domain id, 0 to 232")
+      ->check(decimal)
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   experiment_cmd->add_option("--operator", experiment.operator_kind,
                              "scripted (an emulated device held by a script), still (an emulated device held at its start pose) or "
                              "human (a real device)")
@@ -474,7 +481,17 @@ int falconry_main(int argc, char** argv) {
       std::cerr << "falconry: teleop-delay's runs last as long as their --penetrations take; drop --duration\n";
       return 2;
     }
+    if (experiment_cmd->count("--domain") && !teleop_delay.remote) {
+      std::cerr << "falconry: --domain is for teleop-delay --remote (its slaves' DDS domain); add --remote or drop it\n";
+      return 2;
+    }
     teleop_delay.config = run.config;
+    teleop_delay.config_file = config_path;
+    {
+      std::error_code ec;
+      teleop_delay.program = std::filesystem::read_symlink("/proc/self/exe", ec);
+      if (ec) teleop_delay.program = argv[0];
+    }
     teleop_delay.session_csv = experiment.session_csv;
     if (cli.count("--device")) teleop_delay.device = run.device;
     teleop_delay.scheme = experiment.scheme.empty() ? "coupled" : experiment.scheme;
@@ -503,7 +520,7 @@ int falconry_main(int argc, char** argv) {
   }
   if (experiment_cmd->parsed()) {
     for (const char* flag : {"--delays", "--channel", "--jitter-ms", "--loss", "--loss-burst", "--reorder",
-                             "--reorder-ms", "--wave-impedance"}) {
+                             "--reorder-ms", "--wave-impedance", "--remote", "--domain"}) {
       if (experiment_cmd->count(flag)) {
         std::cerr << "falconry: " << flag << " is teleop-delay's; drop it for " << experiment.experiment << '\n';
         return 2;

@@ -21,19 +21,6 @@ namespace {
 using engine::net::DdsEndpoint;
 using engine::net::SessionInfo;
 
-SessionInfo info_of(const TeleopOptions& o, const std::string& role, const std::string& state) {
-  SessionInfo s;
-  s.role = role;
-  s.state = state;
-  s.scene = o.scene;
-  s.channel = o.link.channel.kind;
-  s.rate_hz = o.config.rate_hz;
-  s.wave_impedance_N_s_m = o.link.channel.wave_impedance_N_s_m;
-  s.wave_impedance_Nm_s_rad = o.link.channel.wave_impedance_Nm_s_rad;
-  s.deadline_s = to_seconds(o.link.channel.deadline);
-  return s;
-}
-
 // Watches the other end's session state from its own thread: says when it
 // comes and goes, and ends the run (a SIGTERM to ourselves, which every run
 // obeys at zero force) when it cannot work with this one.
@@ -150,7 +137,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   engine::HapticRuntime runtime(clock, device, *scene, ro);
   (void)device.start(clock, {});
   runtime.start(recorder.get());
-  link.announce(info_of(o, "slave", "running"));
+  link.announce(teleop_session_info(o, "slave", "running"));
   out << "teleop slave: " << scene->title() << " on domain " << o.dds.domain << ", topics under rt/"
       << o.dds.topic_namespace << "/, " << o.config.rate_hz << " Hz; link impairment "
       << o.link.impairment.describe() << "; waiting for the master (Ctrl-C ends)\n"
@@ -158,7 +145,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   int code = 0;
   std::uint64_t params_taken = 0;
   {
-    PeerWatch watch(link, info_of(o, "slave", "running"), out, err);
+    PeerWatch watch(link, teleop_session_info(o, "slave", "running"), out, err);
     LinkWatch changes("slave", "master", o.link.channel.deadline, out);
     std::vector<std::string> keys;
     std::vector<double> values;
@@ -181,7 +168,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
     }
     if (watch.mismatched()) code = 2;
   }
-  link.announce(info_of(o, "slave", "leaving"));
+  link.announce(teleop_session_info(o, "slave", "leaving"));
   runtime.stop();
   const engine::HapticSnapshot& s = runtime.latest();
   out << "teleop slave: " << link_summary(s.link, "master") << '\n';
@@ -207,8 +194,8 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   const scenes::SceneKind* base = scenes::find_scene(o.scene);
   const scenes::SceneKind kind = scenes::remote_master_kind(*base, link, o.link);
   // "starting" while the device comes up (homing takes seconds), "running" once its loop runs
-  link.announce(info_of(o, "master", o.headless ? "starting" : "running"));
-  PeerWatch watch(link, info_of(o, "master", "running"), out, err);
+  link.announce(teleop_session_info(o, "master", o.headless ? "starting" : "running"));
+  PeerWatch watch(link, teleop_session_info(o, "master", "running"), out, err);
   out << "teleop master: " << o.scene << " on a remote slave, domain " << o.dds.domain << ", topics under rt/"
       << o.dds.topic_namespace << "/, the " << to_string(o.link.channel.kind) << " channel; link impairment "
       << o.link.impairment.describe() << '\n'
@@ -225,7 +212,7 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
     w.screenshot = o.screenshot;
     code = run_window(w, out, err);
     if (code != kNoDisplay) {
-      link.announce(info_of(o, "master", "leaving"));
+      link.announce(teleop_session_info(o, "master", "leaving"));
       return watch.mismatched() ? 2 : code;
     }
     out << "teleop master: no display; running headless (--headless says so)\n";
@@ -244,15 +231,15 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   std::string error;
   if (!session.open(o.scene, o.device, error)) {
     err << "falconry: " << error << '\n';
-    link.announce(info_of(o, "master", "leaving"));
+    link.announce(teleop_session_info(o, "master", "leaving"));
     return 2;
   }
   if (session.wait_started() != SessionPhase::kRunning) {
     err << "falconry: " << session.message() << '\n';
-    link.announce(info_of(o, "master", "leaving"));
+    link.announce(teleop_session_info(o, "master", "leaving"));
     return 2;
   }
-  link.announce(info_of(o, "master", "running"));
+  link.announce(teleop_session_info(o, "master", "running"));
   std::thread status([&] {
     LinkWatch changes("master", "slave", o.link.channel.deadline, out);
     auto next = std::chrono::steady_clock::now();
@@ -271,7 +258,7 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   });
   code = session.run_and_report(out, err);
   status.join();
-  link.announce(info_of(o, "master", "leaving"));
+  link.announce(teleop_session_info(o, "master", "leaving"));
   out << "teleop master: " << link_summary(last, "slave") << '\n';
   if (last.foreign) {
     err << "falconry: a second slave answered on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
@@ -292,6 +279,20 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
 }
 
 }  // namespace
+
+engine::net::SessionInfo teleop_session_info(const TeleopOptions& o, const std::string& role,
+                                             const std::string& state) {
+  engine::net::SessionInfo s;
+  s.role = role;
+  s.state = state;
+  s.scene = o.scene;
+  s.channel = o.link.channel.kind;
+  s.rate_hz = o.config.rate_hz;
+  s.wave_impedance_N_s_m = o.link.channel.wave_impedance_N_s_m;
+  s.wave_impedance_Nm_s_rad = o.link.channel.wave_impedance_Nm_s_rad;
+  s.deadline_s = to_seconds(o.link.channel.deadline);
+  return s;
+}
 
 devices::PoseTrajectory teleop_strokes(double depth_m) {
   return [depth_m](double t) {

@@ -44,6 +44,11 @@ struct TeleopOptions {
 
 int run_teleop(const TeleopOptions& options, std::ostream& out, std::ostream& err);
 
+// what an end announces of itself: its role, its state ("starting",
+// "running", "leaving") and what the other end must match
+engine::net::SessionInfo teleop_session_info(const TeleopOptions& options, const std::string& role,
+                                             const std::string& state);
+
 // The headless master's scripted hand: strokes of `depth_m` straight down
 // and back up, 4 s each way, after 4 s held still (the device homes, then the scene).
 devices::PoseTrajectory teleop_strokes(double depth_m);

@@ -1,18 +1,30 @@
 #include "app/teleop_delay.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <thread>
 
 #include "app/needle_experiment.hpp"
 #include "app/session.hpp"
+#include "app/teleop_command.hpp"
 #include "core/low_pass.hpp"
 #include "engine/plot.hpp"
 #include "engine/recorder.hpp"
 #include "scenes/needle/needle.hpp"
 #include "scenes/registry.hpp"
+#include "scenes/teleop/remote_scenes.hpp"
 #include "scenes/teleop/teleop_scene.hpp"
+
+extern char** environ;
 
 namespace falconry::app {
 
@@ -23,8 +35,9 @@ constexpr double kRippleCutoffHz = 20.0;
 
 }  // namespace
 
-TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, double rate_hz) {
+TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, double rate_hz, bool remote) {
   TeleopRun r;
+  r.remote = remote;
   if (rows.empty()) return r;
   const double dt = 1.0 / rate_hz;
   double best = -INFINITY, pos2 = 0.0, force2 = 0.0, ripple2 = 0.0;
@@ -38,7 +51,8 @@ TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, doub
     r.max_energy_generated_J = std::max(r.max_energy_generated_J, best - count);
     const scenes::NeedleView v = engine::read_view<scenes::NeedleView>(s);
     pos2 += (scenes::body_position(v.master_target) - scenes::body_position(v.tip)).squaredNorm();
-    force2 += (s.force_N - Eigen::Map<const Vec3>(s.link.slave_force_now_N.data())).squaredNorm();
+    const auto& slave_force = remote ? s.link.remote_force_N : s.link.slave_force_now_N;
+    force2 += (s.force_N - Eigen::Map<const Vec3>(slave_force.data())).squaredNorm();
     slow += a * (s.force_N - slow);
     if (s.t_s >= kStartTransient_s) {
       ripple2 += (s.force_N - slow).squaredNorm();
@@ -80,8 +94,9 @@ Image teleop_delay_plot(const std::vector<Ran>& runs, const TeleopDelayOptions& 
   energy.log_y = true;
   PlotPanel position{"rms position error, needle tip against the master's command", "added delay each way [ms]",
                      "[mm]", {}};
-  PlotPanel force{"rms force error, displayed against what the slave returns", "added delay each way [ms]", "[N]",
-                  {}};
+  PlotPanel force{o.remote ? "rms force error, displayed against the newest the link brought (slaves in processes)"
+                            : "rms force error, displayed against what the slave returns",
+                  "added delay each way [ms]", "[N]", {}};
   PlotPanel ripple{"displayed force above 20 Hz (a buzz)", "added delay each way [ms]", "[N]", {}};
   for (std::size_t c = 0; c < o.channels.size(); ++c) {
     const std::string name = engine::to_string(o.channels[c]);
@@ -130,6 +145,197 @@ Image teleop_delay_plot(const std::vector<Ran>& runs, const TeleopDelayOptions& 
   return engine::render_plot(panels, 1200, 2100);
 }
 
+// a number as the command line takes it: decimal, no exponent
+std::string decimal(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6f", v);
+  std::string t = text;
+  while (t.size() > 1 && t.back() == '0') t.pop_back();
+  if (t.back() == '.') t.pop_back();
+  return t;
+}
+
+// the settings every run's session shares, here or with a remote slave
+SessionOptions run_options(const TeleopDelayOptions& o, engine::ChannelKind channel, double delay, double seconds,
+                           const scenes::SceneKind& kind) {
+  SessionOptions so;
+  so.config = o.config;
+  so.duration = from_seconds(seconds);
+  so.keep_every = 1;
+  so.write_csv = o.session_csv;
+  char csv[64];
+  std::snprintf(csv, sizeof csv, "session_%s_%gms.csv", engine::to_string(channel), delay);
+  so.record_csv = o.config.out / csv;
+  so.kind = &kind;
+  const double scheme = o.scheme == "coupled" ? 1.0 : 0.0;
+  so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.set(*s.find("teleoperation.scheme"), scheme); };
+  return so;
+}
+
+scenes::TeleopLinkOptions link_of(const TeleopDelayOptions& o, engine::ChannelKind channel, double delay) {
+  scenes::TeleopLinkOptions link;
+  link.channel = o.channel;
+  link.channel.kind = channel;
+  link.impairment = o.impairment;
+  link.impairment.delay_s = 1e-3 * delay;
+  return link;
+}
+
+Ran ran_of(const std::vector<engine::HapticSnapshot>& rows, const TeleopDelayOptions& o, engine::ChannelKind channel,
+           double delay) {
+  Ran ran;
+  ran.figures = judge_teleop_run(rows, o.config.rate_hz, o.remote);
+  ran.figures.delay_ms = delay;
+  ran.figures.channel = channel;
+  for (const engine::HapticSnapshot& s : rows) {
+    ran.t.push_back(s.t_s);
+    ran.axial.push_back(resisting(s).shown_N);
+    ran.torque.push_back(s.torque_Nm.norm());
+  }
+  return ran;
+}
+
+// both ends in this process, on the simulated clock
+bool run_here(const TeleopDelayOptions& o, engine::ChannelKind channel, double delay, double seconds, Ran& ran,
+              std::string& error) {
+  const scenes::SceneKind kind = scenes::teleop_kind(*scenes::find_scene(scenes::NeedleScene::kName),
+                                                     link_of(o, channel, delay));
+  SessionOptions so = run_options(o, channel, delay, seconds, kind);
+  so.clock = "simulated";
+  const scenes::NeedlePlan plan = o.plan;
+  so.script_for = [plan](scenes::Scene& scene) {
+    return scenes::needle_player(static_cast<scenes::NeedleScene&>(static_cast<scenes::TeleopScene&>(scene).slave()),
+                                 plan);
+  };
+  Session session(so);
+  if (!session.open(scenes::NeedleScene::kName, o.device, error) || !session.run_to_end(error)) return false;
+  ran = ran_of(session.kept(), o, channel, delay);
+  return true;
+}
+
+// A slave's process (`falconry teleop slave`), its output to a log; ended
+// (SIGTERM, then SIGKILL if it has not gone in 5 s) at the latest when this goes.
+class SlaveProcess {
+ public:
+  SlaveProcess(const std::filesystem::path& program, const std::vector<std::string>& args,
+               const std::filesystem::path& log) {
+    std::vector<char*> argv{const_cast<char*>(program.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~SlaveProcess() { (void)stop(); }
+  SlaveProcess(const SlaveProcess&) = delete;
+  SlaveProcess& operator=(const SlaveProcess&) = delete;
+  bool started() const { return pid_ > 0; }
+  // its exit code once it has ended, or -1 while it runs (128 + the signal when one ended it)
+  int poll() {
+    if (pid_ <= 0 || code_ >= 0) return code_;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return code_;
+  }
+  int stop() {
+    if (pid_ <= 0 || poll() >= 0) return code_;
+    kill(pid_, SIGTERM);
+    for (int i = 0; i < 500 && poll() < 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (poll() < 0) {
+      kill(pid_, SIGKILL);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+      code_ = 128 + SIGKILL;
+    }
+    return code_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int code_ = -1;
+};
+
+// the master here, on the real clock; the slave `o.program teleop slave` in
+// a process of its own, over DDS on the loopback interface
+bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double delay, double seconds, int index,
+                Ran& ran, std::string& error) {
+  const scenes::TeleopLinkOptions link_options = link_of(o, channel, delay);
+  engine::net::DdsOptions dds;
+  dds.domain = o.domain;
+  dds.loopback = true;
+  dds.topic_namespace = "falconry_teleop_delay_" + std::to_string(getpid()) + "_" + std::to_string(index);
+  dds.deadline = link_options.channel.deadline;
+  const auto link = engine::net::DdsEndpoint::open(engine::net::DdsEndpoint::Role::kMaster, dds, error);
+  if (!link) return false;
+  TeleopOptions mine;
+  mine.config = o.config;
+  mine.scene = scenes::NeedleScene::kName;
+  mine.link = link_options;
+  const engine::Impairment& imp = link_options.impairment;
+  std::vector<std::string> args{"--rate", decimal(o.config.rate_hz)};
+  if (!o.config_file.empty()) args.insert(args.end(), {"--config", o.config_file.string()});
+  args.insert(args.end(),
+              {"teleop", "slave", "--scene", mine.scene, "--loopback", "--domain", std::to_string(dds.domain),
+               "--namespace", dds.topic_namespace, "--channel", engine::to_string(channel), "--deadline-ms",
+               decimal(1e3 * to_seconds(dds.deadline)), "--wave-impedance",
+               decimal(link_options.channel.wave_impedance_N_s_m), "--duration", decimal(seconds + 60.0),
+               "--delay-ms", decimal(1e3 * imp.delay_s), "--jitter-ms", decimal(1e3 * imp.jitter_s), "--loss",
+               decimal(imp.loss), "--loss-burst", decimal(imp.loss_burst), "--reorder", decimal(imp.reorder),
+               "--reorder-ms", decimal(1e3 * imp.reorder_s)});
+  char name[96];
+  std::snprintf(name, sizeof name, "teleop_slave_%s_%gms.log", engine::to_string(channel), delay);
+  const std::filesystem::path log = o.config.out / name;
+  SlaveProcess slave(o.program, args, log);
+  if (!slave.started()) {
+    error = "could not start the slave ('" + o.program.string() + " teleop slave')";
+    return false;
+  }
+  // until the slave announces itself (discovery on loopback takes well under a second)
+  engine::net::SessionInfo theirs;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!link->peer(theirs)) {
+    if (const int code = slave.poll(); code >= 0) {
+      error = "the slave ended (exit " + std::to_string(code) + ") before it answered; its output is in " +
+              log.string();
+      return false;
+    }
+    if (std::chrono::steady_clock::now() > until || interrupted()) {
+      error = "no slave answered in 20 s; its output is in " + log.string();
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (const std::string why = engine::net::mismatch(teleop_session_info(mine, "master", "running"), theirs);
+      !why.empty()) {
+    error = why;
+    return false;
+  }
+  link->announce(teleop_session_info(mine, "master", "running"));
+  const scenes::SceneKind kind =
+      scenes::remote_master_kind(*scenes::find_scene(scenes::NeedleScene::kName), *link, link_options);
+  SessionOptions so = run_options(o, channel, delay, seconds, kind);
+  const scenes::NeedlePlan plan = o.plan;
+  // the operator plans in the scene's copy beside the master, which takes its home as the slave's does
+  so.script_for = [plan](scenes::Scene& scene) {
+    return scenes::needle_player(
+        static_cast<scenes::NeedleScene&>(static_cast<scenes::RemoteMasterScene&>(scene).shown()), plan);
+  };
+  Session session(so);
+  const bool ok = session.open(scenes::NeedleScene::kName, o.device, error) && session.run_to_end(error);
+  link->announce(teleop_session_info(mine, "master", "leaving"));
+  const int code = slave.stop();
+  if (!ok) return false;
+  if (code != 0) {
+    error = "the slave exited " + std::to_string(code) + "; its output is in " + log.string();
+    return false;
+  }
+  ran = ran_of(session.kept(), o, channel, delay);
+  return true;
+}
+
 }  // namespace
 
 int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostream& err) {
@@ -166,8 +372,8 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     err << "falconry: " << bad << '\n';
     return 2;
   }
-  const scenes::SceneKind* needle = scenes::find_scene(scenes::NeedleScene::kName);
-  const double seconds = scenes::needle_plan_seconds(o.plan) + 0.5;
+  // across processes the plan starts once the slave has answered and the scene has homed (at most a second)
+  const double seconds = scenes::needle_plan_seconds(o.plan) + 0.5 + (o.remote ? 1.0 : 0.0);
   if (seconds > max_kept_duration_s(o.config.rate_hz)) {
     err << "falconry: " << o.plan.penetrations << " insertions take " << seconds
         << " s, more than an experiment keeps at " << o.config.rate_hz << " Hz; give fewer --penetrations\n";
@@ -182,56 +388,26 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     return 2;
   }
   out << "experiment: needle insertion across a link, " << o.scheme << " scheme, " << o.plan.penetrations
-      << " insertions (" << seconds << " s of simulated time) on " << o.device << " for each of "
-      << o.channels.size() * o.delays_ms.size() << " runs; link: "
+      << " insertions (" << seconds << (o.remote ? " s of real time" : " s of simulated time") << ") on "
+      << o.device << " for each of " << o.channels.size() * o.delays_ms.size() << " runs"
+      << (o.remote ? ", each slave a process of its own over DDS (loopback, domain " + std::to_string(o.domain) + ")"
+                   : std::string())
+      << "; link: "
       << (o.impairment.any() ? o.impairment.describe() : std::string("no impairment beyond the delay")) << '\n';
   out << "channel  delay [ms]  stable  energy handed [mJ]  rms position [mm]  rms force [N]  ripple [N]  "
          "saturated  deepest [mm]  lost\n"
       << std::flush;
   std::vector<Ran> runs;
+  int index = 0;
   for (engine::ChannelKind channel : o.channels)
     for (double delay : o.delays_ms) {
-      scenes::TeleopLinkOptions link;
-      link.channel = o.channel;
-      link.channel.kind = channel;
-      link.impairment = o.impairment;
-      link.impairment.delay_s = 1e-3 * delay;
-      const scenes::SceneKind kind = scenes::teleop_kind(*needle, link);
-      SessionOptions so;
-      so.config = o.config;
-      so.clock = "simulated";
-      so.duration = from_seconds(seconds);
-      so.keep_every = 1;
-      so.write_csv = o.session_csv;
-      char csv[64];
-      std::snprintf(csv, sizeof csv, "session_%s_%gms.csv", engine::to_string(channel), delay);
-      so.record_csv = o.config.out / csv;
-      so.kind = &kind;
-      const scenes::NeedlePlan plan = o.plan;
-      so.script_for = [plan](scenes::Scene& scene) {
-        return scenes::needle_player(static_cast<scenes::NeedleScene&>(static_cast<scenes::TeleopScene&>(scene).slave()),
-                                     plan);
-      };
-      const double scheme = o.scheme == "coupled" ? 1.0 : 0.0;
-      so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.set(*s.find("teleoperation.scheme"), scheme); };
-      Session session(so);
+      Ran ran;
       std::string error;
-      if (!session.open(scenes::NeedleScene::kName, o.device, error)) {
-        err << "falconry: " << error << '\n';
-        return 2;
-      }
-      if (!session.run_to_end(error)) {
+      const bool ran_ok = o.remote ? run_remote(o, channel, delay, seconds, ++index, ran, error)
+                                   : run_here(o, channel, delay, seconds, ran, error);
+      if (!ran_ok) {
         err << "falconry: " << engine::to_string(channel) << " at " << delay << " ms: " << error << '\n';
         return interrupted() ? 130 : 2;
-      }
-      Ran ran;
-      ran.figures = judge_teleop_run(session.kept(), o.config.rate_hz);
-      ran.figures.delay_ms = delay;
-      ran.figures.channel = channel;
-      for (const engine::HapticSnapshot& s : session.kept()) {
-        ran.t.push_back(s.t_s);
-        ran.axial.push_back(resisting(s).shown_N);
-        ran.torque.push_back(s.torque_Nm.norm());
       }
       const TeleopRun& r = ran.figures;
       char line[256];
@@ -245,7 +421,7 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     }
   const char* header =
       "delay_ms,channel,scheme,stable,max_energy_generated_J,rms_position_error_m,rms_force_error_N,"
-      "saturated_fraction,force_ripple_N,peak_force_N,deepest_m,lost,link_drops,slave_faults\n";
+      "saturated_fraction,force_ripple_N,peak_force_N,deepest_m,lost,link_drops,slave_faults,slave\n";
   const Status s = engine::write_figure_and_csv(
       o.config.out / kTeleopDelayPlot, teleop_delay_plot(runs, o), o.config.out / kTeleopDelayCsv, header,
       runs.size(), [&](std::ostream& f, std::size_t i) {
@@ -253,7 +429,8 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
         f << r.delay_ms << ',' << engine::to_string(r.channel) << ',' << o.scheme << ',' << (r.stable ? 1 : 0) << ','
           << r.max_energy_generated_J << ',' << r.rms_position_error_m << ',' << r.rms_force_error_N << ','
           << r.saturated_fraction << ',' << r.force_ripple_N << ',' << r.peak_force_N << ',' << r.deepest_m << ','
-          << r.lost << ',' << r.link_drops << ',' << r.slave_faults << '\n';
+          << r.lost << ',' << r.link_drops << ',' << r.slave_faults << ',' << (r.remote ? "process" : "here")
+          << '\n';
       },
       out);
   if (!s) {

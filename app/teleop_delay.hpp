@@ -1,13 +1,15 @@
 // `falconry experiment teleop-delay`: seed 000's needle insertion across a
 // teleoperation link, once for each channel and each added delay, both ends
 // in this process on the simulated clock (the link through
-// engine/link_impairment.hpp, so every run is the same). A scripted operator
+// engine/link_impairment.hpp, so every run is the same), or with --remote
+// the slave in a process of its own over DDS. A scripted operator
 // on an emulated master makes the same insertions each time. One row per
 // (channel, delay) goes to teleop_delay.csv, and teleop_delay.png sets the
 // channels side by side: the energy the link generated (stability), and the
 // position and force errors (the price in transparency).
 #pragma once
 
+#include <filesystem>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -37,6 +39,16 @@ struct TeleopDelayOptions {
   engine::ChannelSettings channel{};  // the wave impedance, the deadline
   // also every tick of each run to session_<channel>_<delay>ms.csv (each 10-20 MB)
   bool session_csv = false;
+  // --remote: each run's slave in a process of its own, `program teleop
+  // slave` over DDS on the loopback interface (domain `domain`, a namespace
+  // of the run's own), the master here; both on the real clock, so a run
+  // takes its plan's time. Each slave's output goes to
+  // teleop_slave_<channel>_<delay>ms.log. The delay and the impairment are
+  // added on each end's way out, on top of the real link's.
+  bool remote = false;
+  int domain = 0;
+  std::filesystem::path program;      // the falconry executable the slaves run
+  std::filesystem::path config_file;  // the configuration the master read, for the slaves too (empty: none)
 };
 
 // What one run across the link came to.
@@ -48,17 +60,22 @@ struct TeleopRun {
   // the most energy the link handed the hand beyond what the hand put in
   double max_energy_generated_J = 0.0;
   double rms_position_error_m = 0.0;  // the needle's tip against the master's commanded tip (slave space)
-  double rms_force_error_N = 0.0;     // the displayed force against what the slave returned that tick
+  // the displayed force against what the slave returned that tick (in one
+  // process), or against the newest the link brought (--remote: the two
+  // ends share no clock, so the transport's delay is not in it)
+  double rms_force_error_N = 0.0;
   double saturated_fraction = 0.0;    // ticks at the force limit or the motors' range
   double force_ripple_N = 0.0;        // the displayed force's rms above 20 Hz: a buzz
   double peak_force_N = 0.0;          // the largest displayed force
   double deepest_m = 0.0;             // the needle's deepest below the skin
   std::uint64_t lost = 0, link_drops = 0;
   int slave_faults = 0;  // times the slave arm held (out of reach)
+  bool remote = false;   // the slave in a process of its own
 };
 
-// the figures of one run's rows (every tick kept)
-TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, double rate_hz);
+// the figures of one run's rows (every tick kept; `remote`: the master's
+// rows of a run whose slave ran in another process, its view at 50 Hz)
+TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, double rate_hz, bool remote = false);
 
 // a run is unstable past these (chosen): more than 50 mJ handed to the hand
 // (a stable insertion's skin gives back under 5), or a ripple above 20 Hz

@@ -78,6 +78,11 @@ class Scene : public engine::HapticTask {
   virtual void attach(int /*degrees_of_freedom*/) {}
   // haptic thread, after tick(): what a link's slave end publishes of the scene
   virtual RemoteState remote_state() const { return {}; }
+  // haptic thread, on a remote master, instead of tick(): the scene's copy
+  // beside the master follows the master's samples in what needs no slave
+  // (the needle: where it takes its home), so a scripted operator that plans
+  // in the scene's space can plan there (app/teleop_delay's --remote)
+  virtual void follow(const devices::DeviceSample& /*sample*/, double /*dt_s*/) {}
 };
 
 // A scene whose parameters are a table over its settings struct: params(),

@@ -79,18 +79,22 @@ Vec3 NeedleScene::hand_for_target(const Vec3& x_m) const {
   return master_home_p_ + (x_m - anchor_.position_m) / config_.translation_scale;
 }
 
+bool NeedleScene::take_home(const devices::DeviceSample& s, double dt) {
+  if (homed_) return true;
+  // home once the master has been held still a moment: a hand still
+  // settling (an emulated one blending in after homing, a person taking
+  // hold) would otherwise set the home off where it comes to rest, and
+  // every site after it with it, toward the edge of the device's reach
+  still_s_ = s.velocity_m_s.norm() < kHomeStill_m_s ? still_s_ + dt : 0.0;
+  waited_s_ += dt;
+  // a hand that never rests still gets its home after a second
+  if (still_s_ < kHomeAfter_s && waited_s_ < kHomeWaitAtMost_s) return false;
+  home(s, false);
+  return true;
+}
+
 Wrench NeedleScene::tick(const devices::DeviceSample& s, double, double dt) {
-  if (!homed_) {
-    // home once the master has been held still a moment: a hand still
-    // settling (an emulated one blending in after homing, a person taking
-    // hold) would otherwise set the home off where it comes to rest, and
-    // every site after it with it, toward the edge of the device's reach
-    still_s_ = s.velocity_m_s.norm() < kHomeStill_m_s ? still_s_ + dt : 0.0;
-    waited_s_ += dt;
-    // a hand that never rests still gets its home after a second
-    if (still_s_ < kHomeAfter_s && waited_s_ < kHomeWaitAtMost_s) return Wrench{};
-    home(s, false);
-  }
+  if (!take_home(s, dt)) return Wrench{};
   // button 1: the clutch. The master's pose now commands the pose the arm holds.
   const bool clutch = (s.buttons & 1) && !(last_buttons_ & 1);
   last_buttons_ = s.buttons;

@@ -75,6 +75,7 @@ class NeedleScene final : public TableScene<NeedleConfig> {
   std::string overlay(const engine::HapticSnapshot& snapshot) const override;
   void attach(int degrees_of_freedom) override { dof_ = degrees_of_freedom; }
   RemoteState remote_state() const override;
+  void follow(const devices::DeviceSample& sample, double dt_s) override { (void)take_home(sample, dt_s); }
 
   // --- haptic thread (and the scripted operator, which runs there) ---
   bool homed() const { return homed_; }
@@ -101,6 +102,8 @@ class NeedleScene final : public TableScene<NeedleConfig> {
 
  private:
   void applied() override;
+  // true once homed: the home is taken where the master has been held still a moment
+  bool take_home(const devices::DeviceSample& sample, double dt);
   void home(const devices::DeviceSample& sample, bool clutch);
 
   TissuePhantom phantom_;

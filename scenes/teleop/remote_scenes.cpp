@@ -47,6 +47,8 @@ Wrench RemoteMasterScene::tick(const devices::DeviceSample& sample, double t_s, 
     slave_faults_ = p.faults;
   }
   have_view_ = link_.take_view(view_.data(), view_.size()) || have_view_;
+  // from the slave's first answer, as the slave's scene sees the master from its first packet
+  if (master_.monitor().ever()) shown_->follow(sample, dt);
   return master_.tick(sample, dof_, now, dt);
 }
 

@@ -27,6 +27,9 @@ class RemoteMasterScene final : public Scene {
  public:
   RemoteMasterScene(std::unique_ptr<Scene> shown, engine::net::DdsEndpoint& link, const TeleopLinkOptions& options);
   const engine::MasterEndpoint& master_end() const { return master_; }
+  // the scene's copy beside the master (its frame, its gains, and what its
+  // follow() keeps of the master's samples once the slave answers)
+  Scene& shown() { return *shown_; }
 
   std::string name() const override { return shown_->name(); }
   std::string title() const override;
@@ -47,7 +50,7 @@ class RemoteMasterScene final : public Scene {
   void attach(int degrees_of_freedom) override { dof_ = degrees_of_freedom; }
 
  private:
-  std::unique_ptr<Scene> shown_;  // for its frame, its gains' table and its overlay: never ticked
+  std::unique_ptr<Scene> shown_;  // for its frame, its gains' table and its overlay: never ticked, only followed
   engine::net::DdsEndpoint& link_;
   TeleopLinkOptions options_;
   engine::MasterEndpoint master_;

@@ -244,7 +244,11 @@ TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
                                   // a headless run is on simulated time: nothing to spin for or pin
                                   std::string("--headless --frames 3 --spin 50"),
                                   std::string("--headless --frames 3 --haptic-cpu 0"),
-                                  std::string("--clock simulated --headless --frames 3 --spin 50")}) {
+                                  std::string("--clock simulated --headless --frames 3 --spin 50"),
+                                  // a DDS domain for slaves there are none of, or for an experiment with no link
+                                  std::string("experiment teleop-delay --domain 5"),
+                                  std::string("experiment needle --remote"),
+                                  std::string("experiment teleop-delay --remote --domain 0x10")}) {
     const Result r = run(args + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
     EXPECT_THAT(r.output, HasSubstr("falconry: ")) << args;

@@ -5,6 +5,7 @@
 #include "app/teleop_delay.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -144,6 +145,15 @@ TEST(TeleopDelay, BadInputIsExitCodeTwoWithTheReason) {
   TeleopDelayOptions d = o;
   d.scheme = "loose";
   fails(d, "--scheme must be uncoupled or coupled");
+  // --remote: a slave that cannot start, and one that ends before it answers, are named with where to look
+  TeleopDelayOptions e = o;
+  e.remote = true;
+  e.delays_ms = {0.0};
+  e.domain = 1 + getpid() % 200;
+  e.program = o.config.out / "no-such-falconry";
+  fails(e, "could not start the slave ('");
+  e.program = "/bin/false";
+  fails(e, "the slave ended (exit 1) before it answered; its output is in ");
 }
 
 }  // namespace

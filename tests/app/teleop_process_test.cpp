@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -208,6 +209,43 @@ TEST_F(TeleopProcesses, EndsThatDisagreeOnTheChannelRefuseEachOther) {
   EXPECT_EQ(slave_code, 2) << read_text(dir / "slave.log");
   EXPECT_THAT(ml, HasSubstr("the other end runs the wave channel, this one tdpa: give both the same --channel"));
   EXPECT_THAT(ml, HasSubstr("at zero force"));
+}
+
+// seed 000's insertions across a link whose slave is a process of its own
+// (`experiment teleop-delay --remote`): at 50 ms each way the direct
+// coupling hands the hand joules and the TDPA does not, as in one process
+TEST_F(TeleopProcesses, TheDelayExperimentRunsItsSlavesInProcessesOfTheirOwn) {
+  const fs::path out = dir / "experiment";
+  const pid_t e = spawn({"experiment", "teleop-delay", "--remote", "--domain", domain, "--delays", "50", "--channel",
+                         "direct,tdpa", "--out", out.string()},
+                        dir / "experiment.log");
+  const int code = wait_exit(e);
+  const std::string log = read_text(dir / "experiment.log");
+  ASSERT_EQ(code, 0) << log;
+  EXPECT_THAT(log, HasSubstr("each slave a process of its own over DDS (loopback, domain " + domain + ")"));
+  const std::string csv = read_text(out / "teleop_delay.csv");
+  EXPECT_THAT(csv, HasSubstr("50,direct,coupled,"));
+  EXPECT_THAT(csv, HasSubstr("50,tdpa,coupled,"));
+  const auto rows = read_csv(out / "teleop_delay.csv");
+  ASSERT_EQ(rows.at("stable").size(), 2u) << csv;
+  // direct: unstable, and by far (in one process: 6.6 J)
+  EXPECT_EQ(rows.at("stable")[0], 0.0) << csv;
+  EXPECT_GT(rows.at("max_energy_generated_J")[0], 0.1) << csv;
+  // the TDPA: stable, and the needle still goes in
+  EXPECT_EQ(rows.at("stable")[1], 1.0) << csv;
+  EXPECT_LT(rows.at("max_energy_generated_J")[1], 0.005) << csv;
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_GT(rows.at("deepest_m")[i], 0.015) << csv;
+    EXPECT_EQ(rows.at("lost")[i], 0.0) << csv;
+  }
+  // each slave was a process, took the master's gains (the coupled scheme) and said what it saw
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;
+  EXPECT_NE(csv.find(",process\n"), std::string::npos) << csv;
+  for (const char* name : {"teleop_slave_direct_50ms.log", "teleop_slave_tdpa_50ms.log"}) {
+    const std::string sl = read_text(out / name);
+    EXPECT_THAT(sl, HasSubstr("1 parameter set from the master applied")) << name << ": " << sl;
+    EXPECT_THAT(sl, HasSubstr("delay 5")) << name << ": " << sl;  // half the round trip: 50 ms and a little
+  }
 }
 
 }  // namespace
