@@ -1,7 +1,8 @@
 // The DDS link's figures on this machine (docs/network.md):
 //   net_bench tick        what a tick's send and take cost the haptic thread (Google Benchmark)
 //   --fifo                the measuring threads at SCHED_FIFO 80, as a haptic thread is
-//   net_bench rtt [S]     the round trip of a 1 kHz state exchange between two processes
+//   net_bench rtt [S]     the round trip of a 1 kHz state exchange between two processes, and each way
+//                         (one send() to the other end's take(), on the steady clock both share)
 //                         (this one and a `net_bench pong` it starts), over S seconds
 //                         (default 60), its p50 and p99 beside ddsperf's own ping-pong at
 //                         1 kHz in the same run, and the samples lost
@@ -113,12 +114,22 @@ BENCHMARK(BM_SendAndTake)->Iterations(10000)->Repetitions(3)->ReportAggregatesOn
 
 // --- the round trip ---
 
+// the machine's steady clock, which both processes share
+Nanos since_boot() { return std::chrono::duration_cast<Nanos>(Clock::now().time_since_epoch()); }
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
 int pong(int domain, double seconds) {
   auto slave = open(DdsEndpoint::Role::kSlave, domain);
   as_haptic_thread();
   MasterPacket in;
   SlavePacket out;
   std::uint64_t received = 0, first = 0, last = 0;
+  std::vector<double> there_us;  // the ping's send to this end's take (one machine: one steady clock)
   const auto end = Clock::now() + std::chrono::duration<double>(seconds + 10.0);
   while (Clock::now() < end) {
     if (!slave->wait(std::chrono::milliseconds(50))) {
@@ -130,14 +141,17 @@ int pong(int domain, double seconds) {
       if (received == 0) first = in.stamp.seq;
       last = std::max(last, in.stamp.seq);
       ++received;
+      there_us.push_back(1e-3 * static_cast<double>((since_boot() - in.stamp.sent).count()));
       out.stamp.seq = in.stamp.seq;
+      out.stamp.sent = since_boot();
       out.stamp.echo_seq = in.stamp.seq;
       out.stamp.echo_sent = in.stamp.sent;
       slave->send(out, nullptr);
     }
     if (last > 0 && last >= static_cast<std::uint64_t>(seconds * 1000.0)) {
-      std::printf("pong: received %llu of %llu\n", static_cast<unsigned long long>(received),
-                  static_cast<unsigned long long>(last - first + 1));
+      std::printf("pong: received %llu of %llu; the ping's send to the pong's take: p50 %.1f us, p99 %.1f us\n",
+                  static_cast<unsigned long long>(received), static_cast<unsigned long long>(last - first + 1),
+                  percentile(there_us, 0.5), percentile(there_us, 0.99));
       std::fflush(stdout);
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
       return 0;
@@ -146,12 +160,6 @@ int pong(int domain, double seconds) {
   std::printf("pong: received %llu of %llu\n", static_cast<unsigned long long>(received),
               static_cast<unsigned long long>(last >= first && received ? last - first + 1 : 0));
   return 0;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
 // ddsperf's own ping-pong at 1 kHz for `seconds` in this domain: its per-second p50s and p99s
@@ -205,7 +213,7 @@ int rtt(const char* self, double seconds) {
     master->send(p);
     if (master->wait(std::chrono::milliseconds(20)) && master->take(back)) break;
   }
-  std::vector<double> rtt_us;
+  std::vector<double> rtt_us, back_us;
   std::uint64_t timeouts = 0;
   const int n = static_cast<int>(seconds * 1000.0);
   auto next = Clock::now();
@@ -214,12 +222,16 @@ int rtt(const char* self, double seconds) {
     std::this_thread::sleep_until(next);
     p.stamp.seq = static_cast<std::uint64_t>(k) + 1;
     const auto sent = Clock::now();
+    p.stamp.sent = std::chrono::duration_cast<Nanos>(sent.time_since_epoch());
     master->send(p);
     bool answered = false;
     while (!answered && Clock::now() - sent < std::chrono::milliseconds(5)) {
       if (!master->wait(std::chrono::microseconds(500))) continue;
       while (master->take(back))
-        if (back.stamp.echo_seq == p.stamp.seq) answered = true;
+        if (back.stamp.echo_seq == p.stamp.seq) {
+          answered = true;
+          back_us.push_back(1e-3 * static_cast<double>((since_boot() - back.stamp.sent).count()));
+        }
     }
     if (answered) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
     else ++timeouts;
@@ -237,6 +249,8 @@ int rtt(const char* self, double seconds) {
               seconds, percentile(rtt_us, 0.5), percentile(rtt_us, 0.99), percentile(rtt_us, 1.0), rtt_us.size(),
               static_cast<unsigned long long>(timeouts));
   std::printf("%s", pong_said.c_str());
+  std::printf("the pong's send to the ping's take: p50 %.1f us, p99 %.1f us\n", percentile(back_us, 0.5),
+              percentile(back_us, 0.99));
   if (!perf50.empty()) {
     std::printf("ddsperf ping-pong at 1 kHz, %zu s in the same run: p50 %.1f us, p99 %.1f us (medians of its "
                 "per-second figures)\n",
