@@ -210,6 +210,7 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
     w.kind = &kind;
     w.frames = o.frames;
     w.screenshot = o.screenshot;
+    if (o.record) w.record = o.config.out / "teleop_master.csv";
     code = run_window(w, out, err);
     if (code != kNoDisplay) {
       link.announce(teleop_session_info(o, "master", "leaving"));

@@ -182,8 +182,18 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   auto last = std::chrono::steady_clock::now();
   bool last_frame = false;
   bool ui_map_ok = true;
+  bool record_started = o.record.empty();
   while (code == 0 && !last_frame) {
     const WindowInput in = platform->poll();
+    if (!record_started && session.phase() == SessionPhase::kRunning) {
+      record_started = true;
+      std::string why;
+      if (session.start_recording(o.record, why)) out << "window: recording every tick to " << o.record.string() << '\n';
+      else {
+        err << "falconry: cannot record to " << o.record.string() << ": " << why << '\n';
+        code = 2;
+      }
+    }
     last_frame = platform->closing() || in.quit || interrupted() || (o.frames > 0 && frame + 1 >= o.frames);
     const auto now = std::chrono::steady_clock::now();
     const float dt = std::chrono::duration<float>(now - last).count();
@@ -283,6 +293,15 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
       else out << s->params[i];
     }
     out << " (" << s->params_applied << " sets taken)\n";
+  }
+  if (!o.record.empty() && session.recording()) {
+    std::string why;
+    const std::uint64_t rows = session.stop_recording(&why);
+    out << "wrote " << rows << " rows to " << o.record.string() << '\n';
+    if (!why.empty()) {
+      err << "falconry: " << why << '\n';
+      code = 2;
+    }
   }
   session.close();
   const bool guide_ok = finish_guide(panel, out, err);

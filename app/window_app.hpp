@@ -24,6 +24,9 @@ struct WindowOptions {
   // a scene that is not in the registry (a teleoperation link's master end),
   // opened whatever scene the panel asks for (it outlives the window)
   const scenes::SceneKind* kind = nullptr;
+  // a recording of every tick from when the loop runs to when the window
+  // closes (teleop master --record; the panel can stop it); empty: none
+  std::filesystem::path record;
 };
 
 // what run_window returns when there is no display to open a window on

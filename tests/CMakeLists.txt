@@ -29,7 +29,7 @@ falconry_add_test(NAME engine_test THREADS
   LIBS falconry_scenes)
 # the DDS layer: the wire's bytes, and two processes over loopback
 falconry_add_test(NAME net_test THREADS
-  SOURCES engine/net/dds_wire_test.cpp
+  SOURCES engine/net/dds_wire_test.cpp engine/net/dds_link_test.cpp
   LIBS falconry_net falconry_msgs)
 
 # two falconry processes, the two ends of a link (not under the sanitizers'
@@ -63,9 +63,12 @@ target_compile_definitions(feel_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURC
 add_executable(window_test app/window_test.cpp)
 target_link_libraries(window_test PRIVATE PkgConfig::STB falconry_warnings GTest::gtest_main)
 target_compile_definitions(window_test PRIVATE FALCONRY_BINARY="$<TARGET_FILE:falconry>")
-add_test(NAME XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce COMMAND window_test)
+foreach(window_case AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
+                    ATeleopMastersWindowRecordsEveryTickWithTheLink)
+  add_test(NAME XvfbWindow.${window_case} COMMAND window_test --gtest_filter=XvfbWindow.${window_case})
+endforeach()
 set_tests_properties(XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
-  PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  XvfbWindow.ATeleopMastersWindowRecordsEveryTickWithTheLink PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
 
 if(FALCONRY_FUZZ)
   # falconry_device_math is compiled with the fuzzers' coverage instrumentation

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -359,6 +360,10 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
     xml = ss.str();
   }
   if (o.loopback || !o.peers.empty()) xml += config_xml(o);
+  // Cyclone reads CYCLONEDDS_URI itself only for a domain it makes on its
+  // own: one made here starts from it too, so a user's settings hold (the
+  // fragments after it, --dds-config's and then --loopback's or --peer's, win)
+  if (const char* env = std::getenv("CYCLONEDDS_URI"); env && *env && !xml.empty()) xml = std::string(env) + "," + xml;
   if (!xml.empty()) {
     // a domain this process has already made (both ends in one process) keeps its configuration
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());

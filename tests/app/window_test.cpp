@@ -143,4 +143,50 @@ TEST_F(XvfbWindow, AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZero
   stbi_image_free(px);
 }
 
+// The teleoperation master's window over a slave on loopback DDS: --record
+// keeps every tick from when the loop runs to the window's close, the link's
+// columns with them, and says how many rows it wrote.
+TEST_F(XvfbWindow, ATeleopMastersWindowRecordsEveryTickWithTheLink) {
+  const fs::path log = dir_ / "master.txt", slave_log = dir_ / "slave.txt", csv = dir_ / "teleop_master.csv";
+  const std::string domain = std::to_string(1 + getpid() % 200);
+  std::string ns = "w";  // (appended: GCC 12 warns falsely about "w" + to_string)
+  ns.append(std::to_string(getpid()));
+  const std::string link = " --loopback --domain " + domain + " --namespace " + ns;
+  // the slave ends by itself after 40 s, or when the master has gone (below)
+  ASSERT_EQ(sh("'" FALCONRY_BINARY "' teleop slave" + link + " --duration 40 --out '" + (dir_ / "slave").string() +
+               "' > '" + slave_log.string() + "' 2>&1 &"),
+            0);
+  const std::string master = std::string("ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0 DISPLAY=") + display_ +
+                             " '" FALCONRY_BINARY "' teleop master" + link +
+                             " --device emulated-dual-falcon --frames 400 --record --out '" + dir_.string() + "' > '" +
+                             log.string() + "' 2>&1";
+  const int code = sh(master);
+  sh("pkill -TERM -f 'namespace " + ns + "'");
+  const std::string out = read_file(log);
+  EXPECT_EQ(WEXITSTATUS(code), 0) << out;
+  EXPECT_NE(out.find("window: recording every tick to " + csv.string()), std::string::npos) << out;
+  const std::size_t at = out.find("wrote ");
+  ASSERT_NE(at, std::string::npos) << out;
+  const long rows = std::atol(out.c_str() + at + 6);
+  EXPECT_GT(rows, 100) << out;
+  // every row it says it wrote is in the file (and the header), the link's columns among them
+  std::ifstream f(csv);
+  std::string header, line;
+  ASSERT_TRUE(std::getline(f, header)) << out;
+  EXPECT_NE(header.find("link_up"), std::string::npos) << header;
+  std::size_t column = 0;
+  for (std::size_t i = 0; i < header.find("link_up"); ++i) column += header[i] == ',';
+  long n = 0, up = 0;
+  while (std::getline(f, line)) {
+    ++n;
+    std::stringstream cells(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= column && std::getline(cells, cell, ','); ++i) {
+    }
+    up += cell == "1";
+  }
+  EXPECT_EQ(n, rows);
+  EXPECT_GT(up, 0) << "the slave answered in none of the rows";
+}
+
 }  // namespace
