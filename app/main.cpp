@@ -132,10 +132,12 @@ int falconry_main(int argc, char** argv) {
       ->capture_default_str();
   experiment_cmd->add_option("--scheme", experiment.scheme,
                              "needle: uncoupled (admittance only, seed Fig. 6) or coupled (with the master/slave "
-                             "coupling, Fig. 7); default: the configuration's, else uncoupled")
+                             "coupling, Fig. 7); default: the configuration's, else uncoupled (teleop-delay: coupled, "
+                             "where the delay bites)")
       ->check(CLI::IsMember({"uncoupled", "coupled"}));
   experiment_cmd->add_option("--penetrations", experiment.plan.penetrations,
-                             "needle: insertions the scripted operator makes (the run lasts as long as they take)")
+                             "needle, teleop-delay: insertions the scripted operator makes (a run lasts as long as they "
+                             "take)")
       ->check(CLI::Range(1, 25))
       ->capture_default_str();
   experiment_cmd->add_flag("--same-site", experiment.plan.same_site,

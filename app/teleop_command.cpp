@@ -34,6 +34,8 @@ class PeerWatch {
   }
   bool mismatched() const { return mismatched_; }
   bool seen() const { return seen_; }
+  // seen, and its session state says it can work with this end
+  bool matched() const { return matched_; }
 
  private:
   void run() {
@@ -53,6 +55,7 @@ class PeerWatch {
           mismatched_ = true;
           std::raise(SIGTERM);
         }
+        matched_ = !mismatched_;
         if (theirs.state != last_state && theirs.state == "leaving")
           out_ << "teleop: the " << theirs.role << " has left\n" << std::flush;
         if (theirs.state != last_state && theirs.state == "starting")
@@ -66,7 +69,7 @@ class PeerWatch {
   SessionInfo mine_;
   std::ostream& out_;
   std::ostream& err_;
-  std::atomic<bool> stop_{false}, mismatched_{false}, seen_{false};
+  std::atomic<bool> stop_{false}, mismatched_{false}, seen_{false}, matched_{false};
   std::thread thread_;
 };
 
@@ -157,8 +160,9 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
         const engine::HapticSnapshot& now = runtime.latest();
         changes.see(now.link);
         // the master's gain set, by key over the values in effect, through
-        // the runtime's inbox as any gain change goes (taken between ticks)
-        if (link.take_params(keys, values)) {
+        // the runtime's inbox as any gain change goes (taken between ticks),
+        // once the master is known to match this end (a refused one's is not applied)
+        if (watch.matched() && link.take_params(keys, values)) {
           runtime.publish_params(scenes::apply_by_key(*scene, now.params, keys, values));
           ++params_taken;
         }
@@ -190,6 +194,9 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   return code;
 }
 
+int finish_master(const TeleopOptions& o, DdsEndpoint& link, const PeerWatch& watch, const engine::LinkFigures& last,
+                  int code, std::ostream& out, std::ostream& err);
+
 int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std::ostream& err) {
   const scenes::SceneKind* base = scenes::find_scene(o.scene);
   const scenes::SceneKind kind = scenes::remote_master_kind(*base, link, o.link);
@@ -202,6 +209,8 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
       << std::flush;
   int code = 0;
   engine::LinkFigures last{};
+  // says when the link goes down and comes back: from the window's frames, or the headless status thread
+  LinkWatch changes("master", "slave", o.link.channel.deadline, out);
   if (!o.headless) {
     WindowOptions w;
     w.config = o.config;
@@ -210,12 +219,14 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
     w.kind = &kind;
     w.frames = o.frames;
     w.screenshot = o.screenshot;
+    w.duration_s = o.duration_s;
     if (o.record) w.record = o.config.out / "teleop_master.csv";
+    w.each_frame = [&](const engine::HapticSnapshot& s) {
+      changes.see(s.link);
+      last = s.link;
+    };
     code = run_window(w, out, err);
-    if (code != kNoDisplay) {
-      link.announce(teleop_session_info(o, "master", "leaving"));
-      return watch.mismatched() ? 2 : code;
-    }
+    if (code != kNoDisplay) return finish_master(o, link, watch, last, code, out, err);
     out << "teleop master: no display; running headless (--headless says so)\n";
   }
   SessionOptions so;
@@ -242,7 +253,6 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   }
   link.announce(teleop_session_info(o, "master", "running"));
   std::thread status([&] {
-    LinkWatch changes("master", "slave", o.link.channel.deadline, out);
     auto next = std::chrono::steady_clock::now();
     while (session.running()) {
       next += std::chrono::seconds(1);
@@ -259,6 +269,13 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
   });
   code = session.run_and_report(out, err);
   status.join();
+  if (o.record) out << "wrote " << session.run_rows() << " rows to " << so.record_csv.string() << '\n';
+  return finish_master(o, link, watch, last, code, out, err);
+}
+
+// the master's end, window or headless: it leaves, says what the link did and why it failed, if it did
+int finish_master(const TeleopOptions& o, DdsEndpoint& link, const PeerWatch& watch, const engine::LinkFigures& last,
+                  int code, std::ostream& out, std::ostream& err) {
   link.announce(teleop_session_info(o, "master", "leaving"));
   out << "teleop master: " << link_summary(last, "slave") << '\n';
   if (last.foreign) {
@@ -342,6 +359,12 @@ int run_teleop(const TeleopOptions& o, std::ostream& out, std::ostream& err) {
   }
   if (o.record) {
     if (Status s = make_run_folder(o.config.out); !s) {
+      err << "falconry: " << s.message() << '\n';
+      return 2;
+    }
+    // before a device moves or a window opens
+    if (Status s = check_output_names(o.config.out, {o.role == "master" ? "teleop_master.csv" : "teleop_slave.csv"});
+        !s) {
       err << "falconry: " << s.message() << '\n';
       return 2;
     }

@@ -2,14 +2,16 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ostream>
 #include <thread>
 
@@ -71,6 +73,8 @@ TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, doub
   r.force_ripple_N = judged ? std::sqrt(ripple2 / static_cast<double>(judged)) : 0.0;
   r.saturated_fraction = static_cast<double>(limited) / n;
   r.lost = rows.back().link.lost;
+  r.reordered = rows.back().link.reordered;
+  r.foreign = rows.back().link.foreign;
   r.link_drops = rows.back().link.drops;
   r.stable = r.max_energy_generated_J < kUnstableEnergy_J && r.force_ripple_N < kUnstableRipple_N;
   return r;
@@ -82,6 +86,7 @@ struct Ran {
   TeleopRun figures;
   std::vector<double> t, axial;  // the displayed force resisting the insertion, for the picture
   std::vector<double> torque;    // the displayed torque's size
+  std::string device_left;       // the master's device at the end ("device left at zero force ...")
 };
 
 Image teleop_delay_plot(const std::vector<Ran>& runs, const TeleopDelayOptions& o) {
@@ -98,6 +103,10 @@ Image teleop_delay_plot(const std::vector<Ran>& runs, const TeleopDelayOptions& 
                             : "rms force error, displayed against what the slave returns",
                   "added delay each way [ms]", "[N]", {}};
   PlotPanel ripple{"displayed force above 20 Hz (a buzz)", "added delay each way [ms]", "[N]", {}};
+  // the errors' axes span at least what a hand could tell apart (chosen: a
+  // millimetre, 0.05 N), so runs a hair apart are not stretched over the panel
+  position.min_y_span = 1.0;
+  force.min_y_span = ripple.min_y_span = 0.05;
   for (std::size_t c = 0; c < o.channels.size(); ++c) {
     const std::string name = engine::to_string(o.channels[c]);
     const Rgb colour = kPalette[c % kPalette.size()];
@@ -210,24 +219,46 @@ bool run_here(const TeleopDelayOptions& o, engine::ChannelKind channel, double d
   Session session(so);
   if (!session.open(scenes::NeedleScene::kName, o.device, error) || !session.run_to_end(error)) return false;
   ran = ran_of(session.kept(), o, channel, delay);
+  ran.device_left = session.exit_line();
   return true;
 }
 
 // A slave's process (`falconry teleop slave`), its output to a log; ended
-// (SIGTERM, then SIGKILL if it has not gone in 5 s) at the latest when this goes.
+// (SIGTERM, then SIGKILL if it has not gone in 5 s) at the latest when this
+// goes, and by the system with SIGTERM if this process dies first.
 class SlaveProcess {
  public:
   SlaveProcess(const std::filesystem::path& program, const std::vector<std::string>& args,
-               const std::filesystem::path& log) {
+               const std::filesystem::path& log, std::string& error) {
+    if (access(program.c_str(), X_OK) != 0) {
+      error = "cannot run the slave's program " + program.string() + " (" + std::strerror(errno) + ")";
+      return;
+    }
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      error = "cannot write the slave's log " + log.string() + " (" + std::strerror(errno) + ")";
+      return;
+    }
     std::vector<char*> argv{const_cast<char*>(program.c_str())};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
+    const pid_t parent = getpid();
+    pid_t pid = fork();
+    if (pid == 0) {
+      // the child: only what is safe between fork and exec
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(127);  // the parent went before the line above
+      dup2(fd, 1);
+      dup2(fd, 2);
+      execve(program.c_str(), argv.data(), environ);
+      _exit(127);
+    }
+    ::close(fd);
+    if (pid < 0) {
+      error = std::string("cannot start the slave: ") + std::strerror(errno);
+      return;
+    }
+    pid_ = pid;
   }
   ~SlaveProcess() { (void)stop(); }
   SlaveProcess(const SlaveProcess&) = delete;
@@ -240,6 +271,7 @@ class SlaveProcess {
     if (waitpid(pid_, &status, WNOHANG) == pid_) code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return code_;
   }
+  // asks it to end (SIGTERM, as Ctrl-C would), waits up to 5 s, then kills it
   int stop() {
     if (pid_ <= 0 || poll() >= 0) return code_;
     kill(pid_, SIGTERM);
@@ -249,13 +281,21 @@ class SlaveProcess {
       int status = 0;
       waitpid(pid_, &status, 0);
       code_ = 128 + SIGKILL;
+      killed_ = true;
     }
     return code_;
+  }
+  // how it ended, in words: "exited 1", "was killed by signal 9", "did not end when asked and was killed"
+  std::string how() const {
+    if (killed_) return "did not end within 5 s of being asked (stopped, or stuck) and was killed";
+    if (code_ > 128) return "was killed by signal " + std::to_string(code_ - 128);
+    return "exited " + std::to_string(code_);
   }
 
  private:
   pid_t pid_ = -1;
   int code_ = -1;
+  bool killed_ = false;
 };
 
 // the master here, on the real clock; the slave `o.program teleop slave` in
@@ -288,18 +328,14 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
   char name[96];
   std::snprintf(name, sizeof name, "teleop_slave_%s_%gms.log", engine::to_string(channel), delay);
   const std::filesystem::path log = o.config.out / name;
-  SlaveProcess slave(o.program, args, log);
-  if (!slave.started()) {
-    error = "could not start the slave ('" + o.program.string() + " teleop slave')";
-    return false;
-  }
+  SlaveProcess slave(o.program, args, log, error);
+  if (!slave.started()) return false;
   // until the slave announces itself (discovery on loopback takes well under a second)
   engine::net::SessionInfo theirs;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (!link->peer(theirs)) {
-    if (const int code = slave.poll(); code >= 0) {
-      error = "the slave ended (exit " + std::to_string(code) + ") before it answered; its output is in " +
-              log.string();
+    if (slave.poll() >= 0) {
+      error = "the slave " + slave.how() + " before it answered; its output is in " + log.string();
       return false;
     }
     if (std::chrono::steady_clock::now() > until || interrupted()) {
@@ -324,15 +360,41 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
         static_cast<scenes::NeedleScene&>(static_cast<scenes::RemoteMasterScene&>(scene).shown()), plan);
   };
   Session session(so);
-  const bool ok = session.open(scenes::NeedleScene::kName, o.device, error) && session.run_to_end(error);
-  link->announce(teleop_session_info(mine, "master", "leaving"));
-  const int code = slave.stop();
-  if (!ok) return false;
-  if (code != 0) {
-    error = "the slave exited " + std::to_string(code) + "; its output is in " + log.string();
+  if (!session.open(scenes::NeedleScene::kName, o.device, error)) return false;
+  if (session.wait_started() != SessionPhase::kRunning) {
+    error = session.message();
     return false;
   }
+  // to the run's end, or until the slave goes (a run without its slave measures nothing)
+  bool slave_gone = false;
+  while (session.running() && !interrupted() && !slave_gone) {
+    slave_gone = slave.poll() >= 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  session.close();
+  ran.device_left = session.exit_line();
+  link->announce(teleop_session_info(mine, "master", "leaving"));
+  if (slave_gone) {
+    error = "the slave " + slave.how() + " during the run; its output is in " + log.string();
+    return false;
+  }
+  if (slave.stop() != 0 && !interrupted()) {
+    error = "the slave " + slave.how() + " at the run's end; its output is in " + log.string();
+    return false;
+  }
+  if (session.kept().empty()) {
+    error = "the run recorded nothing";
+    return false;
+  }
+  const std::string device_left = ran.device_left;
   ran = ran_of(session.kept(), o, channel, delay);
+  ran.device_left = device_left;
+  const engine::LinkFigures& l = session.kept().back().link;
+  if (l.foreign > 0) {
+    error = "a second slave answered on domain " + std::to_string(dds.domain) + " under rt/" + dds.topic_namespace +
+            "/ (" + std::to_string(l.foreign) + " of its packets ignored): stop it, and run the experiment again";
+    return false;
+  }
   return true;
 }
 
@@ -388,7 +450,7 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     return 2;
   }
   out << "experiment: needle insertion across a link, " << o.scheme << " scheme, " << o.plan.penetrations
-      << " insertions (" << seconds << (o.remote ? " s of real time" : " s of simulated time") << ") on "
+      << (o.plan.penetrations == 1 ? " insertion (" : " insertions (") << seconds << (o.remote ? " s of real time" : " s of simulated time") << ") on "
       << o.device << " for each of " << o.channels.size() * o.delays_ms.size() << " runs"
       << (o.remote ? ", each slave a process of its own over DDS (loopback, domain " + std::to_string(o.domain) + ")"
                    : std::string())
@@ -399,15 +461,27 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
       << std::flush;
   std::vector<Ran> runs;
   int index = 0;
-  for (engine::ChannelKind channel : o.channels)
+  // a run that failed, or that a signal cut short, ends the experiment: its
+  // row is left out (it measured part of a run), the rows before it are written
+  int code = 0;
+  for (engine::ChannelKind channel : o.channels) {
     for (double delay : o.delays_ms) {
       Ran ran;
       std::string error;
       const bool ran_ok = o.remote ? run_remote(o, channel, delay, seconds, ++index, ran, error)
                                    : run_here(o, channel, delay, seconds, ran, error);
+      if (interrupted()) {
+        out << "stopped by a signal during " << engine::to_string(channel) << " at " << delay
+            << " ms: that run is left out\n";
+        if (!ran.device_left.empty()) out << ran.device_left << '\n';
+        code = 130;
+        break;
+      }
       if (!ran_ok) {
         err << "falconry: " << engine::to_string(channel) << " at " << delay << " ms: " << error << '\n';
-        return interrupted() ? 130 : 2;
+        if (!ran.device_left.empty()) out << ran.device_left << '\n';
+        code = 2;
+        break;
       }
       const TeleopRun& r = ran.figures;
       char line[256];
@@ -417,11 +491,29 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
                     1e3 * r.deepest_m, static_cast<unsigned long long>(r.lost));
       out << line << std::flush;
       runs.push_back(std::move(ran));
-      if (interrupted()) break;
     }
+    if (code != 0) break;
+  }
+  // every run's master device, at its end (each an emulated one the scripted operator held)
+  std::size_t at_zero = 0;
+  for (const Ran& r : runs) {
+    if (r.device_left.rfind("device left at zero force", 0) == 0) ++at_zero;
+    else err << "falconry: " << engine::to_string(r.figures.channel) << " at " << r.figures.delay_ms
+             << " ms: " << r.device_left << '\n';
+  }
+  if (at_zero < runs.size()) code = 2;
+  else if (!runs.empty()) out << "devices: each of the " << runs.size() << " runs left its device at zero force\n";
+  const std::size_t planned = o.channels.size() * o.delays_ms.size();
+  if (runs.empty()) {
+    out << "no run ended: nothing written\n";
+    return code;
+  }
+  if (runs.size() < planned)
+    out << runs.size() << " of the " << planned << " runs ended; their rows are written\n";
   const char* header =
       "delay_ms,channel,scheme,stable,max_energy_generated_J,rms_position_error_m,rms_force_error_N,"
-      "saturated_fraction,force_ripple_N,peak_force_N,deepest_m,lost,link_drops,slave_faults,slave\n";
+      "saturated_fraction,force_ripple_N,peak_force_N,deepest_m,lost,reordered,foreign,link_drops,slave_faults,"
+      "slave\n";
   const Status s = engine::write_figure_and_csv(
       o.config.out / kTeleopDelayPlot, teleop_delay_plot(runs, o), o.config.out / kTeleopDelayCsv, header,
       runs.size(), [&](std::ostream& f, std::size_t i) {
@@ -429,7 +521,8 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
         f << r.delay_ms << ',' << engine::to_string(r.channel) << ',' << o.scheme << ',' << (r.stable ? 1 : 0) << ','
           << r.max_energy_generated_J << ',' << r.rms_position_error_m << ',' << r.rms_force_error_N << ','
           << r.saturated_fraction << ',' << r.force_ripple_N << ',' << r.peak_force_N << ',' << r.deepest_m << ','
-          << r.lost << ',' << r.link_drops << ',' << r.slave_faults << ',' << (r.remote ? "process" : "here")
+          << r.lost << ',' << r.reordered << ',' << r.foreign << ',' << r.link_drops << ',' << r.slave_faults << ','
+          << (r.remote ? "process" : "here")
           << '\n';
       },
       out);
@@ -437,7 +530,7 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
-  return interrupted() ? 130 : 0;
+  return code;
 }
 
 }  // namespace falconry::app

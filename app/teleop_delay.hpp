@@ -68,7 +68,8 @@ struct TeleopRun {
   double force_ripple_N = 0.0;        // the displayed force's rms above 20 Hz: a buzz
   double peak_force_N = 0.0;          // the largest displayed force
   double deepest_m = 0.0;             // the needle's deepest below the skin
-  std::uint64_t lost = 0, link_drops = 0;
+  // the slave's packets lost, come too late (dropped) and from a second slave (ignored)
+  std::uint64_t lost = 0, reordered = 0, foreign = 0, link_drops = 0;
   int slave_faults = 0;  // times the slave arm held (out of reach)
   bool remote = false;   // the slave in a process of its own
 };

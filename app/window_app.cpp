@@ -1,8 +1,10 @@
 #include "app/window_app.hpp"
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <thread>
+#include <optional>
 #include <ostream>
 
 #include <cmath>
@@ -164,7 +166,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   PanelState panel;
   panel.scene = o.scene;
   panel.device = o.device;
-  panel.record_path = (o.config.out / "recording.csv").string();
+  panel.record_path = (o.record.empty() ? o.config.out / "recording.csv" : o.record).string();
   panel.preset_path = (o.config.out / "falconry-preset.toml").string();  // beside them, not wherever it was started
   panel.map_widgets = !o.ui_map.empty();
   panel.map_folder = o.config.out;  // where `falconry demo zwidth` writes its map
@@ -183,8 +185,15 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
   bool last_frame = false;
   bool ui_map_ok = true;
   bool record_started = o.record.empty();
+  std::optional<std::chrono::steady_clock::time_point> running_since;
   while (code == 0 && !last_frame) {
     const WindowInput in = platform->poll();
+    if (!running_since && session.phase() == SessionPhase::kRunning) running_since = std::chrono::steady_clock::now();
+    if (o.duration_s > 0.0 && running_since &&
+        std::chrono::steady_clock::now() - *running_since >= std::chrono::duration<double>(o.duration_s))
+      last_frame = true;
+    if (o.each_frame)
+      if (const engine::HapticSnapshot* latest = session.latest()) o.each_frame(*latest);
     if (!record_started && session.phase() == SessionPhase::kRunning) {
       record_started = true;
       std::string why;
@@ -194,7 +203,7 @@ int run_window(const WindowOptions& o, std::ostream& out, std::ostream& err) {
         code = 2;
       }
     }
-    last_frame = platform->closing() || in.quit || interrupted() || (o.frames > 0 && frame + 1 >= o.frames);
+    last_frame = last_frame || platform->closing() || in.quit || interrupted() || (o.frames > 0 && frame + 1 >= o.frames);
     const auto now = std::chrono::steady_clock::now();
     const float dt = std::chrono::duration<float>(now - last).count();
     last = now;

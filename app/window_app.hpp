@@ -4,11 +4,16 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <string>
 
 #include "app/config.hpp"
 #include "scenes/scene_kind.hpp"
+
+namespace falconry::engine {
+struct HapticSnapshot;
+}
 
 namespace falconry::app {
 
@@ -27,6 +32,9 @@ struct WindowOptions {
   // a recording of every tick from when the loop runs to when the window
   // closes (teleop master --record; the panel can stop it); empty: none
   std::filesystem::path record;
+  double duration_s = 0.0;  // > 0: the window closes this long after the loop starts running
+  // each frame, the haptic thread's newest snapshot (render thread; a teleop master watches its link)
+  std::function<void(const engine::HapticSnapshot&)> each_frame{};
 };
 
 // what run_window returns when there is no display to open a window on

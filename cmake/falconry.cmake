@@ -32,6 +32,10 @@ function(falconry_add_test)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} falconry_warnings GTest::gmock GTest::gtest_main)
+  # a test's own files at -O1 in a Release build: they drive the libraries,
+  # which keep the build's -O3, and -O3's code for GoogleTest's and gmock's
+  # macros was a third of a test file's compile (23 s against 15)
+  target_compile_options(${T_NAME} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_compile_definitions(${T_NAME} PRIVATE
     FALCONRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FALCONRY_BINARY="$<TARGET_FILE:falconry>")

@@ -153,6 +153,12 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
     const double mid = 0.5 * (y_min + y_max);
     y_min = mid - 0.5 * panel.min_y_span, y_max = mid + 0.5 * panel.min_y_span;
   }
+  // a logarithmic axis spans at least a decade: a labelled tick on it, and
+  // samples a few percent apart drawn as the near-flat line they are
+  if (panel.log_y && y_min <= y_max && y_max - y_min < 1.0) {
+    const double mid = 0.5 * (y_min + y_max);
+    y_min = mid - 0.5, y_max = mid + 0.5;
+  }
   if (!(y_min < y_max)) {
     const double m = std::isfinite(y_min) ? y_min : 0.0;
     y_min = m - 1, y_max = m + 1;

@@ -62,6 +62,7 @@ target_compile_definitions(feel_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURC
 # the window test runs alone: a real window, a real X server and xdotool's timing
 add_executable(window_test app/window_test.cpp)
 target_link_libraries(window_test PRIVATE PkgConfig::STB falconry_warnings GTest::gtest_main)
+target_compile_options(window_test PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(window_test PRIVATE FALCONRY_BINARY="$<TARGET_FILE:falconry>")
 foreach(window_case AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
                     ATeleopMastersWindowRecordsEveryTickWithTheLink)

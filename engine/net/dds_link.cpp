@@ -148,7 +148,7 @@ std::string check_namespace(const std::string& ns) {
     if (start && digit) return "a part of the topic namespace '" + ns + "' starts with a digit; ROS 2 names may not";
     start = false;
   }
-  if (start) return "the topic namespace '" + ns + "' ends in '/'";
+  if (start) return "the topic namespace '" + ns + "' ends in '/': drop the last '/'";
   return {};
 }
 
@@ -369,8 +369,14 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());
     if (d > 0) impl->domain = d;
     if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) {
-      error = std::string("Cyclone DDS refused its configuration (") + dds_strretcode(d) +
-              "): check the file given to --dds-config, and each --peer";
+      // what went into it, so the message names only what was given
+      std::string sources;
+      auto add = [&sources](const std::string& what) { sources += (sources.empty() ? "" : ", ") + what; };
+      if (const char* env = std::getenv("CYCLONEDDS_URI"); env && *env) add("CYCLONEDDS_URI ('" + printable(env) + "')");
+      if (!o.config_file.empty()) add("the file given to --dds-config");
+      if (!o.peers.empty()) add("each --peer");
+      error = std::string("Cyclone DDS refused its configuration (") + dds_strretcode(d) + "): check " +
+              (sources.empty() ? std::string("Cyclone's installation") : sources);
       return nullptr;
     }
   }

@@ -147,13 +147,19 @@ TEST(TeleopDelay, BadInputIsExitCodeTwoWithTheReason) {
   fails(d, "--scheme must be uncoupled or coupled");
   // --remote: a slave that cannot start, and one that ends before it answers, are named with where to look
   TeleopDelayOptions e = o;
+  e.channels = {engine::ChannelKind::kTdpa};
   e.remote = true;
   e.delays_ms = {0.0};
   e.domain = 1 + getpid() % 200;
   e.program = o.config.out / "no-such-falconry";
-  fails(e, "could not start the slave ('");
+  fails(e, "cannot run the slave's program ");
   e.program = "/bin/false";
-  fails(e, "the slave ended (exit 1) before it answered; its output is in ");
+  fails(e, "the slave exited 1 before it answered; its output is in ");
+  // its log where a folder is: refused with the reason, before a slave starts
+  e.program = "/bin/true";
+  std::filesystem::remove(o.config.out / "teleop_slave_tdpa_0ms.log");  // the last case's
+  std::filesystem::create_directories(o.config.out / "teleop_slave_tdpa_0ms.log");
+  fails(e, "cannot write the slave's log ");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -245,6 +246,105 @@ TEST_F(TeleopProcesses, TheDelayExperimentRunsItsSlavesInProcessesOfTheirOwn) {
     const std::string sl = read_text(out / name);
     EXPECT_THAT(sl, HasSubstr("1 parameter set from the master applied")) << name << ": " << sl;
     EXPECT_THAT(sl, HasSubstr("delay 5")) << name << ": " << sl;  // half the round trip: 50 ms and a little
+  }
+}
+
+// the pid of the slave an experiment started (its namespace names the experiment's pid), or 0
+pid_t experiments_slave(pid_t experiment) {
+  // ([f]: the pattern does not match the shell that runs pgrep)
+  const std::string command = "pgrep -f 'namespace [f]alconry_teleop_delay_" + std::to_string(experiment) + "_'";
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) return 0;
+  long pid = 0;
+  if (std::fscanf(p, "%ld", &pid) != 1) pid = 0;
+  pclose(p);
+  return static_cast<pid_t>(pid);
+}
+
+bool alive(pid_t pid) { return kill(pid, 0) == 0; }
+
+// an experiment in the background, writing to `out`, once its slave is there (`slave`: 0 if it never came)
+pid_t experiment_with_slave(std::vector<std::string> args, const fs::path& out, const fs::path& log, pid_t& slave) {
+  args.insert(args.end(), {"--out", out.string()});
+  const pid_t e = spawn(args, log);
+  slave = 0;
+  for (int i = 0; i < 200 && !slave; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    slave = experiments_slave(e);
+  }
+  return e;
+}
+
+// A slave whose experiment is killed outright goes with it; one killed
+// under a running experiment ends that run at once, named, with nothing
+// half-measured written.
+TEST_F(TeleopProcesses, TheDelayExperimentsSlaveGoesWithItAndItsDeathIsSaid) {
+  const std::vector<std::string> args{"experiment", "teleop-delay", "--remote", "--domain", domain, "--delays", "0",
+                                      "--channel", "tdpa", "--penetrations", "1"};
+  {
+    pid_t slave = 0;
+    const pid_t e = experiment_with_slave(args, dir / "killed", dir / "killed.log", slave);
+    ASSERT_GT(slave, 0) << read_text(dir / "killed.log");
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    kill(e, SIGKILL);
+    EXPECT_EQ(wait_exit(e), 128 + SIGKILL);
+    bool gone = false;
+    for (int i = 0; i < 100 && !gone; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      gone = !alive(slave) || experiments_slave(e) == 0;
+    }
+    EXPECT_TRUE(gone) << "the slave outlived its experiment";
+    if (!gone) kill(slave, SIGKILL);
+  }
+  {
+    pid_t slave = 0;
+    const pid_t e = experiment_with_slave(args, dir / "slave_killed", dir / "slave_killed.log", slave);
+    ASSERT_GT(slave, 0) << read_text(dir / "slave_killed.log");
+    std::this_thread::sleep_for(std::chrono::seconds(4));  // under way: the device homed, the link up
+    kill(slave, SIGKILL);
+    const auto killed = std::chrono::steady_clock::now();
+    const int code = wait_exit(e);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+    const std::string log = read_text(dir / "slave_killed.log");
+    EXPECT_EQ(code, 2) << log;
+    EXPECT_THAT(log, HasSubstr("tdpa at 0 ms: the slave was killed by signal 9 during the run; its output is in"));
+    EXPECT_THAT(log, HasSubstr("no run ended: nothing written"));
+    EXPECT_THAT(log, HasSubstr("device left at zero force"));
+    EXPECT_LT(took, 3.0) << "the run went on without its slave";
+    EXPECT_FALSE(fs::exists(dir / "slave_killed" / "teleop_delay.csv"));
+  }
+  {
+    // a second slave on a run's topics: the run is not trusted, and said so
+    pid_t slave = 0;
+    const pid_t e = experiment_with_slave(args, dir / "second", dir / "second.log", slave);
+    ASSERT_GT(slave, 0) << read_text(dir / "second.log");
+    std::string ns_of_run = "falconry_teleop_delay_";
+    ns_of_run.append(std::to_string(e)).append("_1");
+    const pid_t second = spawn({"teleop", "slave", "--loopback", "--domain", domain, "--namespace", ns_of_run,
+                                "--duration", "20", "--out", (dir / "second_slave").string()},
+                               dir / "second_slave.log");
+    const int code = wait_exit(e);
+    kill(second, SIGTERM);
+    wait_exit(second);
+    const std::string log = read_text(dir / "second.log");
+    EXPECT_EQ(code, 2) << log;
+    EXPECT_THAT(log, HasSubstr("tdpa at 0 ms: a second slave answered on domain " + domain + " under rt/" + ns_of_run));
+    EXPECT_FALSE(fs::exists(dir / "second" / "teleop_delay.csv"));
+  }
+  {
+    // Ctrl-C mid-run: exit 130, the run cut short left out, its slave gone
+    pid_t slave = 0;
+    const pid_t e = experiment_with_slave(args, dir / "interrupted", dir / "interrupted.log", slave);
+    ASSERT_GT(slave, 0) << read_text(dir / "interrupted.log");
+    std::this_thread::sleep_for(std::chrono::seconds(4));
+    kill(e, SIGINT);
+    const int code = wait_exit(e);
+    const std::string log = read_text(dir / "interrupted.log");
+    EXPECT_EQ(code, 130) << log;
+    EXPECT_THAT(log, HasSubstr("stopped by a signal during tdpa at 0 ms: that run is left out\ndevice left at zero force"));
+    EXPECT_THAT(log, HasSubstr("no run ended: nothing written"));
+    EXPECT_FALSE(fs::exists(dir / "interrupted" / "teleop_delay.csv"));
+    EXPECT_FALSE(alive(slave) && experiments_slave(e) == slave) << "the slave outlived its experiment";
   }
 }
 
