@@ -146,7 +146,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
       << o.link.impairment.describe() << "; waiting for the master (Ctrl-C ends)\n"
       << std::flush;
   int code = 0;
-  std::uint64_t params_taken = 0;
+  std::uint64_t params_taken = 0, params_refused = 0;
   {
     PeerWatch watch(link, teleop_session_info(o, "slave", "running"), out, err);
     LinkWatch changes("slave", "master", o.link.channel.deadline, out);
@@ -162,7 +162,8 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
         // the master's gain set, by key over the values in effect, through
         // the runtime's inbox as any gain change goes (taken between ticks),
         // once the master is known to match this end (a refused one's is not applied)
-        if (watch.matched() && link.take_params(keys, values)) {
+        if (watch.matched() && now.link.peer_session != 0 &&
+            link.take_params(now.link.peer_session, keys, values, params_refused)) {
           runtime.publish_params(scenes::apply_by_key(*scene, now.params, keys, values));
           ++params_taken;
         }
@@ -183,6 +184,9 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   }
   out << "teleop slave: " << params_taken << " parameter set" << (params_taken == 1 ? "" : "s")
       << " from the master applied\n";
+  if (params_refused)
+    out << "teleop slave: " << params_refused << " parameter set" << (params_refused == 1 ? "" : "s")
+        << " from another master refused\n";
   if (recorder) {
     const Status rs = recorder->stop();
     out << "wrote " << recorder->written() << " rows to " << (o.config.out / "teleop_slave.csv").string() << '\n';
@@ -278,6 +282,13 @@ int finish_master(const TeleopOptions& o, DdsEndpoint& link, const PeerWatch& wa
                   int code, std::ostream& out, std::ostream& err) {
   link.announce(teleop_session_info(o, "master", "leaving"));
   out << "teleop master: " << link_summary(last, "slave") << '\n';
+  if (last.not_followed) {
+    err << "falconry: the slave on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
+        << "/ follows another master (" << last.not_followed
+        << " of its packets not used, nothing of them felt): stop the other master, or give each pair its own "
+           "--namespace\n";
+    if (code == 0) code = 2;
+  }
   if (last.foreign) {
     err << "falconry: a second slave answered on domain " << o.dds.domain << " under rt/" << o.dds.topic_namespace
         << "/ (" << last.foreign << " of its packets ignored): stop it, or give each pair its own --namespace\n";

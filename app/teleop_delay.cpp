@@ -34,6 +34,8 @@ namespace {
 
 // the ripple's band: above what a hand moves at (chosen: 20 Hz)
 constexpr double kRippleCutoffHz = 20.0;
+// --remote: a slave silent this long mid-run has stopped (chosen: 1 s, twenty deadlines)
+constexpr double kSlaveSilence_s = 1.0;
 
 }  // namespace
 
@@ -365,17 +367,34 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
     error = session.message();
     return false;
   }
-  // to the run's end, or until the slave goes (a run without its slave measures nothing)
-  bool slave_gone = false;
-  while (session.running() && !interrupted() && !slave_gone) {
+  // to the run's end, or until the slave goes, stops answering or has a
+  // second on its topics (a run without its one slave measures nothing)
+  bool slave_gone = false, silent = false, second = false;
+  while (session.running() && !interrupted() && !slave_gone && !silent && !second) {
     slave_gone = slave.poll() >= 0;
+    if (const engine::HapticSnapshot* now = session.latest()) {
+      silent = now->link.received > 0 && !now->link.up && now->link.age_s > kSlaveSilence_s;
+      second = now->link.foreign > 0;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  const engine::LinkFigures seen = session.latest() ? session.latest()->link : engine::LinkFigures{};
   session.close();
   ran.device_left = session.exit_line();
   link->announce(teleop_session_info(mine, "master", "leaving"));
   if (slave_gone) {
     error = "the slave " + slave.how() + " during the run; its output is in " + log.string();
+    return false;
+  }
+  auto second_slave = [&](std::uint64_t ignored) {
+    return "a second slave answered on domain " + std::to_string(dds.domain) + " under rt/" + dds.topic_namespace +
+           "/ (" + std::to_string(ignored) + " of its packets ignored): stop it, and run the experiment again";
+  };
+  if (silent || second) {
+    (void)slave.stop();
+    error = silent ? "the slave stopped answering (nothing for " + decimal(kSlaveSilence_s) + " s), then " + slave.how()
+                   : second_slave(seen.foreign);
+    error += "; the slave's output is in " + log.string();
     return false;
   }
   if (slave.stop() != 0 && !interrupted()) {
@@ -391,8 +410,7 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
   ran.device_left = device_left;
   const engine::LinkFigures& l = session.kept().back().link;
   if (l.foreign > 0) {
-    error = "a second slave answered on domain " + std::to_string(dds.domain) + " under rt/" + dds.topic_namespace +
-            "/ (" + std::to_string(l.foreign) + " of its packets ignored): stop it, and run the experiment again";
+    error = second_slave(l.foreign);
     return false;
   }
   return true;

@@ -75,6 +75,8 @@ struct LinkFigures {
   double age_s = -1.0;       // of the newest sample (-1: none yet)
   std::uint64_t received = 0, lost = 0, reordered = 0, drops = 0;
   std::uint64_t foreign = 0;   // packets from a second end on the same topics, ignored
+  std::uint64_t not_followed = 0;  // master: packets from a slave that follows another master, not used
+  std::uint64_t peer_session = 0;  // the other end's session followed (0: none yet)
   std::uint64_t sessions = 0;  // runs of the other end seen (a restart is another)
   double energy_in_J = 0.0, energy_out_J = 0.0;  // through this end's port
   double remote_in_J = 0.0;                      // what the other end says entered there

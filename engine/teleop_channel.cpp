@@ -174,6 +174,11 @@ void MasterEndpoint::restart_books() {
 }
 
 void MasterEndpoint::receive(const SlavePacket& p, Nanos now) {
+  // a slave serving another master: for this one it is not there
+  if (p.stamp.peer_session != 0 && p.stamp.peer_session != out_.stamp.session) {
+    ++not_followed_;
+    return;
+  }
   const LinkMonitor::Arrival a = monitor_.arrive(p.stamp, now);
   if (a == LinkMonitor::Arrival::kLate || a == LinkMonitor::Arrival::kForeign) return;
   // a slave's first packet: the books start with it (nothing exchanged with
@@ -391,6 +396,7 @@ LinkFigures monitor_figures(const LinkMonitor& m, const ChannelSettings& c, cons
   f.reordered = m.reordered();
   f.drops = m.drops();
   f.foreign = m.foreign();
+  f.peer_session = m.peer_session();
   f.sessions = m.sessions();
   f.energy_in_J = e.translation.in_J;
   f.energy_out_J = e.translation.out_J;
@@ -402,6 +408,7 @@ LinkFigures monitor_figures(const LinkMonitor& m, const ChannelSettings& c, cons
 LinkFigures link_figures(const MasterEndpoint& m, Nanos now) {
   LinkFigures f = monitor_figures(m.monitor(), m.settings(), m.energy(), now);
   f.held_back_N = m.held_back_N();
+  f.not_followed = m.not_followed();
   f.share = m.share();
   for (int i = 0; i < 3; ++i) f.remote_force_N[static_cast<std::size_t>(i)] = m.received_wrench().force_N[i];
   return f;

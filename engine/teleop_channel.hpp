@@ -258,6 +258,9 @@ class MasterEndpoint {
   const Wrench& received_wrench() const { return received_; }
   const SlavePacket& newest() const { return newest_; }
   std::uint64_t session() const { return out_.stamp.session; }
+  // packets from a slave that follows another master (this one is a second
+  // master on its topics): not used, so nothing of them is felt
+  std::uint64_t not_followed() const { return not_followed_; }
 
  private:
   // a new session of the slave: this end's books start again with it
@@ -266,6 +269,7 @@ class MasterEndpoint {
   LinkMonitor monitor_;
   MasterPacket out_;
   SlavePacket newest_;
+  std::uint64_t not_followed_ = 0;
   Wrench received_, displayed_;  // the last rendered: held until this tick, for the energy count
   double period_s_ = 0.0;
   WaveReceiver wave_;

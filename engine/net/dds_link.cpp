@@ -254,7 +254,11 @@ struct DdsEndpoint::Impl {
   // the master's parameter sets: keys set before the loop, values from the haptic thread
   std::vector<std::string> param_keys;
   std::vector<char*> param_key_ptrs;
-  TripleBuffer<std::array<double, kSnapshotParams>> params_out{};
+  struct ParamsOut {
+    std::array<double, kSnapshotParams> values{};
+    std::uint64_t session = 0;
+  };
+  TripleBuffer<ParamsOut> params_out{};
   std::atomic<bool> params_pending{false};
   void run_writer() {
     while (true) {
@@ -712,9 +716,9 @@ void DdsEndpoint::set_param_keys(const std::vector<std::string>& keys) {
   for (const std::string& k : m.param_keys) m.param_key_ptrs.push_back(const_cast<char*>(k.c_str()));
 }
 
-void DdsEndpoint::send_params(const std::array<double, kSnapshotParams>& values) {
+void DdsEndpoint::send_params(const std::array<double, kSnapshotParams>& values, std::uint64_t session) {
   Impl& m = *impl_;
-  m.params_out.back() = values;
+  m.params_out.back() = {values, session};
   m.params_out.publish();
   m.params_pending.store(true, std::memory_order_release);
   m.wake.release();
@@ -722,23 +726,26 @@ void DdsEndpoint::send_params(const std::array<double, kSnapshotParams>& values)
 
 void DdsEndpoint::Impl::write_params() {
   params_out.update();
-  std::array<double, kSnapshotParams> v = params_out.front();
+  std::array<double, kSnapshotParams> v = params_out.front().values;
   const auto n = static_cast<std::uint32_t>(param_key_ptrs.size());
   ParamSet p{};
   p.header = {wall_stamp(), frame(kMasterFrame)};
   p.set_seq = ++params_seq;
+  p.session = params_out.front().session;
   p.keys = {n, n, param_key_ptrs.data(), false};
   p.values = {n, n, v.data(), false};
   dds_write(w_params, &p);
 }
 
-bool DdsEndpoint::take_params(std::vector<std::string>& keys, std::vector<double>& values) {
+bool DdsEndpoint::take_params(std::uint64_t from, std::vector<std::string>& keys, std::vector<double>& values,
+                              std::uint64_t& refused) {
   void* samples[1] = {nullptr};
   dds_sample_info_t info[1];
   bool got = false;
   while (dds_take(impl_->r_params, samples, info, 1, 1) > 0) {
     const auto* p = static_cast<const ParamSet*>(samples[0]);
-    if (info[0].valid_data && p->keys._length == p->values._length) {
+    if (info[0].valid_data && p->session != from) ++refused;
+    else if (info[0].valid_data && p->keys._length == p->values._length) {
       keys.clear();
       values.clear();
       for (std::uint32_t i = 0; i < p->keys._length; ++i) {

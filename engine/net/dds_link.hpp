@@ -37,7 +37,7 @@
 namespace falconry::engine::net {
 
 // the protocol of these topics (SessionState.protocol): both ends must agree
-inline constexpr std::uint32_t kProtocol = 1;
+inline constexpr std::uint32_t kProtocol = 2;
 // every Nth tick publishes the slave's pose, joints and coupling (1 kHz / 10: 100 Hz)
 inline constexpr int kObserveEvery = 10;
 // and its scene's view (50 Hz: more than a window's frames need)
@@ -129,9 +129,13 @@ class DdsEndpoint {
   // thread as the packets are (no DDS call, no allocation); at most
   // kSnapshotParams values, in the keys' order
   void set_param_keys(const std::vector<std::string>& keys);
-  void send_params(const std::array<double, kSnapshotParams>& values);
-  // the newest set that came (slave, not on the haptic thread); false when none is new
-  bool take_params(std::vector<std::string>& keys, std::vector<double>& values);
+  // `session`: the sending master's (its packets' PacketStamp::session)
+  void send_params(const std::array<double, kSnapshotParams>& values, std::uint64_t session);
+  // the newest set that came from the master of session `from` (slave, not
+  // on the haptic thread); false when none is new. Sets from any other
+  // master are taken, not applied, and counted in `refused`.
+  bool take_params(std::uint64_t from, std::vector<std::string>& keys, std::vector<double>& values,
+                   std::uint64_t& refused);
 
   struct Impl;  // (its callbacks are Cyclone's)
 

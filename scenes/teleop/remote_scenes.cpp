@@ -35,7 +35,7 @@ std::string RemoteMasterScene::title() const {
 void RemoteMasterScene::apply(const ParamValues& values) {
   shown_->apply(values);
   // the set as the table clamps it, so both ends hold the same values
-  link_.send_params(shown_->values());
+  link_.send_params(shown_->values(), master_.session());
 }
 
 Wrench RemoteMasterScene::tick(const devices::DeviceSample& sample, double t_s, double dt) {

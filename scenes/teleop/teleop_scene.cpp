@@ -73,6 +73,8 @@ std::string link_line(const engine::LinkFigures& l) {
   std::string text = line;
   if (l.foreign)
     text += "  IGNORING " + std::to_string(l.foreign) + " packets from a second " + (l.slave ? "master" : "slave");
+  if (l.not_followed)
+    text += "  THE SLAVE FOLLOWS ANOTHER MASTER (" + std::to_string(l.not_followed) + " of its packets not used)";
   return text;
 }
 
@@ -90,6 +92,7 @@ std::vector<engine::SnapshotField> link_fields() {
   f.push_back({"link_remote_in_J", [](const HapticSnapshot& s) { return s.link.remote_in_J; }});
   f.push_back({"link_held_back_N", [](const HapticSnapshot& s) { return s.link.held_back_N; }});
   f.push_back({"link_foreign", [](const HapticSnapshot& s) { return static_cast<double>(s.link.foreign); }});
+  f.push_back({"link_not_followed", [](const HapticSnapshot& s) { return static_cast<double>(s.link.not_followed); }});
   f.push_back({"link_drift_m", [](const HapticSnapshot& s) { return s.link.drift_m; }});
   const char* axis[3] = {"x", "y", "z"};
   for (std::size_t i = 0; i < 3; ++i)

@@ -200,6 +200,41 @@ TEST_F(TeleopProcesses, ASecondSlaveOnTheSameTopicsIsIgnoredAndSaid) {
   EXPECT_THAT(ml, HasSubstr("device left at zero force"));
 }
 
+// A second master on a pair's topics: the slave follows the first, so the
+// second feels nothing of its packets, says so and exits 2; the slave
+// applies only the first master's gains and refuses the second's.
+TEST_F(TeleopProcesses, ASecondMasterIsNotFollowedFeelsNothingAndItsGainsAreRefused) {
+  const pid_t s = spawn(slave(60), dir / "slave.log");
+  const pid_t first = spawn(master(12), dir / "master.log");
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  std::vector<std::string> b = common("master");
+  b.insert(b.end(), {"--headless", "--device", "emulated-dual-falcon", "--duration", "4", "--record", "--out",
+                     (dir / "master2").string()});
+  const pid_t second = spawn(b, dir / "master2.log");
+  const int second_code = wait_exit(second);
+  const int first_code = wait_exit(first);
+  kill(s, SIGTERM);
+  const int slave_code = wait_exit(s);
+  const std::string m1 = read_text(dir / "master.log"), m2 = read_text(dir / "master2.log"),
+                    sl = read_text(dir / "slave.log");
+  EXPECT_EQ(second_code, 2) << m2;
+  EXPECT_THAT(m2, HasSubstr("follows another master ("));
+  EXPECT_THAT(m2, HasSubstr("nothing of them felt): stop the other master, or give each pair its own --namespace"));
+  EXPECT_THAT(m2, HasSubstr("device left at zero force"));
+  EXPECT_EQ(first_code, 0) << m1;
+  EXPECT_EQ(slave_code, 2) << sl;
+  EXPECT_THAT(sl, HasSubstr("1 parameter set from the master applied"));
+  EXPECT_THAT(sl, HasSubstr("parameter set from another master refused"));
+  // nothing of the slave reached the second master's hand: the link never up, every packet counted, and
+  // no force beyond the dual-Falcon rig's own (its stylus' constraint, under 0.1 N; the skin pushes 1.3 N)
+  const auto rows = read_csv(dir / "master2" / "teleop_master.csv");
+  ASSERT_GT(rows.at("t_s").size(), 1000u) << m2;
+  for (double v : rows.at("link_up")) ASSERT_EQ(v, 0.0);
+  for (const char* c : {"fx_N", "fy_N", "fz_N"})
+    for (double v : rows.at(c)) ASSERT_LT(std::abs(v), 0.1) << c;
+  EXPECT_GT(rows.at("link_not_followed").back(), 1000.0);
+}
+
 TEST_F(TeleopProcesses, EndsThatDisagreeOnTheChannelRefuseEachOther) {
   const pid_t s = spawn(slave(20, {"--channel", "wave"}), dir / "slave.log");
   const pid_t m = spawn(master(20), dir / "master.log");

@@ -90,14 +90,50 @@ TEST(MasterEndpoint, ARestartedSlaveIsFeltAgainAndItsBooksStartFromNothing) {
   EXPECT_EQ(m.monitor().reordered(), 0u);
   // the new slave's energy alone, not the old one's 7 J
   EXPECT_DOUBLE_EQ(m.energy().remote_in_J, 0.5);
-  // and a packet whose books are against another master's session brings no budget
+  // and a packet of a slave that follows another master is not used at all: no budget, no force
   SlavePacket stray;
   stray.stamp.session = 6;
   stray.stamp.peer_session = m.session() + 1;
   stray.stamp.seq = 1000;
   stray.channel.energy_in_J = 99.0;
   m.receive(stray, tick_time(1200));
-  EXPECT_DOUBLE_EQ(m.energy().remote_in_J, 0.0);
+  EXPECT_DOUBLE_EQ(m.energy().remote_in_J, 0.5);
+  EXPECT_EQ(m.not_followed(), 1u);
+}
+
+// A second master on a pair's topics: the slave's packets name the master it
+// follows, so the second one feels nothing of them, counts them and shows it.
+ChannelSettings unramped(ChannelKind kind) {
+  ChannelSettings cs;
+  cs.kind = kind;
+  cs.ramp_s = 0.0;
+  return cs;
+}
+
+TEST(MasterEndpoint, ASecondMasterFeelsNothingOfASlaveThatFollowsAnother) {
+  MasterEndpoint second(unramped(ChannelKind::kDirect));
+  const devices::DeviceSample s = [] {
+    devices::DeviceSample valid;
+    valid.valid = true;
+    return valid;
+  }();
+  SlavePacket p;
+  p.stamp.session = 5;
+  p.stamp.peer_session = second.session() + 1;  // the first master's
+  p.force_N = Vec3(2, 0, 0);
+  Wrench felt;
+  for (int k = 0; k < 500; ++k) {
+    p.stamp.seq = static_cast<std::uint64_t>(k + 1);
+    p.stamp.sent = tick_time(k);
+    second.receive(p, tick_time(k));
+    felt = second.tick(s, 3, tick_time(k), kTick);
+    second.rendered(felt);
+    ASSERT_EQ(felt.force_N, Vec3::Zero()) << "tick " << k;
+  }
+  EXPECT_EQ(second.not_followed(), 500u);
+  EXPECT_FALSE(second.monitor().ever());
+  const LinkFigures f = link_figures(second, tick_time(500));
+  EXPECT_EQ(f.not_followed, 500u);
 }
 
 TEST(LinkMonitor, AConstantTransitHasNoJitterAndAVaryingOneHasSome) {
