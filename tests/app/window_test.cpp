@@ -161,7 +161,8 @@ TEST_F(XvfbWindow, ATeleopMastersWindowRecordsEveryTickWithTheLink) {
                              " --device emulated-dual-falcon --frames 400 --record --out '" + dir_.string() + "' > '" +
                              log.string() + "' 2>&1";
   const int code = sh(master);
-  sh("pkill -TERM -f 'namespace " + ns + "'");
+  // ([n]: the pattern does not match the shell that runs pkill)
+  sh("pkill -TERM -f '[n]amespace " + ns + "'");
   const std::string out = read_file(log);
   EXPECT_EQ(WEXITSTATUS(code), 0) << out;
   EXPECT_NE(out.find("window: recording every tick to " + csv.string()), std::string::npos) << out;

@@ -59,13 +59,22 @@ TEST(LinkMonitor, FollowsOneEndIgnoresASecondAndTakesARestartedOneOnceTheFirstIs
   EXPECT_EQ(m.newest().seq, 2u);
 }
 
-TEST(MasterEndpoint, ARestartedSlaveIsFeltAgainAndItsBooksStartFromNothing) {
+// a master's channel settings, and a sample its device reads
+ChannelSettings master_settings(ChannelKind kind, double ramp_s) {
   ChannelSettings cs;
-  cs.kind = ChannelKind::kTdpa;
-  cs.ramp_s = 0.0;
-  MasterEndpoint m(cs);
+  cs.kind = kind;
+  cs.ramp_s = ramp_s;
+  return cs;
+}
+devices::DeviceSample valid_sample() {
   devices::DeviceSample s;
   s.valid = true;
+  return s;
+}
+
+TEST(MasterEndpoint, ARestartedSlaveIsFeltAgainAndItsBooksStartFromNothing) {
+  MasterEndpoint m(master_settings(ChannelKind::kTdpa, 0.0));
+  const devices::DeviceSample s = valid_sample();
   auto run = [&](int from, int to, std::uint64_t session, double energy_in) {
     SlavePacket p;
     p.stamp.session = session;
@@ -103,20 +112,9 @@ TEST(MasterEndpoint, ARestartedSlaveIsFeltAgainAndItsBooksStartFromNothing) {
 
 // A second master on a pair's topics: the slave's packets name the master it
 // follows, so the second one feels nothing of them, counts them and shows it.
-ChannelSettings unramped(ChannelKind kind) {
-  ChannelSettings cs;
-  cs.kind = kind;
-  cs.ramp_s = 0.0;
-  return cs;
-}
-
 TEST(MasterEndpoint, ASecondMasterFeelsNothingOfASlaveThatFollowsAnother) {
-  MasterEndpoint second(unramped(ChannelKind::kDirect));
-  const devices::DeviceSample s = [] {
-    devices::DeviceSample valid;
-    valid.valid = true;
-    return valid;
-  }();
+  MasterEndpoint second(master_settings(ChannelKind::kDirect, 0.0));
+  const devices::DeviceSample s = valid_sample();
   SlavePacket p;
   p.stamp.session = 5;
   p.stamp.peer_session = second.session() + 1;  // the first master's
@@ -392,12 +390,9 @@ TEST(ChannelClosedLoop, TheWavesPriceIsADragInFreeMotion) {
 }
 
 TEST(MasterEndpoint, TheForceIsZeroOnTheFirstTickPastTheDeadlineAndRampsBack) {
-  ChannelSettings cs;
-  cs.kind = ChannelKind::kDirect;
-  cs.ramp_s = 0.1;
+  const ChannelSettings cs = master_settings(ChannelKind::kDirect, 0.1);
   MasterEndpoint m(cs);
-  devices::DeviceSample s;
-  s.valid = true;
+  const devices::DeviceSample s = valid_sample();
   SlavePacket p;
   p.force_N = Vec3(1, 0, 0);
   int seq = 0;
