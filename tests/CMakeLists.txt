@@ -34,7 +34,7 @@ falconry_add_test(NAME net_test THREADS
 
 # two falconry processes, the two ends of a link (not under the sanitizers'
 # programs: their slowdown would be the link's delay)
-falconry_add_test(NAME teleop_process_test SOURCES app/teleop_process_test.cpp LIBS Threads::Threads)
+falconry_add_test(NAME teleop_process_test SOURCES app/teleop_process_test.cpp LIBS Threads::Threads LONG)
 
 # its own program: it replaces malloc to count what a tick allocates
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_app)
@@ -56,7 +56,7 @@ target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE
 
 # the closed-loop check: 36 runs of 20 simulated seconds (not under the sanitizers, whose
 # slowdown would take minutes; the sessions' threads are checked there by app_test)
-falconry_add_test(NAME feel_test SOURCES app/feel_test.cpp LIBS falconry_app)
+falconry_add_test(NAME feel_test SOURCES app/feel_test.cpp LIBS falconry_app LONG)
 target_compile_definitions(feel_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # the window test runs alone: a real window, a real X server and xdotool's timing
