@@ -1,6 +1,7 @@
 // falconry: the command line.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -25,6 +26,8 @@
 #include "app/run_command.hpp"
 #include "app/session.hpp"
 #include "devices/falcon/falcon_model.hpp"
+#include "engine/link_impairment.hpp"
+#include "engine/teleop_channel.hpp"
 
 namespace {
 
@@ -322,6 +325,18 @@ int falconry_main(int argc, char** argv) {
     }
     return false;
   };
+  // an option that shapes another is refused when the other is not in use: it would do nothing
+  auto idle = [](const CLI::App* cmd, const char* flag, bool other_in_use, const char* what_to_do) {
+    if (!cmd->count(flag) || other_in_use) return false;
+    std::cerr << "falconry: " << flag << " does nothing here: " << what_to_do << '\n';
+    return true;
+  };
+  auto impairment_idle = [&](const CLI::App* cmd, const engine::Impairment& imp) {
+    return idle(cmd, "--reorder-ms", imp.reorder > 0.0,
+                "it is how long --reorder's packets are held back; add --reorder F (the fraction held) or drop it") ||
+           idle(cmd, "--loss-burst", imp.loss > 0.0,
+                "it is the mean length of a run of --loss's lost packets; add --loss F (the fraction lost) or drop it");
+  };
   if (run_cmd->parsed() &&
       refuse({"--scene", "--frames", "--no-panel", "--ui-map", "--screenshot", "--headless"},
              "is not for 'run' (one Falcon and the virtual wall, in real time); drop it"))
@@ -450,6 +465,10 @@ int falconry_main(int argc, char** argv) {
     teleop.frames = frames;
     if (!screenshot.empty()) teleop.screenshot = screenshot;
     engine::parse_channel(teleop_channel, teleop.link.channel.kind);
+    if (impairment_idle(teleop_cmd, teleop.link.impairment) ||
+        idle(teleop_cmd, "--wave-impedance", teleop.link.channel.kind == engine::ChannelKind::kWave,
+             "it is the wave channel's impedance; add --channel wave or drop it"))
+      return 2;
     teleop.link.channel.deadline = from_seconds(1e-3 * teleop_deadline_ms);
     teleop.link.impairment.delay_s = 1e-3 * teleop_delay_ms;
     teleop.link.impairment.jitter_s = 1e-3 * teleop_jitter_ms;
@@ -518,6 +537,12 @@ int falconry_main(int argc, char** argv) {
       }
       teleop_delay.channels.push_back(k);
     }
+    if (impairment_idle(experiment_cmd, teleop_delay.impairment) ||
+        idle(experiment_cmd, "--wave-impedance",
+             std::find(teleop_delay.channels.begin(), teleop_delay.channels.end(), engine::ChannelKind::kWave) !=
+                 teleop_delay.channels.end(),
+             "it is the wave channel's impedance; add wave to --channel or drop it"))
+      return 2;
     return written(app::run_teleop_delay(teleop_delay, std::cout, std::cerr));
   }
   if (experiment_cmd->parsed()) {

@@ -10,7 +10,12 @@ namespace falconry::app {
 
 namespace {
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_session_interrupt(int) { g_interrupted.store(true); }
+std::atomic<int> g_signal{0};
+extern "C" void on_session_interrupt(int sig) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, sig);
+  g_interrupted.store(true);
+}
 }  // namespace
 
 void install_interrupt_handler() {
@@ -26,6 +31,14 @@ void install_interrupt_handler() {
   std::signal(SIGXFSZ, SIG_IGN);
 }
 bool interrupted() { return g_interrupted.load(); }
+const char* interrupting_signal() {
+  switch (g_signal.load()) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "";
+  }
+}
 
 const char* to_string(SessionPhase p) {
   switch (p) {

@@ -29,6 +29,8 @@ namespace falconry::app {
 // homing stops homing.
 void install_interrupt_handler();
 bool interrupted();
+// the first signal that came, by name ("SIGTERM"), or "" when none did
+const char* interrupting_signal();
 
 enum class SessionPhase { kIdle, kStarting, kRunning, kStopped, kFailed };
 const char* to_string(SessionPhase phase);

@@ -10,6 +10,7 @@
 
 #include "app/session.hpp"
 #include "app/window_app.hpp"
+#include "engine/haptic_loop.hpp"
 #include "engine/haptic_runtime.hpp"
 #include "scenes/registry.hpp"
 #include "scenes/teleop/remote_scenes.hpp"
@@ -173,6 +174,9 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
     }
     if (watch.mismatched()) code = 2;
   }
+  // why it ends, for whoever reads its log (an experiment ends its slaves with SIGTERM)
+  if (interrupted()) out << "teleop slave: stopped by " << interrupting_signal() << '\n';
+  else if (o.duration_s > 0.0) out << "teleop slave: its --duration of " << o.duration_s << " s ran out\n";
   link.announce(teleop_session_info(o, "slave", "leaving"));
   runtime.stop();
   const engine::HapticSnapshot& s = runtime.latest();
@@ -383,6 +387,7 @@ int run_teleop(const TeleopOptions& o, std::ostream& out, std::ostream& err) {
   std::string error;
   engine::net::DdsOptions dds = o.dds;
   dds.deadline = o.link.channel.deadline;
+  dds.tick_period = engine::tick_period(o.config.rate_hz);  // each end's ticks send
   const auto link =
       DdsEndpoint::open(o.role == "master" ? DdsEndpoint::Role::kMaster : DdsEndpoint::Role::kSlave, dds, error);
   if (!link) {

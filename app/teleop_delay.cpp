@@ -19,6 +19,7 @@
 #include "app/session.hpp"
 #include "app/teleop_command.hpp"
 #include "core/low_pass.hpp"
+#include "engine/haptic_loop.hpp"
 #include "engine/plot.hpp"
 #include "engine/recorder.hpp"
 #include "scenes/needle/needle.hpp"
@@ -166,6 +167,19 @@ std::string decimal(double v) {
   return t;
 }
 
+// a run's own files beside the experiment's: its session's rows (--session-csv), its slave's log (--remote)
+std::string run_file(const char* kind, engine::ChannelKind channel, double delay, const char* ext) {
+  char name[96];
+  std::snprintf(name, sizeof name, "%s_%s_%gms.%s", kind, engine::to_string(channel), delay, ext);
+  return name;
+}
+std::string session_csv_name(engine::ChannelKind channel, double delay) {
+  return run_file("session", channel, delay, "csv");
+}
+std::string slave_log_name(engine::ChannelKind channel, double delay) {
+  return run_file("teleop_slave", channel, delay, "log");
+}
+
 // the settings every run's session shares, here or with a remote slave
 SessionOptions run_options(const TeleopDelayOptions& o, engine::ChannelKind channel, double delay, double seconds,
                            const scenes::SceneKind& kind) {
@@ -174,9 +188,7 @@ SessionOptions run_options(const TeleopDelayOptions& o, engine::ChannelKind chan
   so.duration = from_seconds(seconds);
   so.keep_every = 1;
   so.write_csv = o.session_csv;
-  char csv[64];
-  std::snprintf(csv, sizeof csv, "session_%s_%gms.csv", engine::to_string(channel), delay);
-  so.record_csv = o.config.out / csv;
+  so.record_csv = o.config.out / session_csv_name(channel, delay);
   so.kind = &kind;
   const double scheme = o.scheme == "coupled" ? 1.0 : 0.0;
   so.adjust_settings = [scheme](scenes::SceneSettings& s) { s.set(*s.find("teleoperation.scheme"), scheme); };
@@ -219,10 +231,12 @@ bool run_here(const TeleopDelayOptions& o, engine::ChannelKind channel, double d
                                  plan);
   };
   Session session(so);
-  if (!session.open(scenes::NeedleScene::kName, o.device, error) || !session.run_to_end(error)) return false;
-  ran = ran_of(session.kept(), o, channel, delay);
-  ran.device_left = session.exit_line();
-  return true;
+  const bool ran_ok = session.open(scenes::NeedleScene::kName, o.device, error) && session.run_to_end(error);
+  session.close();
+  const std::string device_left = session.exit_line();
+  if (ran_ok) ran = ran_of(session.kept(), o, channel, delay);
+  ran.device_left = device_left;
+  return ran_ok;
 }
 
 // A slave's process (`falconry teleop slave`), its output to a log; ended
@@ -310,6 +324,7 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
   dds.loopback = true;
   dds.topic_namespace = "falconry_teleop_delay_" + std::to_string(getpid()) + "_" + std::to_string(index);
   dds.deadline = link_options.channel.deadline;
+  dds.tick_period = engine::tick_period(o.config.rate_hz);
   const auto link = engine::net::DdsEndpoint::open(engine::net::DdsEndpoint::Role::kMaster, dds, error);
   if (!link) return false;
   TeleopOptions mine;
@@ -322,14 +337,15 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
   args.insert(args.end(),
               {"teleop", "slave", "--scene", mine.scene, "--loopback", "--domain", std::to_string(dds.domain),
                "--namespace", dds.topic_namespace, "--channel", engine::to_string(channel), "--deadline-ms",
-               decimal(1e3 * to_seconds(dds.deadline)), "--wave-impedance",
-               decimal(link_options.channel.wave_impedance_N_s_m), "--duration", decimal(seconds + 60.0),
-               "--delay-ms", decimal(1e3 * imp.delay_s), "--jitter-ms", decimal(1e3 * imp.jitter_s), "--loss",
-               decimal(imp.loss), "--loss-burst", decimal(imp.loss_burst), "--reorder", decimal(imp.reorder),
-               "--reorder-ms", decimal(1e3 * imp.reorder_s)});
-  char name[96];
-  std::snprintf(name, sizeof name, "teleop_slave_%s_%gms.log", engine::to_string(channel), delay);
-  const std::filesystem::path log = o.config.out / name;
+               decimal(1e3 * to_seconds(dds.deadline)), "--duration", decimal(seconds + 60.0), "--delay-ms",
+               decimal(1e3 * imp.delay_s), "--jitter-ms", decimal(1e3 * imp.jitter_s), "--loss", decimal(imp.loss),
+               "--reorder", decimal(imp.reorder)});
+  // what shapes another setting, only with it (the slave refuses it otherwise)
+  if (channel == engine::ChannelKind::kWave)
+    args.insert(args.end(), {"--wave-impedance", decimal(link_options.channel.wave_impedance_N_s_m)});
+  if (imp.loss > 0.0) args.insert(args.end(), {"--loss-burst", decimal(imp.loss_burst)});
+  if (imp.reorder > 0.0) args.insert(args.end(), {"--reorder-ms", decimal(1e3 * imp.reorder_s)});
+  const std::filesystem::path log = o.config.out / slave_log_name(channel, delay);
   SlaveProcess slave(o.program, args, log, error);
   if (!slave.started()) return false;
   // until the slave announces itself (discovery on loopback takes well under a second)
@@ -362,9 +378,11 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
         static_cast<scenes::NeedleScene&>(static_cast<scenes::RemoteMasterScene&>(scene).shown()), plan);
   };
   Session session(so);
-  if (!session.open(scenes::NeedleScene::kName, o.device, error)) return false;
-  if (session.wait_started() != SessionPhase::kRunning) {
-    error = session.message();
+  if (!session.open(scenes::NeedleScene::kName, o.device, error) ||
+      session.wait_started() != SessionPhase::kRunning) {
+    if (error.empty()) error = session.message();
+    session.close();
+    ran.device_left = session.exit_line();
     return false;
   }
   // to the run's end, or until the slave goes, stops answering or has a
@@ -463,7 +481,16 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
-  if (Status s = check_output_names(o.config.out, {kTeleopDelayCsv, kTeleopDelayPlot}); !s) {
+  // every file a run writes, before the first run: a folder in place of the last one's is found now, not then
+  std::vector<std::string> names{kTeleopDelayCsv, kTeleopDelayPlot};
+  for (engine::ChannelKind channel : o.channels)
+    for (double delay : o.delays_ms) {
+      if (o.session_csv) names.push_back(session_csv_name(channel, delay));
+      if (o.remote) names.push_back(slave_log_name(channel, delay));
+    }
+  std::vector<const char*> name_ptrs;
+  for (const std::string& n : names) name_ptrs.push_back(n.c_str());
+  if (Status s = check_output_names(o.config.out, name_ptrs); !s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
   }
@@ -491,13 +518,13 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
       if (interrupted()) {
         out << "stopped by a signal during " << engine::to_string(channel) << " at " << delay
             << " ms: that run is left out\n";
-        if (!ran.device_left.empty()) out << ran.device_left << '\n';
+        out << (ran.device_left.empty() ? "no device was opened" : ran.device_left) << '\n';
         code = 130;
         break;
       }
       if (!ran_ok) {
         err << "falconry: " << engine::to_string(channel) << " at " << delay << " ms: " << error << '\n';
-        if (!ran.device_left.empty()) out << ran.device_left << '\n';
+        out << (ran.device_left.empty() ? "no device was opened" : ran.device_left) << '\n';
         code = 2;
         break;
       }
@@ -547,6 +574,12 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
   if (!s) {
     err << "falconry: " << s.message() << '\n';
     return 2;
+  }
+  // a signal after the last run: its rows are all written (writing is not cut short), and it is said
+  if (code == 0 && interrupted()) {
+    out << "stopped by " << interrupting_signal() << " as the results were written; every row and the picture "
+        << "are written whole\n";
+    code = 130;
   }
   return code;
 }

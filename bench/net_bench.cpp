@@ -1,6 +1,8 @@
 // The DDS link's figures on this machine (docs/network.md):
 //   net_bench tick        what a tick's send and take cost the haptic thread (Google Benchmark)
 //   --fifo                the measuring threads at SCHED_FIFO 80, as a haptic thread is
+//   --woken               each end's writer thread woken by every packet, as when
+//                         DdsOptions::tick_period is 0 (the default: it keeps the beat)
 //   net_bench rtt [S]     the round trip of a 1 kHz state exchange between two processes, and each way
 //                         (one send() to the other end's take(), on the steady clock both share)
 //                         (this one and a `net_bench pong` it starts), over S seconds
@@ -46,6 +48,7 @@ constexpr const char* kLoopbackXml =
 
 // with --fifo: the calling thread as a haptic thread is, SCHED_FIFO 80, where the system grants it
 bool g_fifo = false;
+bool g_woken = false;  // --woken
 void as_haptic_thread() {
   if (!g_fifo) return;
   sched_param sp{};
@@ -54,11 +57,15 @@ void as_haptic_thread() {
     std::fprintf(stderr, "net_bench: SCHED_FIFO refused; the figures are of a normal thread\n");
 }
 
+// the exchange's pace: a 1 kHz haptic loop's
+constexpr Nanos kPeriod{std::chrono::milliseconds(1)};
+
 DdsOptions options(int domain) {
   DdsOptions o;
   o.domain = domain;
   o.loopback = true;
   o.topic_namespace = "net_bench";
+  o.tick_period = g_woken ? Nanos{0} : kPeriod;  // both ends send once a period, as a haptic loop's ticks do
   return o;
 }
 
@@ -96,15 +103,17 @@ void BM_SendAndTake(benchmark::State& state) {
   SlavePacket back;
   std::uint64_t got = 0;
   as_haptic_thread();
+  auto next = Clock::now();
   for (auto _ : state) {
+    // a tick's pace, outside the timing: as a haptic loop's, on an absolute schedule
+    next += kPeriod;
+    std::this_thread::sleep_until(next);
     const auto start = Clock::now();
     p.stamp.seq += 1;
     master->send(p);
     while (master->take(back)) ++got;
     benchmark::DoNotOptimize(back);
     state.SetIterationTime(std::chrono::duration<double>(Clock::now() - start).count());
-    // a tick's pace, outside the timing: the writer thread waits for the next, as it does at 1 kHz
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   stop = true;
   echo.join();
@@ -194,6 +203,7 @@ int rtt(const char* self, double seconds) {
   std::vector<char*> argv{const_cast<char*>(self), const_cast<char*>("pong"), const_cast<char*>(d.c_str()),
                           const_cast<char*>(s.c_str())};
   if (g_fifo) argv.push_back(const_cast<char*>("--fifo"));
+  if (g_woken) argv.push_back(const_cast<char*>("--woken"));
   argv.push_back(nullptr);
   int pipefd[2];
   if (pipe(pipefd) != 0) return 2;
@@ -218,7 +228,7 @@ int rtt(const char* self, double seconds) {
   const int n = static_cast<int>(seconds * 1000.0);
   auto next = Clock::now();
   for (int k = 1; k <= n; ++k) {
-    next += std::chrono::milliseconds(1);
+    next += kPeriod;
     std::this_thread::sleep_until(next);
     p.stamp.seq = static_cast<std::uint64_t>(k) + 1;
     const auto sent = Clock::now();
@@ -266,13 +276,16 @@ int rtt(const char* self, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (std::strcmp(argv[i], "--fifo") == 0) {
-      g_fifo = true;
-      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
-      --argc;
-      break;
+  for (int i = 1; i < argc;) {
+    bool* flag = std::strcmp(argv[i], "--fifo") == 0 ? &g_fifo : std::strcmp(argv[i], "--woken") == 0 ? &g_woken : nullptr;
+    if (!flag) {
+      ++i;
+      continue;
     }
+    *flag = true;
+    for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+    --argc;
+  }
   if (argc >= 2 && std::strcmp(argv[1], "pong") == 0 && argc >= 4) return pong(std::atoi(argv[2]), std::atof(argv[3]));
   if (argc >= 2 && std::strcmp(argv[1], "rtt") == 0) return rtt(argv[0], argc >= 3 ? std::atof(argv[2]) : 60.0);
   if (argc >= 2 && std::strcmp(argv[1], "tick") == 0) {
@@ -281,6 +294,6 @@ int main(int argc, char** argv) {
     benchmark::RunSpecifiedBenchmarks();
     return 0;
   }
-  std::fprintf(stderr, "usage: net_bench tick | net_bench rtt [seconds]\n");
+  std::fprintf(stderr, "usage: net_bench [--fifo] [--woken] tick | rtt [seconds]\n");
   return 2;
 }

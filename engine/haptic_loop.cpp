@@ -93,7 +93,7 @@ bool avoid_cpu(int cpu, std::string& error) {
 
 HapticLoop::HapticLoop(Clock& clock, LoopOptions options)
     : clock_(clock),
-      period_(Nanos{static_cast<std::int64_t>(std::llround(1e9 / options.rate_hz))}),
+      period_(tick_period(options.rate_hz)),
       stats_(period_) {
   if (!(options.rate_hz >= kMinRateHz && options.rate_hz <= kMaxRateHz)) {
     char range[64];

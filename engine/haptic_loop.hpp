@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -17,6 +18,9 @@ namespace falconry::engine {
 inline constexpr double kDefaultRateHz = 1000.0;
 inline constexpr double kMinRateHz = 500.0;
 inline constexpr double kMaxRateHz = 4000.0;
+
+// a haptic rate's tick, to the nanosecond
+inline Nanos tick_period(double rate_hz) { return Nanos{static_cast<std::int64_t>(std::llround(1e9 / rate_hz))}; }
 
 struct LoopOptions {
   double rate_hz = kDefaultRateHz;

@@ -59,7 +59,7 @@ target_compile_definitions(app_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE
 falconry_add_test(NAME feel_test SOURCES app/feel_test.cpp LIBS falconry_app LONG)
 target_compile_definitions(feel_test PRIVATE FALCONRY_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
-# the window test runs alone: a real window, a real X server and xdotool's timing
+# the window tests: a real window on a real X server (Xvfb, one of their own)
 add_executable(window_test app/window_test.cpp)
 target_link_libraries(window_test PRIVATE PkgConfig::STB falconry_warnings GTest::gtest_main)
 target_compile_options(window_test PRIVATE $<$<CONFIG:Release>:-O1>)
@@ -68,8 +68,11 @@ foreach(window_case AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZer
                     ATeleopMastersWindowRecordsEveryTickWithTheLink)
   add_test(NAME XvfbWindow.${window_case} COMMAND window_test --gtest_filter=XvfbWindow.${window_case})
 endforeach()
+# xdotool's typing runs alone; the teleop master's window (no xdotool, its
+# rows counted, not timed) beside the others, on an X server of its own
 set_tests_properties(XvfbWindow.AGainTypedIntoThePanelReachesTheHapticThreadAndEscExitsAtZeroForce
-  XvfbWindow.ATeleopMastersWindowRecordsEveryTickWithTheLink PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+set_tests_properties(XvfbWindow.ATeleopMastersWindowRecordsEveryTickWithTheLink PROPERTIES TIMEOUT 300 COST 1000)
 
 if(FALCONRY_FUZZ)
   # falconry_device_math is compiled with the fuzzers' coverage instrumentation

@@ -4,6 +4,7 @@
 #include <netdb.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <array>
@@ -175,6 +176,7 @@ std::string mismatch(const SessionInfo& a, const SessionInfo& b) {
 
 // what the haptic thread hands the writer thread
 struct Outgoing {
+  std::chrono::steady_clock::time_point queued{};  // when the tick queued it: the writer's beat
   bool master = true;
   MasterPacket m{};
   SlavePacket s{};
@@ -186,6 +188,16 @@ struct ViewSlot {
   std::array<std::byte, kSceneViewBytes> bytes{};
   std::size_t size = 0;
 };
+
+// the writer's wait for a tick's packet: from this long before it is due, on
+// a timer (which on a VM may wake it tens of microseconds late), to this long
+// after, spinning; then it sleeps until woken
+constexpr Nanos kWriterEarly{std::chrono::microseconds(30)};
+constexpr Nanos kWriterLate{std::chrono::microseconds(50)};
+
+// one turn of the spin: the CPU goes to any other thread that is ready (the
+// listener, the other end's threads on a machine with few cores)
+inline void spin_pause() { sched_yield(); }
 
 struct DdsEndpoint::Impl {
   DdsOptions options;
@@ -206,6 +218,17 @@ struct DdsEndpoint::Impl {
   // queued into another.
   SpscRing<Outgoing, 64> outgoing;
   std::counting_semaphore<> wake{0};
+  // the writer sleeps on `wake` (and wants waking) only between beats; on the
+  // beat it waits by a timer and a spin, and a tick makes no system call
+  std::atomic<bool> writer_asleep{true};
+  void wake_writer() {
+    std::atomic_thread_fence(std::memory_order_seq_cst);  // what was queued, before asking whether it sleeps
+    if (writer_asleep.load(std::memory_order_relaxed)) wake.release();
+  }
+  bool writer_has_work() const {
+    return outgoing.size() > 0 || view_pending.load(std::memory_order_acquire) ||
+           params_pending.load(std::memory_order_acquire) || stopping.load(std::memory_order_acquire);
+  }
   std::atomic<bool> stopping{false};
   std::thread writer;
   std::counting_semaphore<> arrived{0};  // a packet was queued (for wait())
@@ -261,12 +284,44 @@ struct DdsEndpoint::Impl {
   TripleBuffer<ParamsOut> params_out{};
   std::atomic<bool> params_pending{false};
   void run_writer() {
+    // its timer wakes it when asked, not up to 50 us later (the default slack)
+    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+    const Nanos period = options.tick_period;
+    using Time = std::chrono::steady_clock::time_point;
+    Time due{};        // when the next tick's packet should be queued (none yet: no beat)
+    int late_run = 0;  // packets in a row queued past their beat's window
     while (true) {
-      wake.acquire();
+      bool beat = false;
+      if (period > Nanos::zero() && due != Time{}) {
+        // from kWriterEarly before the packet is due, on a timer, then a spin to kWriterLate after
+        std::this_thread::sleep_until(due - kWriterEarly);
+        while (!writer_has_work() && std::chrono::steady_clock::now() < due + kWriterLate) spin_pause();
+        beat = writer_has_work();
+      }
+      if (!beat) {
+        writer_asleep.store(true, std::memory_order_relaxed);
+        std::atomic_thread_fence(std::memory_order_seq_cst);  // asleep, before looking for work
+        if (!writer_has_work()) wake.acquire();
+        writer_asleep.store(false, std::memory_order_relaxed);
+      }
       if (stopping.load(std::memory_order_acquire)) return;
+      Time queued{};
       while (const std::optional<Outgoing> o = outgoing.pop()) {
+        queued = o->queued;
         if (o->master) write_master(o->m);
         else write_slave(o->s, o->has_coupling ? &o->coupling : nullptr);
+      }
+      if (period > Nanos::zero() && queued != Time{}) {
+        // The beat is the ticks' own (when each packet was queued, not when
+        // it was found, whose lateness would add up). A packet on time or
+        // early sets it; one late packet does not move it (the next, on
+        // time, would wait for the beat it set); three in a row do.
+        if (due == Time{} || queued <= due + kWriterLate || ++late_run >= 3) {
+          due = queued + period;
+          late_run = 0;
+        } else {
+          due += period;
+        }
       }
       if (view_pending.exchange(false, std::memory_order_acq_rel)) write_view();
       if (params_pending.exchange(false, std::memory_order_acq_rel)) write_params();
@@ -460,7 +515,8 @@ void DdsEndpoint::send(const MasterPacket& p) {
   Outgoing& o = m.spare;
   o.master = true;
   o.m = p;
-  if (m.outgoing.try_push(o)) m.wake.release();
+  o.queued = std::chrono::steady_clock::now();
+  if (m.outgoing.try_push(o)) m.wake_writer();
   else ++m.ros_dropped;
 }
 
@@ -469,9 +525,10 @@ void DdsEndpoint::send(const SlavePacket& p, const CouplingInfo* coupling) {
   Outgoing& o = m.spare;
   o.master = false;
   o.s = p;
+  o.queued = std::chrono::steady_clock::now();
   o.has_coupling = coupling != nullptr;
   if (coupling) o.coupling = *coupling;
-  if (m.outgoing.try_push(o)) m.wake.release();
+  if (m.outgoing.try_push(o)) m.wake_writer();
   else ++m.ros_dropped;
 }
 
@@ -560,7 +617,7 @@ void DdsEndpoint::send_view(const std::string& scene, const std::byte* view, std
   std::memcpy(m.view_out.bytes.data(), view, bytes);
   m.view_out.size = bytes;
   m.view_pending.store(true, std::memory_order_release);
-  m.wake.release();
+  m.wake_writer();
 }
 
 void DdsEndpoint::Impl::write_view() {
@@ -721,7 +778,7 @@ void DdsEndpoint::send_params(const std::array<double, kSnapshotParams>& values,
   m.params_out.back() = {values, session};
   m.params_out.publish();
   m.params_pending.store(true, std::memory_order_release);
-  m.wake.release();
+  m.wake_writer();
 }
 
 void DdsEndpoint::Impl::write_params() {

@@ -57,6 +57,11 @@ struct DdsOptions {
   // a Cyclone configuration file (CYCLONEDDS_URI's, for one run); empty: Cyclone's own defaults and CYCLONEDDS_URI
   std::string config_file{};
   Nanos deadline = ChannelSettings{}.deadline;  // the state streams' deadline QoS
+  // the haptic loop's period, when its ticks send: the writer thread then
+  // waits for each tick's packet on a timer and a short spin, and the tick
+  // wakes it (a system call) only when a packet comes off that beat.
+  // Zero: every packet wakes the writer.
+  Nanos tick_period{0};
 };
 
 // the topics' names for a namespace: rt/<namespace>/master/pose ...

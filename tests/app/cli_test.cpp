@@ -255,6 +255,31 @@ TEST_F(Cli, WhatACommandDoesNotUseIsRefusedNotIgnored) {
   }
 }
 
+// An option that only shapes another does nothing without it: refused, naming what to add
+TEST_F(Cli, AnOptionThatShapesAnotherIsRefusedWhenTheOtherIsNotInUse) {
+  for (const auto& [args, flag] :
+       {std::pair{"experiment teleop-delay --reorder-ms 10", "--reorder-ms"},
+        std::pair{"experiment teleop-delay --reorder 0 --reorder-ms 10", "--reorder-ms"},
+        std::pair{"experiment teleop-delay --loss-burst 3", "--loss-burst"},
+        std::pair{"experiment teleop-delay --channel direct,tdpa --wave-impedance 20", "--wave-impedance"},
+        std::pair{"teleop slave --reorder-ms 10", "--reorder-ms"},
+        std::pair{"teleop master --wave-impedance 20", "--wave-impedance"},
+        std::pair{"teleop master --channel direct --loss-burst 2", "--loss-burst"}}) {
+    const Result r = run(std::string(args) + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
+    EXPECT_THAT(r.output, HasSubstr(std::string("falconry: ") + flag + " does nothing here")) << args;
+    EXPECT_THAT(r.output, HasSubstr("or drop it")) << args;
+  }
+  // with the other in use, the option is read (and here refused for its value, not for being idle)
+  for (const char* args : {"experiment teleop-delay --channel tdpa,wave --wave-impedance 300",
+                           "experiment teleop-delay --reorder 0.1 --reorder-ms -5",
+                           "teleop master --channel wave --wave-impedance 300"}) {
+    const Result r = run(std::string(args) + " --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("does nothing here"))) << args << '\n' << r.output;
+  }
+}
+
 TEST_F(Cli, KinAnswersALineWithBadBytesAndTheNextOne) {
   const Result r = run("kin", "{\"device\":\"f\xff\"}\n{\"device\":\"falcon\",\"encoders\":[0,0,0]}\n");
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -155,11 +155,19 @@ TEST(TeleopDelay, BadInputIsExitCodeTwoWithTheReason) {
   fails(e, "cannot run the slave's program ");
   e.program = "/bin/false";
   fails(e, "the slave exited 1 before it answered; its output is in ");
-  // its log where a folder is: refused with the reason, before a slave starts
-  e.program = "/bin/true";
-  std::filesystem::remove(o.config.out / "teleop_slave_tdpa_0ms.log");  // the last case's
-  std::filesystem::create_directories(o.config.out / "teleop_slave_tdpa_0ms.log");
-  fails(e, "cannot write the slave's log ");
+  // a run's log where a folder is, the last run's too: refused with the reason before the first
+  // run (were it found when that run starts, /bin/false's run would fail first, as above)
+  e.delays_ms = {0.0, 5.0};
+  std::filesystem::create_directories(o.config.out / "teleop_slave_tdpa_5ms.log");
+  fails(e, "teleop_slave_tdpa_5ms.log' is there and is not a file; move it or choose another --out");
+  std::filesystem::remove(o.config.out / "teleop_slave_tdpa_5ms.log");
+  // and a run's session rows where a folder is (the runs here would take seconds each)
+  TeleopDelayOptions f = o;
+  f.channels = {engine::ChannelKind::kDirect, engine::ChannelKind::kTdpa};
+  f.delays_ms = {0.0, 20.0};
+  f.session_csv = true;
+  std::filesystem::create_directories(o.config.out / "session_tdpa_20ms.csv");
+  fails(f, "session_tdpa_20ms.csv' is there and is not a file; move it or choose another --out");
 }
 
 }  // namespace

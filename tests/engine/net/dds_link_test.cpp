@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tests/support/temp_path.hpp"
 
@@ -19,6 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using falconry::engine::net::DdsEndpoint;
 using falconry::engine::net::DdsOptions;
+using falconry::engine::MasterPacket;
+using Clock = std::chrono::steady_clock;
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p);
@@ -81,6 +86,69 @@ TEST_F(DdsConfiguration, ADdsConfigFileAndLoopbackBothApply) {
   ASSERT_FALSE(t.empty()) << "the --dds-config file's tracing was not applied";
   EXPECT_NE(t.find("NetworkInterface[@name]: lo"), std::string::npos) << t.substr(0, 2000);
   EXPECT_NE(t.find("AllowMulticast"), std::string::npos);
+}
+
+// A writer told the loop's period waits for each tick's packet on a timer and
+// a spin, and is woken only off that beat: every packet arrives, on the beat,
+// after a pause, at half the pace, and in a burst
+TEST(DdsWriter, EveryPacketArrivesOnTheBeatAndOffIt) {
+  DdsOptions o;
+  o.domain = 150 + (getpid() % 40) * 2 + 2;  // its namespace keeps it apart from a neighbour in the domain
+  o.loopback = true;
+  o.topic_namespace = "writer_beat_test";
+  o.tick_period = std::chrono::milliseconds(1);
+  std::string error;
+  auto master = DdsEndpoint::open(DdsEndpoint::Role::kMaster, o, error);
+  ASSERT_TRUE(master) << error;
+  auto slave = DdsEndpoint::open(DdsEndpoint::Role::kSlave, o, error);
+  ASSERT_TRUE(slave) << error;
+  for (int i = 0; i < 1000 && master->status().matched == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GT(master->status().matched, 0u) << "the two ends never found each other";
+  std::uint64_t seq = 0;
+  std::vector<std::uint64_t> got;
+  auto send = [&] {
+    MasterPacket p;
+    p.stamp.seq = ++seq;
+    master->send(p);
+  };
+  auto drain = [&] {
+    MasterPacket in;
+    while (slave->take(in)) got.push_back(in.stamp.seq);
+  };
+  // what has come by `until` (or once `want` have)
+  auto take_until = [&](Clock::time_point until, std::size_t want) {
+    while (Clock::now() < until && got.size() < want) {
+      slave->wait(std::chrono::milliseconds(1));
+      drain();
+    }
+  };
+  // on the beat: 300 ticks at 1 kHz
+  auto next = Clock::now();
+  for (int k = 0; k < 300; ++k) {
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+    send();
+    drain();  // whatever has come, without waiting
+  }
+  take_until(Clock::now() + std::chrono::seconds(2), 300);
+  ASSERT_EQ(got.size(), 300u) << "on the beat";
+  // after a pause (the writer has given up its beat and sleeps): one packet
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  send();
+  take_until(Clock::now() + std::chrono::seconds(2), 301);
+  ASSERT_EQ(got.size(), 301u) << "a packet after a pause never came";
+  // at half the pace (every other beat misses), then ten at once
+  for (int k = 0; k < 50; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    send();
+  }
+  take_until(Clock::now() + std::chrono::seconds(2), 351);
+  ASSERT_EQ(got.size(), 351u) << "at half the pace";
+  for (int k = 0; k < 10; ++k) send();
+  take_until(Clock::now() + std::chrono::seconds(2), 361);
+  ASSERT_EQ(got.size(), 361u) << "a burst";
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], i + 1) << "in the order sent";
+  EXPECT_EQ(master->status().queue_dropped, 0u);
 }
 
 }  // namespace
