@@ -161,6 +161,19 @@ Status check_output_names(const std::filesystem::path& folder, const std::vector
       m += "' is there and is not a file; move it or choose another --out";
       return Status::error(m);
     }
+    // a link to nowhere: written through, it fails only when the file is written (a table: after every run)
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec)) && !std::filesystem::exists(path, ec)) {
+      const std::filesystem::path target = std::filesystem::read_symlink(path, ec);
+      const std::filesystem::path where = (target.is_absolute() ? target : path.parent_path() / target).parent_path();
+      if (!std::filesystem::is_directory(where, ec)) {
+        std::string m = "'";
+        m += path.string();
+        m += "' is a link to '";
+        m += target.string();
+        m += "', whose folder is not there; remove the link or choose another --out";
+        return Status::error(m);
+      }
+    }
   }
   return Status::ok();
 }

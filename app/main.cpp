@@ -56,7 +56,8 @@ int falconry_main(int argc, char** argv) {
       ->check(CLI::IsMember(app::device_names()))
       ->capture_default_str();
   std::string scene = "wall";
-  cli.add_option("--scene", scene, "the virtual environment")->check(CLI::IsMember(scenes::scene_names()))
+  cli.add_option("--scene", scene, "the virtual environment (teleop's default: needle)")
+      ->check(CLI::IsMember(scenes::scene_names()))
       ->capture_default_str();
   cli.add_option("--firmware", firmware, "Novint's firmware image (needed for a real Falcon)");
   cli.add_option("--serial", serial, "which Falcon, by USB serial number (default: the first)");
@@ -200,7 +201,8 @@ int falconry_main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   teleop_cmd->add_option("--wave-impedance", teleop.link.channel.wave_impedance_N_s_m,
                          "wave: the impedance b, N s/m (both ends the same)")
-      ->check(CLI::Range(0.5, 200.0))
+      ->check(CLI::Range(engine::ChannelSettings::kMinWaveImpedance_N_s_m,
+                         engine::ChannelSettings::kMaxWaveImpedance_N_s_m))
       ->capture_default_str();
   double teleop_deadline_ms = 1e3 * to_seconds(teleop.link.channel.deadline);
   teleop_cmd->add_option("--deadline-ms", teleop_deadline_ms,
@@ -332,6 +334,7 @@ int falconry_main(int argc, char** argv) {
     return true;
   };
   auto impairment_idle = [&](const CLI::App* cmd, const engine::Impairment& imp) {
+    if (!imp.check().empty()) return false;  // a value out of range is said first, by its own check
     return idle(cmd, "--reorder-ms", imp.reorder > 0.0,
                 "it is how long --reorder's packets are held back; add --reorder F (the fraction held) or drop it") ||
            idle(cmd, "--loss-burst", imp.loss > 0.0,
@@ -540,7 +543,8 @@ int falconry_main(int argc, char** argv) {
     if (impairment_idle(experiment_cmd, teleop_delay.impairment) ||
         idle(experiment_cmd, "--wave-impedance",
              std::find(teleop_delay.channels.begin(), teleop_delay.channels.end(), engine::ChannelKind::kWave) !=
-                 teleop_delay.channels.end(),
+                     teleop_delay.channels.end() ||
+                 !engine::ChannelSettings::wave_impedance_in_range(teleop_delay.channel.wave_impedance_N_s_m),
              "it is the wave channel's impedance; add wave to --channel or drop it"))
       return 2;
     return written(app::run_teleop_delay(teleop_delay, std::cout, std::cerr));

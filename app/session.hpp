@@ -81,6 +81,8 @@ class Session {
   // every row on disk). False and `error` when the device did not come up,
   // the recording lost rows, or nothing was recorded.
   bool run_to_end(std::string& error);
+  // run_to_end: a signal ended the loop before its duration (one after the end cut nothing)
+  bool cut_short() const { return cut_short_; }
   // run_to_end, then the report and where the device was left, for a
   // command's output: 0 when it ran (to its end or to a signal), 2 when it
   // failed (the reason on `err`), 130 when a signal came before it ran

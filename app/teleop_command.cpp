@@ -174,8 +174,10 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
     }
     if (watch.mismatched()) code = 2;
   }
-  // why it ends, for whoever reads its log (an experiment ends its slaves with SIGTERM)
-  if (interrupted()) out << "teleop slave: stopped by " << interrupting_signal() << '\n';
+  // why it ends, for whoever reads its log (an experiment ends its slaves
+  // with SIGTERM; a refused master ends the run with its own, said above)
+  if (code == 2) out << "teleop slave: stopped: the master does not match this end (above)\n";
+  else if (interrupted()) out << "teleop slave: stopped by " << interrupting_signal() << '\n';
   else if (o.duration_s > 0.0) out << "teleop slave: its --duration of " << o.duration_s << " s ran out\n";
   link.announce(teleop_session_info(o, "slave", "leaving"));
   runtime.stop();
@@ -255,7 +257,13 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
     return 2;
   }
   if (session.wait_started() != SessionPhase::kRunning) {
-    err << "falconry: " << session.message() << '\n';
+    // a refused slave stopped the homing: the refusal is the reason, and it is said above
+    if (!watch.mismatched()) {
+      err << "falconry: " << session.message() << '\n';
+    } else {
+      session.close();
+      out << "teleop master: " << session.exit_line() << '\n';
+    }
     link.announce(teleop_session_info(o, "master", "leaving"));
     return 2;
   }
@@ -360,8 +368,9 @@ int run_teleop(const TeleopOptions& o, std::ostream& out, std::ostream& err) {
     err << "falconry: --deadline-ms must be 5 to 2000\n";
     return 2;
   }
-  if (!(o.link.channel.wave_impedance_N_s_m >= 0.5 && o.link.channel.wave_impedance_N_s_m <= 200.0)) {
-    err << "falconry: --wave-impedance must be 0.5 to 200 N s/m\n";
+  if (!engine::ChannelSettings::wave_impedance_in_range(o.link.channel.wave_impedance_N_s_m)) {
+    err << "falconry: --wave-impedance must be " << engine::ChannelSettings::kMinWaveImpedance_N_s_m << " to "
+        << engine::ChannelSettings::kMaxWaveImpedance_N_s_m << " N s/m\n";
     return 2;
   }
   if (!(o.duration_s >= 0.0) || !std::isfinite(o.duration_s)) {

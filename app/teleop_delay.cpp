@@ -79,8 +79,16 @@ TeleopRun judge_teleop_run(const std::vector<engine::HapticSnapshot>& rows, doub
   r.reordered = rows.back().link.reordered;
   r.foreign = rows.back().link.foreign;
   r.link_drops = rows.back().link.drops;
+  r.received = rows.back().link.received;
   r.stable = r.max_energy_generated_J < kUnstableEnergy_J && r.force_ripple_N < kUnstableRipple_N;
   return r;
+}
+
+bool link_as_asked(const TeleopRun& run, double asked, double burst) {
+  const double packets = static_cast<double>(run.received + run.lost);
+  const double expected = asked * packets;
+  const double allowed = expected + 0.01 * packets + 10.0 + 3.0 * std::sqrt(expected * std::max(1.0, burst));
+  return run.link_drops == 0 && static_cast<double>(run.lost) <= allowed;
 }
 
 namespace {
@@ -90,6 +98,7 @@ struct Ran {
   std::vector<double> t, axial;  // the displayed force resisting the insertion, for the picture
   std::vector<double> torque;    // the displayed torque's size
   std::string device_left;       // the master's device at the end ("device left at zero force ...")
+  bool cut = false;              // a signal ended it before its plan did
 };
 
 Image teleop_delay_plot(const std::vector<Ran>& runs, const TeleopDelayOptions& o) {
@@ -236,6 +245,7 @@ bool run_here(const TeleopDelayOptions& o, engine::ChannelKind channel, double d
   const std::string device_left = session.exit_line();
   if (ran_ok) ran = ran_of(session.kept(), o, channel, delay);
   ran.device_left = device_left;
+  ran.cut = session.cut_short();
   return ran_ok;
 }
 
@@ -397,6 +407,8 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   const engine::LinkFigures seen = session.latest() ? session.latest()->link : engine::LinkFigures{};
+  // a signal that comes once the plan has ended cut nothing
+  const bool cut = interrupted() && session.running();
   session.close();
   ran.device_left = session.exit_line();
   link->announce(teleop_session_info(mine, "master", "leaving"));
@@ -410,7 +422,10 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
   };
   if (silent || second) {
     (void)slave.stop();
-    error = silent ? "the slave stopped answering (nothing for " + decimal(kSlaveSilence_s) + " s), then " + slave.how()
+    // (from here the slave, the link and this machine look alike: any of them may have stalled)
+    error = silent ? "nothing came from the slave for " + decimal(kSlaveSilence_s) +
+                         " s (the slave, the link or this machine stalled: a busy machine can); the slave was then "
+                         "stopped and " + slave.how()
                    : second_slave(seen.foreign);
     error += "; the slave's output is in " + log.string();
     return false;
@@ -426,6 +441,8 @@ bool run_remote(const TeleopDelayOptions& o, engine::ChannelKind channel, double
   const std::string device_left = ran.device_left;
   ran = ran_of(session.kept(), o, channel, delay);
   ran.device_left = device_left;
+  ran.cut = cut;
+  ran.figures.link_as_asked = link_as_asked(ran.figures, imp.loss, imp.loss_burst);
   const engine::LinkFigures& l = session.kept().back().link;
   if (l.foreign > 0) {
     error = second_slave(l.foreign);
@@ -450,8 +467,9 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
     err << "falconry: --scheme must be uncoupled or coupled (got '" << o.scheme << "')\n";
     return 2;
   }
-  if (!(o.channel.wave_impedance_N_s_m >= 0.5 && o.channel.wave_impedance_N_s_m <= 200.0)) {
-    err << "falconry: --wave-impedance must be 0.5 to 200 N s/m\n";
+  if (!engine::ChannelSettings::wave_impedance_in_range(o.channel.wave_impedance_N_s_m)) {
+    err << "falconry: --wave-impedance must be " << engine::ChannelSettings::kMinWaveImpedance_N_s_m << " to "
+        << engine::ChannelSettings::kMaxWaveImpedance_N_s_m << " N s/m\n";
     return 2;
   }
   for (std::size_t i = 0; i < o.delays_ms.size(); ++i)
@@ -515,7 +533,7 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
       std::string error;
       const bool ran_ok = o.remote ? run_remote(o, channel, delay, seconds, ++index, ran, error)
                                    : run_here(o, channel, delay, seconds, ran, error);
-      if (interrupted()) {
+      if (interrupted() && (!ran_ok || ran.cut)) {
         out << "stopped by a signal during " << engine::to_string(channel) << " at " << delay
             << " ms: that run is left out\n";
         out << (ran.device_left.empty() ? "no device was opened" : ran.device_left) << '\n';
@@ -534,8 +552,18 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
                     engine::to_string(channel), delay, r.stable ? "yes" : "NO", 1e3 * r.max_energy_generated_J,
                     1e3 * r.rms_position_error_m, r.rms_force_error_N, r.force_ripple_N, r.saturated_fraction,
                     1e3 * r.deepest_m, static_cast<unsigned long long>(r.lost));
-      out << line << std::flush;
+      out << line;
+      if (!r.link_as_asked)
+        out << "         ^ the real link went down " << r.link_drops << " time" << (r.link_drops == 1 ? "" : "s")
+            << " and lost " << r.lost << " of " << r.received + r.lost << " packets: more than was asked\n";
+      out << std::flush;
       runs.push_back(std::move(ran));
+      if (interrupted()) {  // after the run's plan had ended: its row stands, the next runs do not start
+        out << "stopped by a signal after " << engine::to_string(channel) << " at " << delay
+            << " ms: its row is kept\n";
+        code = 130;
+        break;
+      }
     }
     if (code != 0) break;
   }
@@ -547,6 +575,14 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
              << " ms: " << r.device_left << '\n';
   }
   if (at_zero < runs.size()) code = 2;
+  // rows whose link was not the one asked for are written, marked, and said
+  const auto off = std::count_if(runs.begin(), runs.end(), [](const Ran& r) { return !r.figures.link_as_asked; });
+  if (off > 0) {
+    err << "falconry: " << off << " of the " << runs.size() << " runs had a real link that went down or lost more "
+        << "than was asked (a busy machine stalls the link's threads): their rows say link_as_asked 0 and measured "
+        << "that link, not only the delay; run them again on a quieter machine\n";
+    code = 2;
+  }
   else if (!runs.empty()) out << "devices: each of the " << runs.size() << " runs left its device at zero force\n";
   const std::size_t planned = o.channels.size() * o.delays_ms.size();
   if (runs.empty()) {
@@ -558,7 +594,7 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
   const char* header =
       "delay_ms,channel,scheme,stable,max_energy_generated_J,rms_position_error_m,rms_force_error_N,"
       "saturated_fraction,force_ripple_N,peak_force_N,deepest_m,lost,reordered,foreign,link_drops,slave_faults,"
-      "slave\n";
+      "link_as_asked,slave\n";
   const Status s = engine::write_figure_and_csv(
       o.config.out / kTeleopDelayPlot, teleop_delay_plot(runs, o), o.config.out / kTeleopDelayCsv, header,
       runs.size(), [&](std::ostream& f, std::size_t i) {
@@ -567,6 +603,7 @@ int run_teleop_delay(const TeleopDelayOptions& o, std::ostream& out, std::ostrea
           << r.max_energy_generated_J << ',' << r.rms_position_error_m << ',' << r.rms_force_error_N << ','
           << r.saturated_fraction << ',' << r.force_ripple_N << ',' << r.peak_force_N << ',' << r.deepest_m << ','
           << r.lost << ',' << r.reordered << ',' << r.foreign << ',' << r.link_drops << ',' << r.slave_faults << ','
+          << (r.link_as_asked ? 1 : 0) << ','
           << (r.remote ? "process" : "here")
           << '\n';
       },

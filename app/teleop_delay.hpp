@@ -70,9 +70,19 @@ struct TeleopRun {
   double deepest_m = 0.0;             // the needle's deepest below the skin
   // the slave's packets lost, come too late (dropped) and from a second slave (ignored)
   std::uint64_t lost = 0, reordered = 0, foreign = 0, link_drops = 0;
+  std::uint64_t received = 0;  // the slave's packets that came
   int slave_faults = 0;  // times the slave arm held (out of reach)
   bool remote = false;   // the slave in a process of its own
+  // the real link was the one asked for: it never went down, and lost no
+  // more than the impairment's share and a little (link_as_asked); a busy
+  // machine stalls the link's threads, and its run measured that link
+  bool link_as_asked = true;
 };
+
+// whether a --remote run's link lost no more than `asked` (the impairment's
+// loss, a fraction) would, and never went down: 1 % of its packets and ten
+// more, and three standard deviations of the asked loss (in its bursts), are allowed
+bool link_as_asked(const TeleopRun& run, double asked, double burst);
 
 // the figures of one run's rows (every tick kept; `remote`: the master's
 // rows of a run whose slave ran in another process, its view at 50 Hz)

@@ -148,6 +148,11 @@ void draw_panel(Canvas& c, const PlotPanel& panel, int left, int top, int right,
       y_max = std::max(y_max, fy(s.y[i]));
     }
   }
+  // one x (a sweep of a single delay): the axis around it, so its samples are drawn
+  if (x_min == x_max) {
+    const double half = panel.log_x ? 0.5 : std::max(1.0, 0.1 * std::abs(x_min));
+    x_min -= half, x_max += half;
+  }
   if (!(x_min < x_max)) x_min = 0, x_max = 1;
   if (y_min <= y_max && y_max - y_min < panel.min_y_span) {
     const double mid = 0.5 * (y_min + y_max);

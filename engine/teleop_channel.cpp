@@ -73,6 +73,12 @@ std::uint64_t new_session_id() {
   return id ? id : 1;
 }
 
+namespace {
+// how fast the fastest transit is let up: 100 us a second (100 ppm, beyond
+// any two clocks' drift), so a sample held 50 ms stands out for minutes
+constexpr double kTransitLetUp = 1e-4;
+}  // namespace
+
 LinkMonitor::Arrival LinkMonitor::arrive(const PacketStamp& stamp, Nanos now) {
   Arrival what = Arrival::kUse;
   if (following_ && stamp.session != peer_session_) {
@@ -103,6 +109,17 @@ LinkMonitor::Arrival LinkMonitor::arrive(const PacketStamp& stamp, Nanos now) {
   ++received_;
   ++session_received_;
   if (session_received_ > 1 && stamp.seq <= newest_.seq) {
+    ++reordered_;
+    return Arrival::kLate;
+  }
+  const double fastest = fastest_transit_s_ + kTransitLetUp * to_seconds(now - fastest_at_);
+  if (session_received_ == 1 || transit < fastest) {
+    fastest_transit_s_ = transit;
+    fastest_at_ = now;
+  } else if (transit - fastest > to_seconds(deadline_)) {
+    // held past the deadline on its way (a queue of a stalled process): not
+    // a sign the other end lives now; the later ones are still taken
+    newest_ = stamp;
     ++reordered_;
     return Arrival::kLate;
   }

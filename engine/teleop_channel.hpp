@@ -65,6 +65,11 @@ struct ChannelSettings {
   // range over its turning speeds, 0.25 N m at 4 rad/s)
   double wave_impedance_N_s_m = 12.0;
   double wave_impedance_Nm_s_rad = 0.06;
+  // the impedances --wave-impedance may set (N s/m)
+  static constexpr double kMinWaveImpedance_N_s_m = 0.5, kMaxWaveImpedance_N_s_m = 200.0;
+  static bool wave_impedance_in_range(double b) {
+    return b >= kMinWaveImpedance_N_s_m && b <= kMaxWaveImpedance_N_s_m;
+  }
   // the link is down when its newest sample is older than this. Chosen: 50 ms,
   // 50 samples at 1 kHz: the longest loss burst a loaded machine's loop stalls
   // make, and a tenth of the time a hand takes to notice a force has gone
@@ -153,7 +158,7 @@ class LinkMonitor {
   enum class Arrival {
     kUse,         // the newest of the session: use it
     kNewSession,  // the first of a new session of the other end: start its books again, then use it
-    kLate,        // an older one overtook it: counted as reordered, dropped
+    kLate,        // an older one overtook it, or it is older than the deadline: counted as reordered, dropped
     kForeign,     // from another end than the one followed: counted, dropped
   };
   // a packet arrived at `now`
@@ -195,6 +200,12 @@ class LinkMonitor {
   PacketStamp newest_{};
   Nanos last_arrival_{0};
   double last_transit_s_ = 0.0;
+  // the session's fastest transit (the two clocks' offset and the link's
+  // least delay), let up 100 us a second so clocks that drift apart do not
+  // age every sample; a sample whose transit exceeds it by the deadline is
+  // older than the deadline however it was held (a stalled process's queue)
+  double fastest_transit_s_ = 0.0;
+  Nanos fastest_at_{0};
   std::uint64_t first_seq_ = 0, received_ = 0, reordered_ = 0, drops_ = 0;
   std::uint64_t peer_session_ = 0, sessions_ = 0, foreign_ = 0;
   bool following_ = false;

@@ -273,6 +273,9 @@ TEST_F(Cli, AnOptionThatShapesAnotherIsRefusedWhenTheOtherIsNotInUse) {
   // with the other in use, the option is read (and here refused for its value, not for being idle)
   for (const char* args : {"experiment teleop-delay --channel tdpa,wave --wave-impedance 300",
                            "experiment teleop-delay --reorder 0.1 --reorder-ms -5",
+                           // a partner out of range is said as such, not as missing
+                           "experiment teleop-delay --reorder -0.5 --reorder-ms 5",
+                           "experiment teleop-delay --channel tdpa --wave-impedance 300",
                            "teleop master --channel wave --wave-impedance 300"}) {
     const Result r = run(std::string(args) + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;

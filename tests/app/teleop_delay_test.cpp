@@ -125,6 +125,24 @@ TEST(TeleopDelay, AnImpairedLinkLosesWhatItSaysAndTheTdpaStillHolds) {
   }
 }
 
+// a --remote run whose real link lost far more than asked, or went down, is marked (a busy machine's)
+TEST(TeleopDelay, ARunWhoseRealLinkLostMoreThanAskedIsMarked) {
+  TeleopRun r;
+  r.received = 12000;
+  EXPECT_TRUE(link_as_asked(r, 0.0, 1.0));
+  r.lost = 3;  // a few, on a quiet machine
+  EXPECT_TRUE(link_as_asked(r, 0.0, 1.0));
+  r.lost = 3846;  // a third of them, on a loaded one
+  EXPECT_FALSE(link_as_asked(r, 0.0, 1.0));
+  EXPECT_FALSE(link_as_asked(r, 0.05, 3.0));
+  r.lost = 620;  // 5 % asked, in bursts of 3: about what was asked
+  EXPECT_TRUE(link_as_asked(r, 0.05, 3.0));
+  EXPECT_FALSE(link_as_asked(r, 0.0, 1.0));
+  r.lost = 0;
+  r.link_drops = 1;  // down once past its deadline: never asked for
+  EXPECT_FALSE(link_as_asked(r, 0.05, 3.0));
+}
+
 TEST(TeleopDelay, BadInputIsExitCodeTwoWithTheReason) {
   TeleopDelayOptions o;
   o.config.out = temp("teleop_delay_bad");
@@ -168,6 +186,11 @@ TEST(TeleopDelay, BadInputIsExitCodeTwoWithTheReason) {
   f.session_csv = true;
   std::filesystem::create_directories(o.config.out / "session_tdpa_20ms.csv");
   fails(f, "session_tdpa_20ms.csv' is there and is not a file; move it or choose another --out");
+  std::filesystem::remove(o.config.out / "session_tdpa_20ms.csv");
+  // the table a link to nowhere: found before the runs, not when their rows are written
+  std::filesystem::create_symlink("/nonexistent-folder/teleop_delay.csv", o.config.out / kTeleopDelayCsv);
+  fails(f, "teleop_delay.csv' is a link to '/nonexistent-folder/teleop_delay.csv', whose folder is not there");
+  std::filesystem::remove(o.config.out / kTeleopDelayCsv);
 }
 
 }  // namespace

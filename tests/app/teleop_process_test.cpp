@@ -273,6 +273,7 @@ TEST_F(TeleopProcesses, TheDelayExperimentRunsItsSlavesInProcessesOfTheirOwn) {
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_GT(rows.at("deepest_m")[i], 0.015) << csv;
     EXPECT_EQ(rows.at("lost")[i], 0.0) << csv;
+    EXPECT_EQ(rows.at("link_as_asked")[i], 1.0) << csv;
   }
   // each slave was a process, took the master's gains (the coupled scheme) and said what it saw
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;

@@ -78,6 +78,19 @@ TEST(Plot, APanelsNarrowestSpanKeepsANoiseFlat) {
   EXPECT_GT(count_colour(stretched, kPalette[3], 90, 380, 30, 60), 0);
 }
 
+// a sweep of one point (one delay, 50 ms) is drawn: the axis centres on it
+TEST(Plot, ASingleXIsDrawnOnAnAxisAroundIt) {
+  for (const bool log_x : {false, true}) {
+    PlotSeries s{"one", {50.0}, {3.0}, kPalette[4]};
+    s.mark = PlotSeries::Mark::kDot;
+    PlotPanel one{"t", "delay", "y", {s}};
+    one.log_x = log_x;
+    const Image img = render_plot({one}, 400, 300);
+    // the dot, at the middle of the plot area (x 80 to 376, y 30 to 252)
+    EXPECT_GT(count_colour(img, kPalette[4], 200, 260, 100, 180), 20) << "log_x " << log_x;
+  }
+}
+
 TEST(Plot, NonFiniteValuesBreakTheLine) {
   PlotSeries s{"gap", {0, 1, NAN, 2, 3}, {0, 0, NAN, 10, 10}, kPalette[0]};
   const Image img = render_plot({PlotPanel{"", "", "", {s}}}, 400, 300);

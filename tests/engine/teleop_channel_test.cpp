@@ -157,6 +157,36 @@ TEST(LinkMonitor, TheRoundTripLeavesOutWhatTheOtherEndHeld) {
   EXPECT_NEAR(m.delay_s(), 8.5e-3, 1e-12);
 }
 
+// A stalled process wakes to a queue of samples two seconds old, taken all
+// at once: none of them is a sign the other end lives now, so the link stays
+// down (the slave holds its pose, the master renders nothing) until a fresh
+// one comes. A transit that creeps up as two clocks drift apart is not that.
+TEST(LinkMonitor, SamplesHeldPastTheDeadlineOnTheirWayDoNotBringTheLinkUp) {
+  using A = LinkMonitor::Arrival;
+  LinkMonitor m(std::chrono::milliseconds(50));
+  const Nanos offset = std::chrono::seconds(1000);  // the other end's clock, far from ours
+  int seq = 0;
+  for (int k = 0; k < 100; ++k) m.arrive(packet_stamp(++seq, tick_time(k) - offset), tick_time(k) + Nanos{500'000});
+  // stalled from 100 ms to 2.1 s: the queue's 64 samples, sent from 100 ms on, taken at 2.1 s
+  const Nanos woke = tick_time(2100);
+  for (int k = 100; k < 164; ++k) EXPECT_EQ(m.arrive(packet_stamp(++seq, tick_time(k) - offset), woke), A::kLate);
+  EXPECT_TRUE(m.down(woke));
+  EXPECT_EQ(m.reordered(), 64u);
+  // the other end's own samples since, sent at 2.1 s, come in 0.5 ms as before: the link is up
+  seq += 1935;  // the ones that did not fit the queue, sent and lost
+  EXPECT_EQ(m.arrive(packet_stamp(++seq, tick_time(2100) - offset), tick_time(2100) + Nanos{500'000}), A::kUse);
+  EXPECT_FALSE(m.down(tick_time(2101)));
+  EXPECT_EQ(m.lost(), 1935u);
+  // ten minutes of clocks drifting apart 50 ppm (30 ms in all): every sample is used
+  LinkMonitor drifting(std::chrono::milliseconds(50));
+  for (int k = 0; k < 600'000; k += 10) {
+    const Nanos drift{static_cast<std::int64_t>(50e-6 * 1e6 * k)};  // 50 ppm of k ms, in ns
+    EXPECT_NE(drifting.arrive(packet_stamp(k + 1, tick_time(k)), tick_time(k) + Nanos{500'000} + drift), A::kLate)
+        << "at " << k << " ms";
+  }
+  EXPECT_EQ(drifting.reordered(), 0u);
+}
+
 TEST(LinkMonitor, IsDownPastItsDeadlineAndCountsEachDrop) {
   LinkMonitor m(std::chrono::milliseconds(50));
   m.arrive(packet_stamp(1, tick_time(0)), tick_time(0));
