@@ -218,12 +218,15 @@ struct DdsEndpoint::Impl {
   // queued into another.
   SpscRing<Outgoing, 64> outgoing;
   std::counting_semaphore<> wake{0};
-  // the writer sleeps on `wake` (and wants waking) only between beats; on the
-  // beat it waits by a timer and a spin, and a tick makes no system call
-  std::atomic<bool> writer_asleep{true};
+  // The writer sleeps on `wake` (and wants waking) only between beats; on
+  // the beat it waits by a timer and a spin, and a tick makes no system
+  // call. One word holds both sides: bit 0 the writer asleep, the rest the
+  // hand-offs counted. Each side reads, modifies and writes it, so either the
+  // writer finds a hand-off it has not seen, or the hand-off finds it asleep.
+  std::atomic<std::uint64_t> handoffs{0};
+  std::uint64_t handoffs_seen = 0;  // the writer's
   void wake_writer() {
-    std::atomic_thread_fence(std::memory_order_seq_cst);  // what was queued, before asking whether it sleeps
-    if (writer_asleep.load(std::memory_order_relaxed)) wake.release();
+    if (handoffs.fetch_add(2, std::memory_order_seq_cst) & 1u) wake.release();
   }
   bool writer_has_work() const {
     return outgoing.size() > 0 || view_pending.load(std::memory_order_acquire) ||
@@ -299,10 +302,10 @@ struct DdsEndpoint::Impl {
         beat = writer_has_work();
       }
       if (!beat) {
-        writer_asleep.store(true, std::memory_order_relaxed);
-        std::atomic_thread_fence(std::memory_order_seq_cst);  // asleep, before looking for work
-        if (!writer_has_work()) wake.acquire();
-        writer_asleep.store(false, std::memory_order_relaxed);
+        // asleep, unless a hand-off came since the last look
+        const std::uint64_t count = handoffs.fetch_or(1u, std::memory_order_seq_cst) >> 1;
+        if (count == handoffs_seen && !writer_has_work()) wake.acquire();
+        handoffs_seen = handoffs.fetch_and(~std::uint64_t{1}, std::memory_order_seq_cst) >> 1;
       }
       if (stopping.load(std::memory_order_acquire)) return;
       Time queued{};

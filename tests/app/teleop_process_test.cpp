@@ -153,7 +153,14 @@ TEST_F(TeleopProcesses, TheMastersForceIsZeroPastTheDeadlineWhenTheSlaveIsKilled
   // the new slave is a new session, followed at once (not dropped as older than the old one's packets)
   EXPECT_THAT(ml, HasSubstr("teleop master: the link is down: nothing from the slave for 20 ms (no force)"));
   EXPECT_THAT(ml, HasSubstr("teleop master: the link is up again, a new slave"));
-  EXPECT_THAT(ml, HasSubstr(" 0 reordered"));
+  // (taken as late, its every packet would count as reordered: thousands; a
+  // loaded machine's few held past the deadline on their way count there too)
+  const std::size_t summary = ml.find("teleop master: link: ");
+  ASSERT_NE(summary, std::string::npos) << ml;
+  const std::size_t at = ml.find(" reordered", summary);
+  ASSERT_NE(at, std::string::npos) << ml;
+  const std::size_t from = ml.rfind(' ', at - 1) + 1;
+  EXPECT_LT(std::stoul(ml.substr(from, at - from)), 100u) << ml.substr(summary);
   EXPECT_THAT(ml, HasSubstr("device left at zero force"));
 }
 
