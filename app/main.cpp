@@ -468,14 +468,15 @@ int falconry_main(int argc, char** argv) {
     teleop.frames = frames;
     if (!screenshot.empty()) teleop.screenshot = screenshot;
     engine::parse_channel(teleop_channel, teleop.link.channel.kind);
-    if (impairment_idle(teleop_cmd, teleop.link.impairment) ||
-        idle(teleop_cmd, "--wave-impedance", teleop.link.channel.kind == engine::ChannelKind::kWave,
-             "it is the wave channel's impedance; add --channel wave or drop it"))
-      return 2;
     teleop.link.channel.deadline = from_seconds(1e-3 * teleop_deadline_ms);
     teleop.link.impairment.delay_s = 1e-3 * teleop_delay_ms;
     teleop.link.impairment.jitter_s = 1e-3 * teleop_jitter_ms;
     teleop.link.impairment.reorder_s = 1e-3 * teleop_reorder_ms;
+    // (once the impairment is whole: a value out of range is said as such, as teleop-delay says it)
+    if (impairment_idle(teleop_cmd, teleop.link.impairment) ||
+        idle(teleop_cmd, "--wave-impedance", teleop.link.channel.kind == engine::ChannelKind::kWave,
+             "it is the wave channel's impedance; add --channel wave or drop it"))
+      return 2;
     if (teleop.role == "slave") {
       for (const char* flag : {"--device", "--headless", "--operator"}) {
         if (std::string(flag) == "--operator" ? teleop_cmd->count(flag) : cli.count(flag)) {

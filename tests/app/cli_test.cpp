@@ -276,6 +276,7 @@ TEST_F(Cli, AnOptionThatShapesAnotherIsRefusedWhenTheOtherIsNotInUse) {
                            // a partner out of range is said as such, not as missing
                            "experiment teleop-delay --reorder -0.5 --reorder-ms 5",
                            "experiment teleop-delay --channel tdpa --wave-impedance 300",
+                           "experiment teleop-delay --reorder-ms 99999", "teleop master --reorder-ms 99999",
                            "teleop master --channel wave --wave-impedance 300"}) {
     const Result r = run(std::string(args) + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << args << '\n' << r.output;
