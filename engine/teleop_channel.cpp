@@ -23,9 +23,9 @@ std::array<double, 6> join(const Vec3& a, const Vec3& b) { return {a.x(), a.y(),
 // The TDPA's share of a step the slave side's command may take: all of it
 // when it puts energy into the channel (work >= 0) or when what the master
 // has put in covers it; else the part that uses up what is left.
-double admissible(double work_J, const EnergyFlow& flow, double remote_in_J) {
+double admissible(double work_J, const EnergyFlow& flow, double remote_in_J, double reservoir_J) {
   if (work_J >= 0.0) return 1.0;
-  const double budget = remote_in_J - flow.out_J;
+  const double budget = remote_in_J + reservoir_J - flow.out_J;
   if (budget >= -work_J) return 1.0;
   return std::max(0.0, budget) / -work_J;
 }
@@ -34,19 +34,23 @@ double admissible(double work_J, const EnergyFlow& flow, double remote_in_J) {
 // for a period while the port moves `step`, with `budget_J` what the slave
 // has put in that has not yet left here. When the force would hand the hand
 // more than that, a damper takes the force's part along the motion away, as
-// much as it must and no more than all of it: the controller takes force
-// away and never adds any (chosen over Ryu et al.'s unbounded damper, which
-// at a near-still hand asks for a large force on a velocity that is mostly
-// the encoders' noise, and held over the next period against the reversed
-// motion makes the very energy it was to take out: a buzz). Returns the
-// damping; `f` is changed.
-double master_damper(Vec3& f, const Vec3& step, double period_s, double budget_J) {
+// much as it must, no more than all of it and no more than the passivity
+// controller's largest damper (`cap`): the controller takes force away and
+// never adds any (chosen over Ryu et al.'s unbounded damper, which at a
+// near-still hand asks for a large force on a velocity that is mostly the
+// encoders' noise, and held over the next period against the reversed
+// motion makes the very energy it was to take out: a buzz). The cap matters
+// most at a hand that has not moved: the kinematics' iterations still move
+// its pose by picometres, and a damper free to take all the force along
+// such a step takes the whole force away for nothing. Returns the damping;
+// `f` is changed.
+double master_damper(Vec3& f, const Vec3& step, double period_s, double budget_J, double cap) {
   const double out = f.dot(step);  // the work this force would do on the hand
   const double moved = step.squaredNorm();
   if (moved <= 0.0 || out <= 0.0) return 0.0;
   const double need = out - std::max(0.0, budget_J);
   if (need <= 0.0) return 0.0;
-  const double alpha = passivity_damper(need, step, period_s, out * period_s / moved);
+  const double alpha = passivity_damper(need, step, period_s, std::min(cap, out * period_s / moved));
   f -= alpha * step / period_s;
   return alpha;
 }
@@ -213,6 +217,15 @@ void MasterEndpoint::receive(const SlavePacket& p, Nanos now) {
 
 Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, double T) {
   monitor_.watch(now);
+  // the hand's work on the channel over the last period: the wrench rendered
+  // through it against the port's rates of that tick (Ryu et al.'s count,
+  // F(n) v(n) T, which the controller below keeps exactly: chosen over the
+  // held wrench against the encoders' step, whose counts come in jumps of
+  // 20 to 50 um that no damper set a tick before can foresee, so that every
+  // jump out under a force would be a debt the controller pays in a pulse of
+  // force taken away from a hand that has already stopped)
+  energy_.translation.add(-displayed_.force_N.dot(velocity_) * period_s_);
+  energy_.rotation.add(-displayed_.torque_Nm.dot(angular_velocity_) * period_s_);
   Vec3 step = Vec3::Zero(), turn = Vec3::Zero();
   if (has_pose_ && s.valid) {
     step = s.position_m - last_position_m_;
@@ -229,9 +242,6 @@ Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, 
     last_orientation_ = s.orientation;
     has_pose_ = true;
   }
-  // the hand's work on the channel over the last period, against the wrench held through it
-  energy_.translation.add(-displayed_.force_N.dot(step));
-  energy_.rotation.add(-displayed_.torque_Nm.dot(turn));
 
   const bool down = monitor_.down(now);
   share_ = down ? 0.0 : std::min(1.0, share_ + (settings_.ramp_s > 0.0 ? T / settings_.ramp_s : 1.0));
@@ -247,12 +257,16 @@ Wrench MasterEndpoint::tick(const devices::DeviceSample& s, int dof, Nanos now, 
       out = received_;
       out.force_N *= share_;
       out.torque_Nm *= share_;
-      // no more may leave here than the slave has put in (ahead of this
-      // period, by the motion the device reports now)
-      damping_N_s_m_ = master_damper(out.force_N, v * T, T, energy_.remote_in_J - energy_.translation.out_J);
+      // no more may leave here than the slave has put in and the reservoir
+      // holds, by this tick's count
+      damping_N_s_m_ = master_damper(out.force_N, v * T, T,
+                                     energy_.remote_in_J + settings_.tdpa_reservoir_J - energy_.translation.out_J,
+                                     kMaxControllerDamping_N_s_m);
       held_back_N_ = damping_N_s_m_ * v.norm();
-      damping_Nm_s_rad_ =
-          master_damper(out.torque_Nm, w * T, T, energy_.remote_in_rotation_J - energy_.rotation.out_J);
+      damping_Nm_s_rad_ = master_damper(
+          out.torque_Nm, w * T, T,
+          energy_.remote_in_rotation_J + settings_.tdpa_reservoir_rotation_J - energy_.rotation.out_J,
+          kMaxControllerDamping_Nm_s_rad);
       break;
     }
     case ChannelKind::kWave: {
@@ -347,12 +361,14 @@ const devices::DeviceSample& SlaveEndpoint::command(Nanos now, double T) {
         // toward the master's pose (its drift included), as far as the energy
         // the master has put in pays for the work the step does on the slave side
         const Vec3 step = newest_.position_m - sample_.position_m;
-        const double beta = admissible(returned_.force_N.dot(step), energy_.translation, energy_.remote_in_J);
+        const double beta = admissible(returned_.force_N.dot(step), energy_.translation, energy_.remote_in_J,
+                                       settings_.tdpa_reservoir_J);
         sample_.position_m += beta * step;
         sample_.velocity_m_s = beta * newest_.velocity_m_s;
         const Vec3 turn = rotation_log((newest_.orientation * sample_.orientation.conjugate()).normalized());
         const double beta_r =
-            admissible(returned_.torque_Nm.dot(turn), energy_.rotation, energy_.remote_in_rotation_J);
+            admissible(returned_.torque_Nm.dot(turn), energy_.rotation, energy_.remote_in_rotation_J,
+                       settings_.tdpa_reservoir_rotation_J);
         sample_.orientation = (rotation_exp(beta_r * turn) * sample_.orientation).normalized();
         break;
       }

@@ -77,6 +77,20 @@ struct ChannelSettings {
   // the master's force ramps back over this when the link returns (as the
   // guard's ramp at the start, [safety] ramp_s's default)
   double ramp_s = 0.5;
+  // tdpa: the energy each port's controller may hand out beyond what the
+  // other end has put in so far, translation and rotation [J]: the channel
+  // starts a session holding it, so it stays passive (it never gives more
+  // than it took plus what it started with: twice the two at most, both
+  // ports). Without it, every step of the hand against a force draws on
+  // energy whose match from the other end is still on its way (a round
+  // trip), and the controller takes the force away until it arrives: a
+  // rattle of pulses as large as the force, at every encoder count. Chosen:
+  // 0.4 mJ and 0.1 mJ, so the most a session's channel can ever hand out
+  // (1 mJ) is what a hand absorbs from a stable contact's impact
+  // (kGeneratingSome_J); a 1.5 N force over a 1 ms round trip draws 75 uJ
+  // at 5 cm/s
+  double tdpa_reservoir_J = 0.4e-3;
+  double tdpa_reservoir_rotation_J = 0.1e-3;
 };
 
 // what each end puts in every packet for the other's link figures
@@ -281,7 +295,7 @@ class MasterEndpoint {
   MasterPacket out_;
   SlavePacket newest_;
   std::uint64_t not_followed_ = 0;
-  Wrench received_, displayed_;  // the last rendered: held until this tick, for the energy count
+  Wrench received_, displayed_;  // the last rendered: counted at the next tick
   double period_s_ = 0.0;
   WaveReceiver wave_;
   ChannelEnergy energy_;

@@ -333,12 +333,25 @@ struct LoopResult {
   double peak_force_N = 0.0;
   double deepest_m = 0.0;  // the command's furthest into the wall
   double free_drag_N = 0.0;  // the largest force displayed before the command meets the wall
+  // the TDPA's controller: the most force it took away in a tick, and the ticks it took more than 0.05 N
+  double held_back_N = 0.0;
+  int held_back_ticks = 0;
 };
 
-LoopResult wall_across_link(ChannelKind kind, double delay_s, double seconds = 6.0) {
+// what the loop's hand does besides the reach, and what the master's encoders see
+struct LoopOptions {
+  double quantum_m = 0.0;     // the master's position read in counts of this (0: exactly)
+  double withdraw_at_s = -1;  // from here the hand's target goes back to 0 over 3 s (-1: held)
+  // the TDPA's reservoirs, if not ChannelSettings' own
+  double reservoir_J = -1, reservoir_rotation_J = -1;
+};
+
+LoopResult wall_across_link(ChannelKind kind, double delay_s, double seconds = 6.0, const LoopOptions& o = {}) {
   ChannelSettings cs;
   cs.kind = kind;
   cs.ramp_s = 0.0;
+  if (o.reservoir_J >= 0) cs.tdpa_reservoir_J = o.reservoir_J;
+  if (o.reservoir_rotation_J >= 0) cs.tdpa_reservoir_rotation_J = o.reservoir_rotation_J;
   MasterEndpoint master(cs);
   SlaveEndpoint slave(cs);
   Impairment im;
@@ -356,10 +369,12 @@ LoopResult wall_across_link(ChannelKind kind, double delay_s, double seconds = 6
     to_master.deliver(now, [&](const SlavePacket& p) { master.receive(p, now); });
     devices::DeviceSample s;
     s.valid = true;
-    s.position_m = Vec3(x, 0, 0);
+    s.position_m = Vec3(o.quantum_m > 0.0 ? o.quantum_m * std::round(x / o.quantum_m) : x, 0, 0);
     s.velocity_m_s = Vec3(v, 0, 0);
     const Wrench w = master.tick(s, 3, now, kTick);
     master.rendered(w);
+    r.held_back_N = std::max(r.held_back_N, master.held_back_N());
+    r.held_back_ticks += master.held_back_N() > 0.05;
     to_slave.push(master.outgoing(), now);
     to_slave.deliver(now, [&](const MasterPacket& p) { slave.receive(p, now); });
     const devices::DeviceSample& c = slave.command(now, kTick);
@@ -375,7 +390,8 @@ LoopResult wall_across_link(ChannelKind kind, double delay_s, double seconds = 6
     r.peak_force_N = std::max(r.peak_force_N, std::abs(held.x()));
     // the grip over the next period, the force held
     const double t = k * kTick;
-    const double target = 0.010 * std::min(1.0, t / 2.0);
+    double target = 0.010 * std::min(1.0, t / 2.0);
+    if (o.withdraw_at_s >= 0.0 && t > o.withdraw_at_s) target = 0.010 * std::max(0.0, 1.0 - (t - o.withdraw_at_s) / 3.0);
     const double x0 = x;
     for (int i = 0; i < 20; ++i) {
       const double h = kTick / 20;
@@ -406,6 +422,47 @@ TEST(ChannelClosedLoop, DirectCouplingThroughADelayHandsTheHandEnergyAndTheOther
     // and the wall is still there: it holds the command off, and is felt
     EXPECT_GT(r.peak_force_N, 0.5);
   }
+}
+
+TEST(ChannelClosedLoop, TheTdpaDoesNotRattleAHandWithdrawingFromAContactOverAShortLink) {
+  // The hand reaches into the wall (1.1 N), holds, and withdraws over 3 s,
+  // read in counts of 20 um (about a Falcon's at its grip), a 1 ms round
+  // trip. Counted against the encoders' steps, each count the wall pushed
+  // the hand out by was a debt the controller paid by taking the force away
+  // (pulses of 1.6 N, one per count); counted against the port's rate, the
+  // debt is the energy on its way back from the slave, a round trip's worth,
+  // which the reservoir covers. Without it, the controller still holds some
+  // force back.
+  LoopOptions o;
+  o.quantum_m = 20e-6;
+  o.withdraw_at_s = 3.0;
+  o.reservoir_J = o.reservoir_rotation_J = 0.0;
+  const LoopResult bare = wall_across_link(ChannelKind::kTdpa, 0.0005, 7.0, o);
+  EXPECT_GT(bare.held_back_N, 0.07);
+  // with ChannelSettings' reservoirs the wall is felt as it is
+  o.reservoir_J = o.reservoir_rotation_J = -1;
+  const LoopResult kept = wall_across_link(ChannelKind::kTdpa, 0.0005, 7.0, o);
+  EXPECT_LT(kept.held_back_N, 0.05);
+  EXPECT_GT(kept.peak_force_N, 1.0);
+  // what the hand was handed back is the wall's own stored energy (the
+  // direct channel's, which does not hold back) and no more than the
+  // reservoir beyond it
+  const LoopResult direct = wall_across_link(ChannelKind::kDirect, 0.0005, 7.0, o);
+  EXPECT_GT(direct.handed_J, 1e-3);
+  EXPECT_LT(kept.handed_J, direct.handed_J + ChannelSettings{}.tdpa_reservoir_J);
+}
+
+TEST(ChannelClosedLoop, TheTdpaReservoirAddsAtMostItselfToWhatALongDelayHandsTheHand) {
+  // 30 ms each way against the wall: the channel generates energy. With the
+  // reservoirs the channel may hand out at most both ports' (the master's,
+  // and the slave's, which lets the command go further and the wall give
+  // back more) beyond what it hands out without
+  const LoopResult bare = wall_across_link(ChannelKind::kTdpa, 0.030, 6.0, {0.0, -1, 0.0, 0.0});
+  const LoopResult kept = wall_across_link(ChannelKind::kTdpa, 0.030, 6.0);
+  const ChannelSettings cs;
+  EXPECT_GT(kept.handed_J, bare.handed_J);
+  EXPECT_LT(kept.handed_J, bare.handed_J + 2.0 * cs.tdpa_reservoir_J);
+  EXPECT_LT(kept.handed_J, 5e-3);
 }
 
 TEST(ChannelClosedLoop, TheWavesPriceIsADragInFreeMotion) {
