@@ -12,6 +12,7 @@
 #include "scenes/needle/needle_player.hpp"
 #include "scenes/registry.hpp"
 #include "scenes/wall/virtual_wall.hpp"
+#include "scenes/wall/wall_scene.hpp"
 
 namespace falconry::app {
 
@@ -179,7 +180,23 @@ FeelResult run_feel(const FeelCase& c, const std::string& device, FeelHand hand,
         ++r.insertions_in_wax;
       }
       last_layer = layer;
+      const double depth = engine::read_view_member(s, &scenes::NeedleView::depth_m);
+      r.deepest_m = std::max(r.deepest_m, depth);
+      if (layer >= 0 && s.force_N.norm() > r.peak_force_N) {
+        r.peak_force_N = s.force_N.norm();
+        r.peak_depth_m = depth;
+      }
     }
+  }
+  if (scene == scenes::WallScene::kName) {
+    double sum = 0.0;
+    int n = 0;
+    for (const engine::HapticSnapshot& s : rows)
+      if (std::abs(engine::read_view_member(s, &scenes::WallView::penetration_m) - kWallProbe_m) < 0.2e-3) {
+        sum += s.force_N.norm();
+        ++n;
+      }
+    if (n > 0) r.wall_force_at_probe_N = sum / n;
   }
   return r;
 }

@@ -51,7 +51,14 @@ struct FeelResult {
   int falls = -1;                            // the ball and beam's
   bool ball_dropped = false;                 // and whether a ball ever dropped (the plate was level for 0.3 s)
   int insertions = -1, insertions_in_wax = -1;  // the needle's
+  // the needle's: the tip's deepest, the largest force displayed in the
+  // phantom and the depth it came at (the skin's puncture)
+  double deepest_m = 0.0, peak_force_N = 0.0, peak_depth_m = 0.0;
+  // the wall's: the mean force displayed at kWallProbe_m into it (within
+  // 0.2 mm), -1 if the tool never was
+  double wall_force_at_probe_N = -1.0;
 };
+inline constexpr double kWallProbe_m = 1e-3;
 
 // rms, and rms and power share above about 30 Hz: what is left of each
 // component after a centred moving average over 33 ms (a box's first null),

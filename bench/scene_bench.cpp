@@ -2,12 +2,14 @@
 // ball and beam's plate pose, Bullet step, contact wrench, rounds and the
 // displayed torque, and the needle's teleoperation (scaling, admittance,
 // coupling, the arm's inverse kinematics and servo, the tissue, the sensor).
-// Target (DESIGN.md): median <= 20 us.
+// Target (DESIGN.md): median <= 20 us; at 4 kHz, the top of --rate, the
+// median leaves 75 % of the 250 us period free (free_%).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "scenes/ball_beam/ball_beam.hpp"
@@ -23,9 +25,14 @@ class TickTimes {
  public:
   void start() { t0_ = std::chrono::steady_clock::now(); }
   void stop() { us_.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count()); }
-  void report(benchmark::State& state) {
+  // with the haptic rate's period: how much of it the median tick leaves
+  // free (target at 4 kHz: 75 % of its 250 us)
+  void report(benchmark::State& state, double rate_hz = 0.0) {
     if (us_.empty()) return;
     std::sort(us_.begin(), us_.end());
+    const double median = us_[us_.size() / 2];
+    state.counters["p50_us"] = median;
+    if (rate_hz > 0.0) state.counters["free_%"] = 100.0 * (1.0 - median * 1e-6 * rate_hz);
     state.counters["p99.9_us"] = us_[static_cast<std::size_t>(0.999 * static_cast<double>(us_.size() - 1))];
     state.counters["max_us"] = us_.back();
   }
@@ -44,32 +51,52 @@ devices::DeviceSample swaying(double t) {
   return d;
 }
 
+// every scene at 1 kHz and at 4 kHz, the top of --rate (the period its
+// Bullet step and filters are given is the rate's)
+void rates(benchmark::internal::Benchmark* b, const char* first_name = nullptr, std::vector<std::int64_t> first = {}) {
+  if (first.empty()) {
+    b->ArgNames({"rate"});
+    for (std::int64_t r : {1000, 4000}) b->Args({r});
+    return;
+  }
+  b->ArgNames({first_name, "rate"});
+  for (std::int64_t f : first)
+    for (std::int64_t r : {1000, 4000}) b->Args({f, r});
+}
+
 void BM_BallBeamTick(benchmark::State& state) {
   scenes::BallBeamScene scene;
   scene.attach(static_cast<int>(state.range(0)));
+  const double rate = static_cast<double>(state.range(1)), dt = 1.0 / rate;
   double t = 0.0;
   TickTimes times;
   for (auto _ : state) {
-    t += 0.001;
+    t += dt;
     const devices::DeviceSample d = swaying(t);
     times.start();
-    benchmark::DoNotOptimize(scene.tick(d, t, 0.001));
+    benchmark::DoNotOptimize(scene.tick(d, t, dt));
     times.stop();
   }
-  times.report(state);
+  times.report(state, rate);
   state.counters["falls"] = scene.rounds();
 }
-BENCHMARK(BM_BallBeamTick)->Arg(6)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BallBeamTick)->Apply([](benchmark::internal::Benchmark* b) { rates(b, "dof", {6, 3}); })->Unit(benchmark::kMicrosecond);
 
 void BM_WallTick(benchmark::State& state) {
   scenes::WallScene scene;
+  const double rate = static_cast<double>(state.range(0)), dt = 1.0 / rate;
   double t = 0.0;
+  TickTimes times;
   for (auto _ : state) {
-    t += 0.001;
-    benchmark::DoNotOptimize(scene.tick(swaying(t), t, 0.001));
+    t += dt;
+    const devices::DeviceSample d = swaying(t);
+    times.start();
+    benchmark::DoNotOptimize(scene.tick(d, t, dt));
+    times.stop();
   }
+  times.report(state, rate);
 }
-BENCHMARK(BM_WallTick)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WallTick)->Apply([](benchmark::internal::Benchmark* b) { rates(b); })->Unit(benchmark::kMicrosecond);
 
 // in and out of the phantom every 12.6 s, swaying and nodding a little:
 // the tip spends most of its time in the skin or the wax
@@ -78,23 +105,24 @@ void BM_NeedleTick(benchmark::State& state) {
   c.scheme = state.range(0) ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
   scenes::NeedleScene scene(c);
   scene.attach(5);
+  const double rate = static_cast<double>(state.range(1)), dt = 1.0 / rate;
   double t = 0.0;
   TickTimes times;
   for (auto _ : state) {
-    t += 0.001;
+    t += dt;
     devices::DeviceSample d = swaying(t);
     d.position_m.z() = -0.02 * (1.0 - std::cos(0.5 * t));
     d.position_m.x() *= 0.1;
     d.position_m.y() *= 0.1;
     times.start();
-    benchmark::DoNotOptimize(scene.tick(d, t, 0.001));
+    benchmark::DoNotOptimize(scene.tick(d, t, dt));
     times.stop();
   }
-  times.report(state);
+  times.report(state, rate);
   state.counters["holes"] = static_cast<double>(scene.phantom().holes().size());
   state.counters["slave_fault"] = scene.slave_fault();
 }
-BENCHMARK(BM_NeedleTick)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeedleTick)->Apply([](benchmark::internal::Benchmark* b) { rates(b, "coupled", {0, 1}); })->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

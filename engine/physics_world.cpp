@@ -2,6 +2,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace falconry::engine {
@@ -106,6 +107,10 @@ void PhysicsWorld::reset_body(int i, const BodyPose& pose) {
 }
 
 void PhysicsWorld::step(double dt) {
+  if (dt != last_dt_ && dt > 0.0) {
+    btContactSolverInfo& info = impl_->world.getSolverInfo();
+    info.m_erp = info.m_erp2 = std::min(1.0, dt / kCorrection_s);
+  }
   impl_->world.stepSimulation(dt, 1, dt);
   last_dt_ = dt;
 }

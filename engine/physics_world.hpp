@@ -55,8 +55,17 @@ class PhysicsWorld {
   // a torque on a dynamic body over the next step (cleared after it)
   void apply_torque(int body, const Vec3& torque_Nm);
 
-  // one step of exactly dt (no substeps: the haptic loop is the clock)
+  // one step of exactly dt (no substeps: the haptic loop is the clock, and
+  // every tick reads the contact of its own step). The solver's error
+  // reduction (Bullet's ERP, for contacts and joints) is set from dt so that
+  // a penetration or a joint's drift is taken out over kCorrection_s whatever
+  // the rate: a fixed ERP per step corrects four times as fast at 4 kHz as at
+  // 1 kHz. (Chosen over a fixed 1 ms internal step, which at 4 kHz would
+  // hold each contact's wrench for four ticks and make the higher rate buy
+  // nothing.)
   void step(double dt_s);
+  // Bullet's default ERP of 0.2 at 1 kHz
+  static constexpr double kCorrection_s = 5e-3;
 
   BodyPose pose(int body) const;
   Vec3 linear_velocity(int body) const;

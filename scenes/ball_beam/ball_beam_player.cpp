@@ -11,10 +11,10 @@ namespace falconry::scenes {
 
 // A player who steers the ball round a circle on the plate, as seed 001's
 // operator keeps balancing and moving the ball: both tilt axes carry torque
-// all the time. The circle: 8 cm across the centre's radius, a lap every 5 s
-// (chosen: the ball a third of the way to the edge, and both joints' torques
-// oscillating in every 5 s window), reached on a 2 s spiral out from the
-// centre where the ball drops. Outer loop: a PD law on the ball's place
+// all the time. The circle: 7 cm about the centre, a lap every 8 s (chosen:
+// the ball a third of the way to the edge, and both joints' torques swinging
+// through more than half a lap in every 5 s window), reached on a 3 s
+// spiral out from the centre where the ball drops. Outer loop: a PD law on the ball's place
 // about the path, plus the path's own acceleration, gives the acceleration
 // wanted, hence the tilt that gives it on a rolling ball (a = 5/7 g sin
 // tilt). Inner loop: the displayed torque pushes the hand, so the hand's aim

@@ -33,6 +33,30 @@ TEST(PhysicsWorld, ABallAtRestOnTheLevelPlatePressesWithItsWeightAtItsOffset) {
   EXPECT_TRUE(w.in_contact(plate, ball));
 }
 
+// A ball put 2 mm into the plate, with gravity off, pushed back out by the
+// contact's error reduction: how long (simulated) until half of it is gone
+double half_out_s(double dt_s) {
+  PhysicsWorld w(Vec3::Zero());
+  const double radius = 0.02, into = 0.002;
+  w.add_box(Vec3(0.15, 0.15, 0.005), 0.0, BodyPose{Vec3(0, 0, -0.005)}, BodyKind::kinematic);
+  const int ball = w.add_sphere(radius, 0.05, BodyPose{Vec3(0, 0, radius - into)}, BodyKind::dynamic);
+  for (int k = 1; k * dt_s < 0.1; ++k) {
+    w.step(dt_s);
+    if (radius - w.pose(ball).position_m.z() < 0.5 * into) return k * dt_s;
+  }
+  return 1.0;
+}
+
+TEST(PhysicsWorld, AContactTakesAPenetrationOutOverTheSameTimeAtEveryRate) {
+  // a fixed error reduction per step took it out four times as fast at 4 kHz as at 1 kHz
+  const double at_1k = half_out_s(1e-3);
+  EXPECT_LT(at_1k, 0.02) << "it comes out within a few correction times";
+  for (const double rate : {500.0, 2000.0, 4000.0}) {
+    SCOPED_TRACE(rate);
+    EXPECT_NEAR(half_out_s(1.0 / rate), at_1k, 0.25 * at_1k + 1.0 / rate);
+  }
+}
+
 TEST(PhysicsWorld, ABoxHeldByFrictionOnTheTiltedPlateGivesPTimesMg) {
   PhysicsWorld w;
   const double m = 0.2;
