@@ -6,6 +6,8 @@
 #include <csignal>
 #include <cstdio>
 #include <ostream>
+#include <sstream>
+#include <string>
 #include <thread>
 
 #include "app/session.hpp"
@@ -175,10 +177,16 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
     if (watch.mismatched()) code = 2;
   }
   // why it ends, for whoever reads its log (an experiment ends its slaves
-  // with SIGTERM; a refused master ends the run with its own, said above)
-  if (code == 2) out << "teleop slave: stopped: the master does not match this end (above)\n";
-  else if (interrupted()) out << "teleop slave: stopped by " << interrupting_signal() << '\n';
-  else if (o.duration_s > 0.0) out << "teleop slave: its --duration of " << o.duration_s << " s ran out\n";
+  // with SIGTERM; a refused master ends the run with its own, said above):
+  // its last line, after the summaries
+  std::string why;
+  if (code == 2) why = "stopped: the master does not match this end (above)";
+  else if (interrupted()) why = std::string("stopped by ") + interrupting_signal();
+  else if (o.duration_s > 0.0) {
+    std::ostringstream ran;
+    ran << "its --duration of " << o.duration_s << " s ran out";
+    why = ran.str();
+  }
   link.announce(teleop_session_info(o, "slave", "leaving"));
   runtime.stop();
   const engine::HapticSnapshot& s = runtime.latest();
@@ -201,6 +209,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
       code = 2;
     }
   }
+  if (!why.empty()) out << "teleop slave: " << why << '\n';
   return code;
 }
 

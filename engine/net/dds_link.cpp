@@ -104,6 +104,20 @@ ChannelData get_channel(const ChannelState& c) {
 }
 Vec3 finite(const Vec3& v) { return v.allFinite() ? v : Vec3::Zero(); }
 
+// A reliable writer (parameters, session control) deleted with data its
+// reader has not acknowledged waits for the acknowledgement up to its linger,
+// Cyclone's default 1 s; a peer killed outright never sends it, so an end
+// whose other end was killed with SIGKILL took 1.2 to 2.8 s to exit. Chosen:
+// 200 ms, a hundred round trips of a LAN, for what is sent last to a live
+// peer (the "leaving" announcement). Measured: 1153 ms to exit, 186 ms with 50 ms.
+constexpr const char* kWriterLinger = "200ms";
+
+// what Falconry sets before anything a user gives (CYCLONEDDS_URI, --dds-config), which may set it otherwise
+std::string defaults_xml() {
+  return std::string("<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Internal><WriterLingerDuration>") +
+         kWriterLinger + "</WriterLingerDuration></Internal></Domain></CycloneDDS>";
+}
+
 std::string config_xml(const DdsOptions& o) {
   std::string xml = "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><General>";
   if (o.loopback) xml += "<Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast>";
@@ -423,10 +437,12 @@ std::unique_ptr<DdsEndpoint> DdsEndpoint::open(Role role, const DdsOptions& o, s
   }
   if (o.loopback || !o.peers.empty()) xml += config_xml(o);
   // Cyclone reads CYCLONEDDS_URI itself only for a domain it makes on its
-  // own: one made here starts from it too, so a user's settings hold (the
-  // fragments after it, --dds-config's and then --loopback's or --peer's, win)
-  if (const char* env = std::getenv("CYCLONEDDS_URI"); env && *env && !xml.empty()) xml = std::string(env) + "," + xml;
-  if (!xml.empty()) {
+  // own: the one made here starts from Falconry's defaults, then it, so a
+  // user's settings hold (the fragments after it, --dds-config's and then
+  // --loopback's or --peer's, win)
+  if (const char* env = std::getenv("CYCLONEDDS_URI"); env && *env) xml = std::string(env) + (xml.empty() ? "" : ",") + xml;
+  xml = defaults_xml() + (xml.empty() ? "" : ",") + xml;
+  {
     // a domain this process has already made (both ends in one process) keeps its configuration
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());
     if (d > 0) impl->domain = d;

@@ -109,6 +109,9 @@ TEST_F(TeleopProcesses, TheyFindEachOtherAndLoseNoSampleAt1kHzFor5s) {
   EXPECT_THAT(ml, HasSubstr(" 0 lost, 0 reordered")) << ml;
   EXPECT_THAT(sl, HasSubstr(" 0 lost, 0 reordered")) << sl;
   EXPECT_THAT(sl, HasSubstr("1 parameter set from the master applied"));
+  // why it ended is its last line, after the summaries
+  const std::string last = "teleop slave: stopped by SIGTERM\n";
+  EXPECT_TRUE(sl.size() >= last.size() && sl.compare(sl.size() - last.size(), last.size(), last) == 0) << sl;
   const auto rows = read_csv(dir / "master" / "teleop_master.csv");
   ASSERT_GT(rows.at("t_s").size(), 4500u);
   double up = 0.0;
