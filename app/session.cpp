@@ -238,11 +238,16 @@ bool Session::run_to_end(std::string& error) {
 
 std::string Session::report() const {
   if (!runtime_) return {};
+  return runtime_report(*runtime_, simulated_clock(), rig_ ? rig_->report() : std::string());
+}
+
+std::string runtime_report(const engine::HapticRuntime& runtime, bool untimed, const std::string& device_report) {
+  const engine::HapticRuntime* runtime_ = &runtime;
   std::string r;
   if (const auto rt = runtime_->realtime()) r += "real-time: " + rt->to_string() + '\n';
   const engine::LoopSummary loop = runtime_->summary();
-  r += "loop: " + (simulated_clock() ? loop.to_string_untimed() : loop.to_string()) + '\n';
-  if (rig_) r += rig_->report();
+  r += "loop: " + (untimed ? loop.to_string_untimed() : loop.to_string()) + '\n';
+  r += device_report;
   const engine::ForceGuard& g = runtime_->guard();
   r += "safety: " + std::to_string(g.non_finite_count()) + " non-finite wrenches, " +
        std::to_string(g.limited_count()) + " ticks at a force or torque limit, " + std::to_string(g.stall_count()) +

@@ -32,6 +32,11 @@ bool interrupted();
 // the first signal that came, by name ("SIGTERM"), or "" when none did
 const char* interrupting_signal();
 
+// what a runtime's run was, for its exit: the real-time grant, the loop's
+// figures (untimed: a simulated clock's), the device's own report, the
+// safety counts and every fault that came up
+std::string runtime_report(const engine::HapticRuntime& runtime, bool untimed, const std::string& device_report = {});
+
 enum class SessionPhase { kIdle, kStarting, kRunning, kStopped, kFailed };
 const char* to_string(SessionPhase phase);
 

@@ -189,6 +189,7 @@ int run_slave(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std:
   }
   link.announce(teleop_session_info(o, "slave", "leaving"));
   runtime.stop();
+  out << runtime_report(runtime, false);
   const engine::HapticSnapshot& s = runtime.latest();
   out << "teleop slave: " << link_summary(s.link, "master") << '\n';
   if (s.link.foreign) {
@@ -274,7 +275,8 @@ int run_master(const TeleopOptions& o, DdsEndpoint& link, std::ostream& out, std
       out << "teleop master: " << session.exit_line() << '\n';
     }
     link.announce(teleop_session_info(o, "master", "leaving"));
-    return 2;
+    // a signal that stopped the homing is an interrupted run (130), as everywhere else
+    return !watch.mismatched() && interrupted() ? 130 : 2;
   }
   link.announce(teleop_session_info(o, "master", "running"));
   std::thread status([&] {

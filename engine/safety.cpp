@@ -48,7 +48,7 @@ Vec3 ForceGuard::filter(const Vec3& force_N, Nanos now) {
 }
 
 Wrench ForceGuard::filter(const Wrench& w, Nanos now, Nanos period, Nanos nominal_period) {
-  if (started_ && period > limits_.stall_ticks * nominal_period) {
+  if (started_ && period > std::max(limits_.stall, 2 * nominal_period)) {
     ++stalls_;
     start(now);  // ramp in again from zero
   }

@@ -20,7 +20,11 @@ struct ForceLimits {
   double max_force_N = 8.9;     // the Falcon's rated force
   double max_torque_Nm = 0.25;  // the wrist's (or stylus') torque; chosen near the wrist's saturation
   Nanos ramp{std::chrono::milliseconds(500)};
-  int stall_ticks = 5;  // a period longer than this many nominal periods is a stall
+  // a period longer than this (and than two nominal periods) is a stall: the
+  // loop was away as long as five ticks at 1 kHz, whatever the rate (five
+  // periods at 4 kHz, 1.25 ms, a loaded machine's ordinary lateness, restarted
+  // the ramp 45 times in 10 s)
+  Nanos stall{std::chrono::milliseconds(5)};
 };
 
 // the limits a user sets (configuration [safety], presets, the panel)
@@ -35,7 +39,7 @@ class ForceGuard {
   // the force to send this tick, for a force-only device without stall detection
   Vec3 filter(const Vec3& force_N, Nanos now);
   // the wrench to send this tick; `period` is the time since the last tick
-  // (a stall when longer than stall_ticks nominal periods)
+  // (a stall when longer than ForceLimits::stall and two nominal periods)
   Wrench filter(const Wrench& w, Nanos now, Nanos period, Nanos nominal_period);
   // clears a latched fault; output ramps in again from zero
   void clear_fault(Nanos now);

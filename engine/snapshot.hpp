@@ -21,7 +21,7 @@ namespace falconry::engine {
 inline constexpr std::uint32_t kFaultNonFiniteWrench = 1u << 0;
 inline constexpr std::uint32_t kFaultDisconnected = 1u << 1;
 inline constexpr std::uint32_t kFaultKinematics = 1u << 2;
-// the tick came more than [safety] stall_ticks periods after the last: the force ramps in again
+// the tick came more than 5 ms (ForceLimits::stall) after the last: the force ramps in again
 inline constexpr std::uint32_t kFaultLoopStall = 1u << 3;
 // a motor command beyond the device's range, scaled down to it
 inline constexpr std::uint32_t kFaultSaturated = 1u << 4;

@@ -178,10 +178,14 @@ std::string mismatch(const SessionInfo& a, const SessionInfo& b) {
       (a.wave_impedance_N_s_m != b.wave_impedance_N_s_m || a.wave_impedance_Nm_s_rad != b.wave_impedance_Nm_s_rad))
     return "the two ends' wave impedances differ: give both the same --wave-impedance";
   if (a.rate_hz != b.rate_hz) {
-    char line[160];
-    std::snprintf(line, sizeof line, "the other end runs at %.10g Hz, this one at %.10g Hz: give both the same --rate",
-                  b.rate_hz, a.rate_hz);
-    return line;
+    // as few digits as tell the two apart (1000.0000001 is not 1000)
+    char other[40], here[40];
+    for (int digits = 6; digits <= 17; ++digits) {
+      std::snprintf(other, sizeof other, "%.*g", digits, b.rate_hz);
+      std::snprintf(here, sizeof here, "%.*g", digits, a.rate_hz);
+      if (std::strcmp(other, here) != 0) break;
+    }
+    return std::string("the other end runs at ") + other + " Hz, this one at " + here + " Hz: give both the same --rate";
   }
   if (!a.scene.empty() && !b.scene.empty() && a.scene != b.scene)
     return "the other end runs the " + b.scene + " scene, this one " + a.scene + ": give both the same --scene";

@@ -120,6 +120,17 @@ TEST_F(TeleopProcesses, TheyFindEachOtherAndLoseNoSampleAt1kHzFor5s) {
   EXPECT_THAT(ml, HasSubstr("device left at zero force"));
 }
 
+TEST_F(TeleopProcesses, ASignalDuringTheMastersHomingIsAnInterruptedRun) {
+  // the emulated stylus homes for seconds: SIGTERM comes in the middle
+  const pid_t m = spawn(master(10), dir / "master.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  kill(m, SIGTERM);
+  const int code = wait_exit(m);
+  const std::string ml = read_text(dir / "master.log");
+  EXPECT_EQ(code, 130) << "as every other command stopped by a signal, not 2 (bad input)\n" << ml;
+  EXPECT_THAT(ml, HasSubstr("zero force")) << ml;
+}
+
 TEST_F(TeleopProcesses, TheMastersForceIsZeroPastTheDeadlineWhenTheSlaveIsKilledAndComesBack) {
   pid_t s = spawn(slave(30), dir / "slave.log");
   const pid_t m = spawn(master(10, {"--deadline-ms", "20"}), dir / "master.log");

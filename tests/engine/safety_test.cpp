@@ -67,7 +67,7 @@ namespace falconry::engine {
 namespace {
 
 TEST(ForceGuardWrench, LimitsForceAndTorqueSeparately) {
-  ForceGuard g(ForceLimits{5.0, 0.2, Nanos{0}, 5});
+  ForceGuard g(ForceLimits{5.0, 0.2, Nanos{0}});
   g.start(Nanos{0});
   const Nanos T = std::chrono::milliseconds(1);
   const Wrench w = g.filter(Wrench{Vec3(0, 6, 8), Vec3(0.3, 0, 0.4)}, T, T, T);
@@ -81,7 +81,7 @@ TEST(ForceGuardWrench, LimitsForceAndTorqueSeparately) {
 }
 
 TEST(ForceGuardWrench, AStalledLoopZeroesAndRampsInAgain) {
-  ForceGuard g(ForceLimits{8.9, 1.0, std::chrono::milliseconds(100), 5});
+  ForceGuard g(ForceLimits{8.9, 1.0, std::chrono::milliseconds(100)});
   const Nanos T = std::chrono::milliseconds(1);
   g.start(Nanos{0});
   const Wrench full = g.filter(Wrench{Vec3(2, 0, 0), Vec3::Zero()}, std::chrono::milliseconds(500), T, T);
@@ -95,6 +95,22 @@ TEST(ForceGuardWrench, AStalledLoopZeroesAndRampsInAgain) {
   // a late tick under the limit is not a stall
   (void)g.filter(Wrench{}, std::chrono::milliseconds(560), 4 * T, T);
   EXPECT_EQ(g.stall_count(), 1u);
+}
+
+TEST(ForceGuardWrench, AStallIsFiveMillisecondsAtEveryRate) {
+  // at 4 kHz a tick 4 ms late (16 periods) is a loaded machine's lateness,
+  // not a stall: counted in periods, it restarted the ramp 45 times in 10 s
+  for (const double rate : {500.0, 1000.0, 4000.0}) {
+    SCOPED_TRACE(rate);
+    ForceGuard g;
+    const Nanos T = from_seconds(1.0 / rate);
+    g.start(Nanos{0});
+    (void)g.filter(Wrench{Vec3(1, 0, 0), Vec3::Zero()}, std::chrono::seconds(1), T, T);
+    (void)g.filter(Wrench{Vec3(1, 0, 0), Vec3::Zero()}, std::chrono::seconds(2), std::chrono::microseconds(4900), T);
+    EXPECT_EQ(g.stall_count(), 0u);
+    (void)g.filter(Wrench{Vec3(1, 0, 0), Vec3::Zero()}, std::chrono::seconds(3), std::chrono::microseconds(5100), T);
+    EXPECT_EQ(g.stall_count(), 1u);
+  }
 }
 
 TEST(Passivity, ColgateAndBrownCondition) {
