@@ -136,7 +136,9 @@ Status make_output_folder(const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder, ec);
   for (const auto& p : missing)
     if (std::filesystem::is_directory(p, ec)) made_folders().push_back(p);
-  if (ec) return Status::error("cannot create output folder '" + folder.string() + "': " + ec.message());
+  if (ec)
+    return Status::error("cannot create output folder '" + folder.string() + "': " + ec.message() +
+                         "; choose another with --out");
   // before any device moves: a file must be writable there
   const auto probe = folder / ".falconry-write-test";
   errno = 0;

@@ -111,17 +111,23 @@ int falconry_main(int argc, char** argv) {
       ->capture_default_str();
   double jitter_ms = 0.0, reorder_ms = 1e3 * teleop_delay.impairment.reorder_s;
   experiment_cmd->add_option("--jitter-ms", jitter_ms,
-                             "teleop-delay: the mean of an exponential extra delay on each packet");
-  experiment_cmd->add_option("--loss", teleop_delay.impairment.loss, "teleop-delay: the fraction of packets lost");
+                             "teleop-delay: the mean of an exponential extra delay on each packet")
+      ->check(decimal);
+  experiment_cmd->add_option("--loss", teleop_delay.impairment.loss, "teleop-delay: the fraction of packets lost")
+      ->check(decimal);
   experiment_cmd->add_option("--loss-burst", teleop_delay.impairment.loss_burst,
-                             "teleop-delay: the mean length of a run of lost packets (1: each on its own)");
+                             "teleop-delay: the mean length of a run of lost packets (1: each on its own)")
+      ->check(decimal);
   experiment_cmd->add_option("--reorder", teleop_delay.impairment.reorder,
-                             "teleop-delay: the fraction of packets held back --reorder-ms, so later ones overtake them");
+                             "teleop-delay: the fraction of packets held back --reorder-ms, so later ones overtake them")
+      ->check(decimal);
   experiment_cmd->add_option("--reorder-ms", reorder_ms, "teleop-delay: how long a reordered packet is held back")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(decimal);
   experiment_cmd->add_option("--wave-impedance", teleop_delay.channel.wave_impedance_N_s_m,
                              "teleop-delay: the wave variables' impedance b, N s/m")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(decimal);
   experiment_cmd->add_flag("--remote", teleop_delay.remote,
                            "teleop-delay: each run's slave in a process of its own ('falconry teleop slave'), over "
                            "DDS on the loopback interface, in real time");
@@ -203,7 +209,8 @@ int falconry_main(int argc, char** argv) {
                          "wave: the impedance b, N s/m (both ends the same)")
       ->check(CLI::Range(engine::ChannelSettings::kMinWaveImpedance_N_s_m,
                          engine::ChannelSettings::kMaxWaveImpedance_N_s_m))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(decimal);
   double teleop_deadline_ms = 1e3 * to_seconds(teleop.link.channel.deadline);
   teleop_cmd->add_option("--deadline-ms", teleop_deadline_ms,
                          "the link is down when its newest sample is older than this: the master's force goes to zero")
@@ -211,14 +218,20 @@ int falconry_main(int argc, char** argv) {
       ->check(CLI::Range(5.0, 2000.0))
       ->capture_default_str();
   double teleop_delay_ms = 0.0, teleop_jitter_ms = 0.0, teleop_reorder_ms = 1e3 * teleop.link.impairment.reorder_s;
-  teleop_cmd->add_option("--delay-ms", teleop_delay_ms, "impair the link: delay each packet this end sends");
-  teleop_cmd->add_option("--jitter-ms", teleop_jitter_ms, "impair the link: an exponential extra delay of this mean");
-  teleop_cmd->add_option("--loss", teleop.link.impairment.loss, "impair the link: the fraction of packets lost");
+  teleop_cmd->add_option("--delay-ms", teleop_delay_ms, "impair the link: delay each packet this end sends")
+      ->check(decimal);
+  teleop_cmd->add_option("--jitter-ms", teleop_jitter_ms, "impair the link: an exponential extra delay of this mean")
+      ->check(decimal);
+  teleop_cmd->add_option("--loss", teleop.link.impairment.loss, "impair the link: the fraction of packets lost")
+      ->check(decimal);
   teleop_cmd->add_option("--loss-burst", teleop.link.impairment.loss_burst,
-                         "impair the link: the mean length of a run of lost packets");
+                         "impair the link: the mean length of a run of lost packets")
+      ->check(decimal);
   teleop_cmd->add_option("--reorder", teleop.link.impairment.reorder,
-                         "impair the link: the fraction of packets held back --reorder-ms");
-  teleop_cmd->add_option("--reorder-ms", teleop_reorder_ms, "impair the link: how long a reordered packet is held");
+                         "impair the link: the fraction of packets held back --reorder-ms")
+      ->check(decimal);
+  teleop_cmd->add_option("--reorder-ms", teleop_reorder_ms, "impair the link: how long a reordered packet is held")
+      ->check(decimal);
   teleop_cmd->add_option("--operator", teleop.operator_kind,
                          "a headless master's emulated hand: scripted (strokes down and up) or still")
       ->check(CLI::IsMember({"scripted", "still"}))

@@ -20,14 +20,17 @@ if(FALCONRY_SANITIZE)
   add_link_options(-fno-sanitize-recover=all)
 endif()
 
-# falconry_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [THREADS] [LONG])
+# falconry_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [THREADS] [LONG] [REALTIME])
 # Builds one GoogleTest program and registers its tests with ctest. THREADS:
 # its tests start threads that share state (a haptic loop, a recorder), so
 # ThreadSanitizer runs them too (ctest label "threads"). LONG: its tests take
 # ten seconds and more each, much of it waiting on a real clock, so ctest
 # starts them first (the short ones fill in around them, not after them).
+# REALTIME: its tests run falconry processes whose SCHED_FIFO loops keep a
+# real-time link between them, so ctest runs one of them at a time (two such
+# pairs on two cores stalled a link past its deadline), beside the others.
 function(falconry_add_test)
-  cmake_parse_arguments(T "THREADS;LONG" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "THREADS;LONG;REALTIME" "NAME" "SOURCES;LIBS" ${ARGN})
   set(_labels "")
   if(T_THREADS)
     set(_labels LABELS threads)
@@ -35,6 +38,10 @@ function(falconry_add_test)
   set(_cost "")
   if(T_LONG)
     set(_cost COST 1000)
+  endif()
+  set(_lock "")
+  if(T_REALTIME)
+    set(_lock RESOURCE_LOCK falconry_realtime_pair)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} falconry_warnings GTest::gmock GTest::gtest_main)
@@ -52,5 +59,5 @@ function(falconry_add_test)
     FALCONRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FALCONRY_BINARY="$<TARGET_FILE:falconry>")
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "FALCONRY_TEST=1" TIMEOUT 300 ${_labels} ${_cost})
+    PROPERTIES ENVIRONMENT "FALCONRY_TEST=1" TIMEOUT 300 ${_labels} ${_cost} ${_lock})
 endfunction()

@@ -34,7 +34,7 @@ falconry_add_test(NAME net_test THREADS
 
 # two falconry processes, the two ends of a link (not under the sanitizers'
 # programs: their slowdown would be the link's delay)
-falconry_add_test(NAME teleop_process_test SOURCES app/teleop_process_test.cpp LIBS Threads::Threads LONG)
+falconry_add_test(NAME teleop_process_test SOURCES app/teleop_process_test.cpp LIBS Threads::Threads LONG REALTIME)
 
 # its own program: it replaces malloc to count what a tick allocates
 falconry_add_test(NAME no_allocation_test SOURCES engine/no_allocation_test.cpp LIBS falconry_app)

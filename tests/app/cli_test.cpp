@@ -87,6 +87,13 @@ TEST_F(Cli, ANumberMustBeWrittenInDecimal) {
   EXPECT_EQ(rate.exit_code, 2) << rate.output;
   EXPECT_THAT(rate.output, HasSubstr("is not a decimal number"));
   EXPECT_EQ(run("run --device emulated --clock simulated --duration 1e-1 --out " + dir.string()).exit_code, 0);
+  // the link's impairments too (--delay-ms 0x10 was 16 ms)
+  for (const std::string& flag : {std::string("teleop slave --delay-ms"), std::string("teleop master --loss"),
+                                  std::string("experiment teleop-delay --jitter-ms")}) {
+    const Result r = run(flag + " 0x10 --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << flag << '\n' << r.output;
+    EXPECT_THAT(r.output, HasSubstr("'0x10' is not a decimal number")) << flag;
+  }
 }
 
 TEST_F(Cli, UnknownFlagIsExitTwoWithHelpPointer) {
@@ -457,6 +464,13 @@ TEST_F(Cli, AnUnwritableOutputFolderIsRefusedBeforeTheDeviceMoves) {
     EXPECT_THAT(r.output, HasSubstr("cannot write in output folder '/proc/self/fd': ")) << command;
     EXPECT_THAT(r.output, HasSubstr("choose another with --out")) << command;
     EXPECT_THAT(r.output, ::testing::Not(HasSubstr("homing"))) << command;
+  }
+  // and a path that cannot be a folder (under a device, under a file) says what to do too
+  for (const char* out : {"/dev/full", "/dev/null/sub"}) {
+    const Result r = run(std::string("run --device emulated --out ") + out);
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(std::string("cannot create output folder '") + out + "'")) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("choose another with --out")) << r.output;
   }
 }
 
