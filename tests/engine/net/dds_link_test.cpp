@@ -88,6 +88,26 @@ TEST_F(DdsConfiguration, ADdsConfigFileAndLoopbackBothApply) {
   EXPECT_NE(t.find("AllowMulticast"), std::string::npos);
 }
 
+// Falconry's writer linger (200 ms: an end whose peer was killed outright
+// stopped a second later per reliable writer) comes first, so a user's own holds
+TEST_F(DdsConfiguration, TheWriterLingerIsFalconrysUnlessTheUserSetsIt) {
+  const fs::path ours = dir_ / "ours.log", theirs = dir_ / "theirs.log";
+  setenv("CYCLONEDDS_URI", tracing_xml(ours).c_str(), 1);
+  auto end = open(2);
+  ASSERT_TRUE(end);
+  end.reset();
+  EXPECT_NE(slurp(ours).find("WriterLingerDuration/#text: 200 ms"), std::string::npos) << slurp(ours).substr(0, 2000);
+  std::string xml = tracing_xml(theirs);
+  xml.insert(xml.find("<Tracing>"), "<Internal><WriterLingerDuration>3s</WriterLingerDuration></Internal>");
+  setenv("CYCLONEDDS_URI", xml.c_str(), 1);
+  end = open(3);
+  ASSERT_TRUE(end);
+  end.reset();
+  const std::string t = slurp(theirs);
+  EXPECT_NE(t.find("WriterLingerDuration/#text: 3 s"), std::string::npos) << t.substr(0, 2000);
+  EXPECT_EQ(t.find("WriterLingerDuration/#text: 200 ms"), std::string::npos) << "the user's setting is the one taken";
+}
+
 // A writer told the loop's period waits for each tick's packet on a timer and
 // a spin, and is woken only off that beat: every packet arrives, on the beat,
 // after a pause, at half the pace, and in a burst
