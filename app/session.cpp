@@ -242,22 +242,21 @@ std::string Session::report() const {
 }
 
 std::string runtime_report(const engine::HapticRuntime& runtime, bool untimed, const std::string& device_report) {
-  const engine::HapticRuntime* runtime_ = &runtime;
   std::string r;
-  if (const auto rt = runtime_->realtime()) r += "real-time: " + rt->to_string() + '\n';
-  const engine::LoopSummary loop = runtime_->summary();
+  if (const auto rt = runtime.realtime()) r += "real-time: " + rt->to_string() + '\n';
+  const engine::LoopSummary loop = runtime.summary();
   r += "loop: " + (untimed ? loop.to_string_untimed() : loop.to_string()) + '\n';
   r += device_report;
-  const engine::ForceGuard& g = runtime_->guard();
+  const engine::ForceGuard& g = runtime.guard();
   r += "safety: " + std::to_string(g.non_finite_count()) + " non-finite wrenches, " +
        std::to_string(g.limited_count()) + " ticks at a force or torque limit, " + std::to_string(g.stall_count()) +
        " loop stalls\n";
   // every fault that came up, named, though it has passed
-  r += "faults: " + std::to_string(runtime_->fault_count()) + " came up" +
-       (runtime_->fault_count() ? " (" + engine::fault_text(runtime_->faults_seen()).substr(1) + ")" : std::string()) +
-       "; device faults: " + std::to_string(runtime_->device_fault_count()) + " came up" +
-       (runtime_->device_fault_count()
-            ? " (" + devices::device_fault_text(runtime_->device_faults_seen()).substr(1) + ")"
+  r += "faults: " + std::to_string(runtime.fault_count()) + " came up" +
+       (runtime.fault_count() ? " (" + engine::fault_text(runtime.faults_seen()).substr(1) + ")" : std::string()) +
+       "; device faults: " + std::to_string(runtime.device_fault_count()) + " came up" +
+       (runtime.device_fault_count()
+            ? " (" + devices::device_fault_text(runtime.device_faults_seen()).substr(1) + ")"
             : std::string()) +
        '\n';
   return r;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "scenes/ball_beam/ball_beam.hpp"
@@ -53,48 +54,42 @@ devices::DeviceSample swaying(double t) {
 
 // every scene at 1 kHz and at 4 kHz, the top of --rate (the period its
 // Bullet step and filters are given is the rate's)
+constexpr std::int64_t kRates[] = {1000, 4000};
 void rates(benchmark::internal::Benchmark* b, const char* first_name = nullptr, std::vector<std::int64_t> first = {}) {
-  if (first.empty()) {
-    b->ArgNames({"rate"});
-    for (std::int64_t r : {1000, 4000}) b->Args({r});
-    return;
-  }
-  b->ArgNames({first_name, "rate"});
+  b->ArgNames(first.empty() ? std::vector<std::string>{"rate"} : std::vector<std::string>{first_name, "rate"});
+  if (first.empty())
+    for (std::int64_t r : kRates) b->Args({r});
   for (std::int64_t f : first)
-    for (std::int64_t r : {1000, 4000}) b->Args({f, r});
+    for (std::int64_t r : kRates) b->Args({f, r});
 }
 
-void BM_BallBeamTick(benchmark::State& state) {
-  scenes::BallBeamScene scene;
-  scene.attach(static_cast<int>(state.range(0)));
-  const double rate = static_cast<double>(state.range(1)), dt = 1.0 / rate;
+// ticks `scene` at `rate` with the sample `pose(t)` gives, timing each tick
+template <class Scene, class Pose>
+void tick_at(benchmark::State& state, Scene& scene, double rate, Pose pose) {
+  const double dt = 1.0 / rate;
   double t = 0.0;
   TickTimes times;
   for (auto _ : state) {
     t += dt;
-    const devices::DeviceSample d = swaying(t);
+    const devices::DeviceSample d = pose(t);
     times.start();
     benchmark::DoNotOptimize(scene.tick(d, t, dt));
     times.stop();
   }
   times.report(state, rate);
+}
+
+void BM_BallBeamTick(benchmark::State& state) {
+  scenes::BallBeamScene scene;
+  scene.attach(static_cast<int>(state.range(0)));
+  tick_at(state, scene, static_cast<double>(state.range(1)), swaying);
   state.counters["falls"] = scene.rounds();
 }
 BENCHMARK(BM_BallBeamTick)->Apply([](benchmark::internal::Benchmark* b) { rates(b, "dof", {6, 3}); })->Unit(benchmark::kMicrosecond);
 
 void BM_WallTick(benchmark::State& state) {
   scenes::WallScene scene;
-  const double rate = static_cast<double>(state.range(0)), dt = 1.0 / rate;
-  double t = 0.0;
-  TickTimes times;
-  for (auto _ : state) {
-    t += dt;
-    const devices::DeviceSample d = swaying(t);
-    times.start();
-    benchmark::DoNotOptimize(scene.tick(d, t, dt));
-    times.stop();
-  }
-  times.report(state, rate);
+  tick_at(state, scene, static_cast<double>(state.range(0)), swaying);
 }
 BENCHMARK(BM_WallTick)->Apply([](benchmark::internal::Benchmark* b) { rates(b); })->Unit(benchmark::kMicrosecond);
 
@@ -105,20 +100,13 @@ void BM_NeedleTick(benchmark::State& state) {
   c.scheme = state.range(0) ? scenes::TeleoperationScheme::kCoupled : scenes::TeleoperationScheme::kUncoupled;
   scenes::NeedleScene scene(c);
   scene.attach(5);
-  const double rate = static_cast<double>(state.range(1)), dt = 1.0 / rate;
-  double t = 0.0;
-  TickTimes times;
-  for (auto _ : state) {
-    t += dt;
+  tick_at(state, scene, static_cast<double>(state.range(1)), [](double t) {
     devices::DeviceSample d = swaying(t);
     d.position_m.z() = -0.02 * (1.0 - std::cos(0.5 * t));
     d.position_m.x() *= 0.1;
     d.position_m.y() *= 0.1;
-    times.start();
-    benchmark::DoNotOptimize(scene.tick(d, t, dt));
-    times.stop();
-  }
-  times.report(state, rate);
+    return d;
+  });
   state.counters["holes"] = static_cast<double>(scene.phantom().holes().size());
   state.counters["slave_fault"] = scene.slave_fault();
 }

@@ -79,13 +79,14 @@ struct ChannelSettings {
   double ramp_s = 0.5;
   // tdpa: the energy each port's controller may hand out beyond what the
   // other end has put in so far, translation and rotation [J]: the channel
-  // starts a session holding it, so it stays passive (it never gives more
-  // than it took plus what it started with: twice the two at most, both
-  // ports). Without it, every step of the hand against a force draws on
+  // starts a session holding it, so it stays passive (it gives no more than
+  // it took plus what it started with, twice the two at most, both ports,
+  // as long as the master's capped damper can take out what it must: under
+  // loop stalls it cannot always, docs/network.md). Without it, every step of the hand against a force draws on
   // energy whose match from the other end is still on its way (a round
   // trip), and the controller takes the force away until it arrives: a
   // rattle of pulses as large as the force, at every encoder count. Chosen:
-  // 0.4 mJ and 0.1 mJ, so the most a session's channel can ever hand out
+  // 0.4 mJ and 0.1 mJ, so the most a session's channel hands out that way
   // (1 mJ) is what a hand absorbs from a stable contact's impact
   // (kGeneratingSome_J); a 1.5 N force over a 1 ms round trip draws 75 uJ
   // at 5 cm/s

@@ -109,7 +109,8 @@ Vec3 finite(const Vec3& v) { return v.allFinite() ? v : Vec3::Zero(); }
 // Cyclone's default 1 s; a peer killed outright never sends it, so an end
 // whose other end was killed with SIGKILL took 1.2 to 2.8 s to exit. Chosen:
 // 200 ms, a hundred round trips of a LAN, for what is sent last to a live
-// peer (the "leaving" announcement). Measured: 1153 ms to exit, 186 ms with 50 ms.
+// peer (the "leaving" announcement). Measured: 1153 ms to exit before, 275
+// to 354 ms with 200 ms.
 constexpr const char* kWriterLinger = "200ms";
 
 // what Falconry sets before anything a user gives (CYCLONEDDS_URI, --dds-config), which may set it otherwise
